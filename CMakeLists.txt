@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+project(autotrans VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: every number this project reports is measured optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(AUTOTRANS_BUILD_TESTS "Build unit and conformance tests" ON)
+
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+# Our own code is warning-clean under these; generated code is included as SYSTEM.
+set(AUTOTRANS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# Where participants find config/ when no path is given.
+set(AUTOTRANS_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+if(AUTOTRANS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(components)
+if(AUTOTRANS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

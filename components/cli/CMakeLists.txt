@@ -1,0 +1,17 @@
+# The `autotrans` command-line tool.
+add_executable(autotrans
+  main.cpp
+  topic.cpp
+  launch.cpp
+  launch_file.cpp
+  doctor.cpp
+  bench_dds.cpp)
+target_link_libraries(autotrans PRIVATE autotrans_runtime)
+target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
+
+if(AUTOTRANS_BUILD_TESTS)
+  add_executable(cli_unit_tests launch_file_test.cpp launch_file.cpp)
+  target_link_libraries(cli_unit_tests PRIVATE autotrans_runtime GTest::gtest_main)
+  target_compile_options(cli_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
+  gtest_discover_tests(cli_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()

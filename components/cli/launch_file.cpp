@@ -1,0 +1,182 @@
+#include "launch_file.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "autotrans/runtime/params.hpp"
+
+namespace autotrans::cli {
+
+using runtime::ConfigError;
+
+const char* to_string(Respawn respawn) {
+  switch (respawn) {
+    case Respawn::Never: return "never";
+    case Respawn::OnFailure: return "on-failure";
+    case Respawn::Always: return "always";
+  }
+  return "?";
+}
+
+namespace {
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string absolute(const std::string& base_dir, const std::string& path) {
+  return path.empty() || path[0] == '/' ? path : base_dir + "/" + path;
+}
+
+bool executable(const std::string& path) { return access(path.c_str(), X_OK) == 0; }
+
+class Reader {
+ public:
+  Reader(std::string file, std::string context) : file_(std::move(file)), context_(std::move(context)) {}
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& message) const {
+    throw ConfigError(file_, at.Mark().line + 1, context_.empty() ? field : context_ + "." + field, message);
+  }
+  std::string text(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a single value");
+    return node.Scalar();
+  }
+  std::vector<std::string> list(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsSequence()) fail(node, field, "expected a list");
+    std::vector<std::string> values;
+    for (const auto& item : node) values.push_back(text(item, field));
+    return values;
+  }
+  double number(const YAML::Node& node, const std::string& field, double min, double max) const {
+    const std::string value = text(node, field);
+    char* end = nullptr;
+    const double parsed = std::strtod(value.c_str(), &end);
+    if (end == value.c_str() || *end != '\0' || !(parsed >= min && parsed <= max)) {
+      std::ostringstream range;
+      range << "expected a number in [" << min << ", " << max << "], got '" << value << "'";
+      fail(node, field, range.str());
+    }
+    return parsed;
+  }
+  bool boolean(const YAML::Node& node, const std::string& field) const {
+    const std::string value = text(node, field);
+    if (value != "true" && value != "false") fail(node, field, "expected true or false, got '" + value + "'");
+    return value == "true";
+  }
+
+ private:
+  std::string file_;
+  std::string context_;
+};
+
+}  // namespace
+
+LaunchDescription read_launch_file(const std::string& path, const std::string& search_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path, 0, "", "cannot open the launch file");
+  } catch (const YAML::Exception& error) {
+    throw ConfigError(path, error.mark.line + 1, "", "YAML syntax error: " + error.msg);
+  }
+  if (!root.IsMap()) throw ConfigError(path, root.Mark().line + 1, "", "expected a mapping");
+  const std::string base = directory_of(path);
+  LaunchDescription launch;
+  launch.path = path;
+  Reader top(path, "");
+  static const std::set<std::string> top_keys = {"format", "vehicle", "domain", "participants"};
+  for (const auto& item : root) {
+    const std::string key = item.first.as<std::string>();
+    if (!top_keys.count(key))
+      top.fail(item.first, key, "unknown field (fields: format, vehicle, domain, participants)");
+  }
+  if (!root["format"] || top.text(root["format"], "format") != "autotrans-launch/1")
+    throw ConfigError(path, root["format"] ? root["format"].Mark().line + 1 : 1, "format",
+                      "must be 'autotrans-launch/1'");
+  if (root["vehicle"]) launch.vehicle = top.text(root["vehicle"], "vehicle");
+  if (root["domain"]) launch.domain_id = static_cast<int>(top.number(root["domain"], "domain", 0, 232));
+  const YAML::Node participants = root["participants"];
+  if (!participants || !participants.IsSequence() || participants.size() == 0)
+    throw ConfigError(path, participants ? participants.Mark().line + 1 : 1, "participants",
+                      "expected a non-empty list of participants");
+
+  static const std::set<std::string> keys = {"name", "exec", "args", "params", "env",
+                                             "respawn", "respawn_delay_s", "max_respawns", "required"};
+  std::set<std::string> names;
+  size_t index = 0;
+  for (const auto& node : participants) {
+    const std::string fallback = "participants[" + std::to_string(index++) + "]";
+    if (!node.IsMap()) Reader(path, fallback).fail(node, "", "expected a mapping");
+    const std::string name = node["name"] && node["name"].IsScalar() ? node["name"].Scalar() : "";
+    Reader reader(path, name.empty() ? fallback : "participant '" + name + "'");
+    if (name.empty()) reader.fail(node, "name", "required");
+    if (!names.insert(name).second) reader.fail(node["name"], "name", "another participant has this name");
+    LaunchParticipant participant;
+    participant.name = name;
+    participant.line = node.Mark().line + 1;
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      if (!keys.count(key))
+        reader.fail(item.first, key,
+                    "unknown field (fields: name, exec, args, params, env, respawn, respawn_delay_s, max_respawns, "
+                    "required)");
+    }
+    if (!node["exec"]) reader.fail(node, "exec", "required: the program to start");
+    const std::string exec = reader.text(node["exec"], "exec");
+    if (exec.find('/') != std::string::npos) {
+      participant.exec = absolute(base, exec);
+    } else if (executable(search_dir + "/" + exec)) {
+      participant.exec = search_dir + "/" + exec;
+    } else if (const char* path_env = std::getenv("PATH")) {
+      std::stringstream dirs(path_env);
+      for (std::string dir; std::getline(dirs, dir, ':');)
+        if (!dir.empty() && executable(dir + "/" + exec)) {
+          participant.exec = dir + "/" + exec;
+          break;
+        }
+    }
+    if (participant.exec.empty() || !executable(participant.exec))
+      reader.fail(node["exec"], "exec", "'" + exec + "' is not an executable file (looked in " + base + ", " +
+                                            search_dir + " and PATH)");
+    if (node["args"]) participant.args = reader.list(node["args"], "args");
+    if (node["params"]) {
+      for (const auto& file : reader.list(node["params"], "params")) {
+        const std::string resolved = absolute(base, file);
+        if (access(resolved.c_str(), R_OK) != 0)
+          reader.fail(node["params"], "params", "cannot read parameter file '" + resolved + "'");
+        participant.params.push_back(resolved);
+      }
+    }
+    if (node["env"]) {
+      if (!node["env"].IsMap()) reader.fail(node["env"], "env", "expected a mapping NAME: value");
+      for (const auto& item : node["env"])
+        participant.env[item.first.as<std::string>()] = reader.text(item.second, "env." + item.first.as<std::string>());
+    }
+    if (node["respawn"]) {
+      const std::string respawn = reader.text(node["respawn"], "respawn");
+      if (respawn == "never") {
+        participant.respawn = Respawn::Never;
+      } else if (respawn == "on-failure") {
+        participant.respawn = Respawn::OnFailure;
+      } else if (respawn == "always") {
+        participant.respawn = Respawn::Always;
+      } else {
+        reader.fail(node["respawn"], "respawn", "'" + respawn + "' is not one of: never, on-failure, always");
+      }
+    }
+    if (node["respawn_delay_s"])
+      participant.respawn_delay_s = reader.number(node["respawn_delay_s"], "respawn_delay_s", 0, 3600);
+    if (node["max_respawns"])
+      participant.max_respawns = static_cast<int>(reader.number(node["max_respawns"], "max_respawns", 0, 1000000));
+    if (node["required"]) participant.required = reader.boolean(node["required"], "required");
+    launch.participants.push_back(std::move(participant));
+  }
+  return launch;
+}
+
+}  // namespace autotrans::cli

@@ -1,0 +1,41 @@
+// Launch descriptions, format `autotrans-launch/1` (docs/launch.md): which
+// participants to start, with which arguments, parameter files, environment and
+// respawn policy. Parsing is strict: an unknown or malformed field is a ConfigError
+// naming the participant, the field and the line.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace autotrans::cli {
+
+enum class Respawn { Never, OnFailure, Always };
+
+struct LaunchParticipant {
+  std::string name;
+  std::string exec;                       // resolved path of the executable
+  std::vector<std::string> args;
+  std::vector<std::string> params;        // parameter files, each passed as --params FILE
+  std::map<std::string, std::string> env;
+  Respawn respawn = Respawn::Never;
+  double respawn_delay_s = 1.0;
+  int max_respawns = 3;
+  bool required = true;                   // its death (after respawns) stops the launch with an error
+  int line = 0;
+};
+
+struct LaunchDescription {
+  std::string path;
+  std::string vehicle;                    // empty: each participant's default
+  int domain_id = -1;                     // -1: each participant's default
+  std::vector<LaunchParticipant> participants;
+};
+
+// Reads and checks a launch file. exec is looked up relative to the launch file
+// (when it contains '/'), else in search_dir, else on PATH.
+LaunchDescription read_launch_file(const std::string& path, const std::string& search_dir);
+
+const char* to_string(Respawn respawn);
+
+}  // namespace autotrans::cli

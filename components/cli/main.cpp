@@ -1,0 +1,61 @@
+// `autotrans`: the command-line entry to the system (topics, launch, doctor, bench).
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "autotrans/runtime/params.hpp"
+#include "commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
+
+  topic list [--contract] [--markdown] [--wait S]   topics seen on the domain (or the contract's)
+  topic echo TOPIC [-n N]                           print samples as YAML
+  topic hz TOPIC [--window N] [--duration S]        measure a topic's rate
+  topic pub TOPIC YAML|@FILE [--rate HZ] [--count N] publish samples given as YAML
+  launch FILE                                       start participants from a launch file
+  doctor [--fix]                                    check packages, shared memory, loopback discovery
+  bench dds [--samples N]                           VehicleState round trip vs Cyclone's ddsperf
+
+Common flags: --vehicle NAME --domain ID --transport default|udp --log-level LEVEL
+              --runtime-config FILE (default config/runtime.yaml)
+)";
+
+}  // namespace
+
+std::string autotrans::cli::executable_dir() {
+  char buffer[4096];
+  const ssize_t length = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
+  if (length <= 0) return ".";
+  std::string path(buffer, static_cast<size_t>(length));
+  return path.substr(0, path.rfind('/'));
+}
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "-h" || args[0] == "--help" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  try {
+    if (command == "topic") return autotrans::cli::topic_command(args);
+    if (command == "launch") return autotrans::cli::launch_command(args);
+    if (command == "doctor") return autotrans::cli::doctor_command(args);
+    if (command == "bench") return autotrans::cli::bench_command(args);
+  } catch (const autotrans::runtime::ConfigError& error) {
+    std::fprintf(stderr, "autotrans %s: %s\n", command.c_str(), error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "autotrans %s: %s\n", command.c_str(), error.what());
+    return 1;
+  }
+  std::fprintf(stderr, "autotrans: unknown command '%s'\n\n%s", command.c_str(), kUsage);
+  return 2;
+}

@@ -1,0 +1,306 @@
+// `autotrans topic list | echo | hz | pub`.
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "autotrans/runtime/contract.hpp"
+#include "autotrans/runtime/message_yaml.hpp"
+#include "autotrans/runtime/node.hpp"
+#include "autotrans/runtime/shutdown.hpp"
+#include "commands.hpp"
+
+namespace autotrans::cli {
+
+using runtime::ConfigError;
+using runtime::Node;
+using runtime::TopicInfo;
+
+namespace {
+
+// Takes "--flag VALUE" out of args; empty when absent.
+std::string take_option(std::vector<std::string>& args, const std::string& flag) {
+  auto it = std::find(args.begin(), args.end(), flag);
+  if (it == args.end()) return "";
+  if (it + 1 == args.end()) throw ConfigError("", 0, flag, "needs a value");
+  std::string value = *(it + 1);
+  args.erase(it, it + 2);
+  return value;
+}
+
+bool take_flag(std::vector<std::string>& args, const std::string& flag) {
+  auto it = std::find(args.begin(), args.end(), flag);
+  if (it == args.end()) return false;
+  args.erase(it);
+  return true;
+}
+
+double take_number(std::vector<std::string>& args, const std::string& flag, double fallback) {
+  const std::string text = take_option(args, flag);
+  if (text.empty()) return fallback;
+  try {
+    size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  throw ConfigError("", 0, flag, "expected a number, got '" + text + "'");
+}
+
+std::string known_topics(const std::string& vehicle) {
+  std::string list;
+  for (const auto& topic : runtime::contract_topics())
+    list += "\n  " + runtime::topic_name(topic, vehicle) + "  (" + topic.type + ")";
+  return list;
+}
+
+// Resolves TOPIC to a contract entry; unknown topics are bad input.
+const TopicInfo& resolve(const std::string& name, const std::string& vehicle, std::string* full_name) {
+  std::string topic_vehicle;
+  const TopicInfo* topic = runtime::find_topic(name, vehicle, &topic_vehicle);
+  if (!topic) throw ConfigError("", 0, name, "unknown topic; the contract's topics are:" + known_topics(vehicle));
+  *full_name = runtime::topic_name(*topic, topic_vehicle);
+  return *topic;
+}
+
+class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  struct Seen {
+    std::string type;
+    std::set<std::string> writers, readers;
+  };
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    record(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
+           info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
+  }
+  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
+    record(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
+           info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
+  }
+  std::map<std::string, Seen> snapshot() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return seen_;
+  }
+
+ private:
+  static std::string guid(const eprosima::fastrtps::rtps::GUID_t& id) {
+    std::ostringstream out;
+    out << id;
+    return out.str();
+  }
+  void record(const std::string& topic, const std::string& type, const std::string& id, bool discovered,
+              bool writer) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Seen& seen = seen_[topic];
+    seen.type = type;
+    auto& set = writer ? seen.writers : seen.readers;
+    if (discovered) {
+      set.insert(id);
+    } else {
+      set.erase(id);
+    }
+  }
+  std::mutex mutex_;
+  std::map<std::string, Seen> seen_;
+};
+
+int topic_list(std::vector<std::string> args) {
+  const bool contract = take_flag(args, "--contract");
+  const bool markdown = take_flag(args, "--markdown");
+  const double wait_s = take_number(args, "--wait", 2.0);
+  auto options = runtime::node_options_from_args("topic-list", args);
+  if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
+  if (markdown) {
+    std::fputs(runtime::contract_markdown().c_str(), stdout);
+    return 0;
+  }
+  if (contract) {
+    std::printf("%-28s %-18s %-9s %s\n", "TOPIC", "TYPE", "QOS", "RATE");
+    for (const auto& topic : runtime::contract_topics())
+      std::printf("%-28s %-18s %-9s %s\n", runtime::topic_name(topic, options.vehicle).c_str(), topic.type.c_str(),
+                  runtime::to_string(topic.qos), topic.rate.c_str());
+    return 0;
+  }
+  DiscoveryListener listener;
+  options.participant_listener = &listener;
+  Node node(options);
+  runtime::wait_for_shutdown(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)));
+  const auto seen = listener.snapshot();
+  std::printf("%-28s %-32s %7s %7s  %s\n", "TOPIC", "TYPE", "WRITERS", "READERS", "CONTRACT");
+  for (const auto& [name, info] : seen) {
+    if (info.writers.empty() && info.readers.empty()) continue;
+    std::string vehicle;
+    const TopicInfo* topic = runtime::find_topic(name, options.vehicle, &vehicle);
+    const bool in_contract = topic && runtime::topic_name(*topic, vehicle) == name;
+    std::printf("%-28s %-32s %7zu %7zu  %s\n", name.c_str(), info.type.c_str(), info.writers.size(),
+                info.readers.size(), in_contract ? "yes" : "-");
+  }
+  if (seen.empty()) std::fprintf(stderr, "no topics discovered on domain %d within %.1f s\n", options.domain_id, wait_s);
+  return 0;
+}
+
+int topic_echo(std::vector<std::string> args) {
+  const double count = take_number(args, "-n", 0);
+  auto options = runtime::node_options_from_args("topic-echo", args);
+  if (args.size() != 1) throw ConfigError("", 0, "TOPIC", "usage: autotrans topic echo TOPIC [-n N]");
+  std::string name;
+  const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
+  Node node(options);
+  std::atomic<uint64_t> printed{0};
+  std::mutex print_mutex;
+  std::shared_ptr<void> subscription;
+  runtime::with_message_type(topic.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    // Out-of-range samples are shown (an operator wants to see them); non-finite
+    // ones never pass the runtime.
+    subscription = node.subscribe<T>(
+        name, topic.qos,
+        [&](const T& sample) {
+          std::lock_guard<std::mutex> lock(print_mutex);
+          if (count > 0 && printed.load() >= static_cast<uint64_t>(count)) return;
+          std::fputs(("---\n" + runtime::to_yaml(sample)).c_str(), stdout);
+          std::fflush(stdout);
+          printed++;
+        },
+        runtime::SubscriptionOptions{false});
+  });
+  while (!runtime::shutdown_requested() && (count <= 0 || printed.load() < static_cast<uint64_t>(count)))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return 0;
+}
+
+int topic_hz(std::vector<std::string> args) {
+  const double window = take_number(args, "--window", 1000);
+  const double duration = take_number(args, "--duration", 0);
+  auto options = runtime::node_options_from_args("topic-hz", args);
+  if (args.size() != 1) throw ConfigError("", 0, "TOPIC", "usage: autotrans topic hz TOPIC [--window N] [--duration S]");
+  if (window < 2) throw ConfigError("", 0, "--window", "needs at least 2 samples");
+  std::string name;
+  const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
+  Node node(options);
+  std::mutex mutex;
+  std::deque<std::chrono::steady_clock::time_point> arrivals;
+  std::shared_ptr<void> subscription;
+  runtime::with_message_type(topic.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    subscription = node.subscribe<T>(name, topic.qos, [&](const T&) {
+      std::lock_guard<std::mutex> lock(mutex);
+      arrivals.push_back(std::chrono::steady_clock::now());
+      while (arrivals.size() > static_cast<size_t>(window)) arrivals.pop_front();
+    }, runtime::SubscriptionOptions{false});
+  });
+  const auto start = std::chrono::steady_clock::now();
+  while (!runtime::wait_for_shutdown(std::chrono::seconds(1))) {
+    std::vector<double> periods;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (size_t i = 1; i < arrivals.size(); ++i)
+        periods.push_back(std::chrono::duration<double>(arrivals[i] - arrivals[i - 1]).count());
+    }
+    if (periods.empty()) {
+      std::printf("%s: no new samples\n", name.c_str());
+    } else {
+      double sum = 0, min = periods[0], max = periods[0];
+      for (double p : periods) {
+        sum += p;
+        min = std::min(min, p);
+        max = std::max(max, p);
+      }
+      const double mean = sum / static_cast<double>(periods.size());
+      double variance = 0;
+      for (double p : periods) variance += (p - mean) * (p - mean);
+      variance /= static_cast<double>(periods.size());
+      std::printf("%s: average rate %.3f Hz  min %.3f ms  max %.3f ms  std dev %.3f ms  window %zu\n", name.c_str(),
+                  1.0 / mean, min * 1e3, max * 1e3, std::sqrt(variance) * 1e3, periods.size() + 1);
+    }
+    std::fflush(stdout);
+    if (duration > 0 && std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration)) break;
+  }
+  return 0;
+}
+
+std::string read_yaml_argument(const std::string& argument, std::string* origin) {
+  if (argument.empty() || argument[0] != '@') {
+    *origin = "command line";
+    return argument;
+  }
+  *origin = argument.substr(1);
+  std::ifstream file(*origin);
+  if (!file) throw ConfigError(*origin, 0, "", "cannot open the file");
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+int topic_pub(std::vector<std::string> args) {
+  const double rate = take_number(args, "--rate", 0);
+  const double count = take_number(args, "--count", rate > 0 ? 0 : 1);
+  const double wait_s = take_number(args, "--wait", 3.0);
+  auto options = runtime::node_options_from_args("topic-pub", args);
+  if (args.size() != 2)
+    throw ConfigError("", 0, "TOPIC", "usage: autotrans topic pub TOPIC YAML|@FILE [--rate HZ] [--count N] [--wait S]");
+  if (rate < 0) throw ConfigError("", 0, "--rate", "must not be negative");
+  std::string name;
+  const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
+  std::string origin;
+  const std::string text = read_yaml_argument(args[1], &origin);
+  int status = 0;
+  runtime::with_message_type(topic.type, [&](auto tag) {
+    using T = typename decltype(tag)::type;
+    T sample;
+    runtime::from_yaml(text, origin, sample);  // throws before anything starts
+    if (auto error = runtime::validation_error(sample))
+      throw ConfigError(origin, 0, "", std::string("the sample would be dropped by every reader: ") + *error);
+    Node node(options);
+    auto publisher = node.publisher<T>(name, topic.qos);
+    if (!publisher->wait_for_matched(1, std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000))))
+      std::fprintf(stderr, "no reader of %s appeared within %.1f s; publishing anyway\n", name.c_str(), wait_s);
+    const bool keep_stamp = sample.header().stamp_ns() != 0;
+    uint64_t sent = 0;
+    auto next = std::chrono::steady_clock::now();
+    while (!runtime::shutdown_requested() && (count <= 0 || sent < static_cast<uint64_t>(count))) {
+      T copy = sample;
+      if (!keep_stamp) copy.header().stamp_ns(0);  // stamped now by the publisher
+      if (!publisher->publish(copy)) {
+        status = 1;
+        break;
+      }
+      ++sent;
+      if (rate <= 0) {
+        if (count > 0 && sent >= static_cast<uint64_t>(count)) break;
+        continue;
+      }
+      next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
+      std::this_thread::sleep_until(next);
+    }
+    // Reliable readers must have it before the writer goes away.
+    publisher->flush(std::chrono::seconds(2));
+    std::fprintf(stderr, "published %llu sample(s) on %s\n", static_cast<unsigned long long>(sent), name.c_str());
+  });
+  return status;
+}
+
+}  // namespace
+
+int topic_command(std::vector<std::string> args) {
+  if (args.empty()) throw ConfigError("", 0, "topic", "expected list, echo, hz or pub");
+  const std::string verb = args[0];
+  args.erase(args.begin());
+  if (verb == "list") return topic_list(args);
+  if (verb == "echo") return topic_echo(args);
+  if (verb == "hz") return topic_hz(args);
+  if (verb == "pub") return topic_pub(args);
+  throw ConfigError("", 0, verb, "unknown topic command; expected list, echo, hz or pub");
+}
+
+}  // namespace autotrans::cli

@@ -1,0 +1,26 @@
+# The participant runtime: typed DDS publish/subscribe with QoS profiles,
+# validation, parameters, clock, lockstep, heartbeat, shutdown.
+add_library(autotrans_runtime STATIC
+  src/contract.cpp
+  src/lockstep.cpp
+  src/node.cpp
+  src/params.cpp
+  src/qos.cpp
+  src/shutdown.cpp
+  src/validation.cpp)
+target_include_directories(autotrans_runtime PUBLIC include)
+target_link_libraries(autotrans_runtime PUBLIC autotrans_msgs fastrtps spdlog::spdlog yaml-cpp)
+target_compile_options(autotrans_runtime PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(autotrans_runtime PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+
+if(AUTOTRANS_BUILD_TESTS)
+  add_executable(runtime_unit_tests
+    tests/params_test.cpp
+    tests/message_yaml_test.cpp
+    tests/validation_test.cpp
+    tests/contract_test.cpp)
+  target_link_libraries(runtime_unit_tests PRIVATE autotrans_runtime GTest::gtest_main)
+  target_compile_options(runtime_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
+  target_compile_definitions(runtime_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+  gtest_discover_tests(runtime_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()

@@ -1,0 +1,387 @@
+// A participant of the autotrans system: one Fast DDS DomainParticipant with typed
+// publishers and subscriptions, periodic tasks on the node's clock, a heartbeat on
+// `health`, and the lockstep protocol (docs/lockstep.md) when simulated time runs.
+//
+// Threads: subscription callbacks run on Fast DDS's receive threads; periodic tasks
+// run on the thread that calls spin(). A participant whose results must be
+// reproducible in lockstep does its work in periodic tasks and reads inputs with
+// Subscription::latest(), never in callbacks.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "autotrans/runtime/params.hpp"
+#include "autotrans/runtime/qos.hpp"
+#include "autotrans/runtime/validation.hpp"
+#include "autotrans_reflect.hpp"
+
+namespace autotrans::runtime {
+
+enum class ClockSource {
+  Wall,    // stamps are UTC nanoseconds, tasks run on the steady clock
+  Sim,     // time comes from `clock` samples of the simulator
+  Master,  // this node publishes `clock` (the simulator bridge): set_time_ns()
+};
+
+struct NodeOptions {
+  std::string name;                 // participant name, e.g. "nmpc"
+  std::string vehicle = "uav0";     // topic namespace
+  int domain_id = 0;
+  ClockSource clock = ClockSource::Wall;
+  bool lockstep = false;            // with Sim: answer every step (docs/lockstep.md)
+  double lockstep_timeout_s = 10.0; // wall time to wait for a step's inputs before going on
+  double heartbeat_period_s = 1.0;
+  std::string log_level = "info";
+  std::string transport = "default";  // "default": shared memory + UDP; "udp": UDP only
+  // Optional: discovery callbacks (tools such as `autotrans topic list`). Not owned.
+  eprosima::fastdds::dds::DomainParticipantListener* participant_listener = nullptr;
+};
+
+// The schema of config/runtime.yaml.
+ParamSchema runtime_schema();
+// Options for a participant called `name`: config/runtime.yaml (or the file after
+// --runtime-config), then AUTOTRANS_VEHICLE / AUTOTRANS_DOMAIN / AUTOTRANS_CLOCK /
+// AUTOTRANS_LOCKSTEP, then the flags --vehicle --domain --clock --lockstep
+// --log-level --transport. Consumed flags are removed from args. Throws ConfigError.
+NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args);
+// Where config/ is: $AUTOTRANS_CONFIG_DIR, else the source tree's config/.
+std::string config_dir();
+
+struct NodeCounters {
+  std::atomic<uint64_t> received{0};
+  std::atomic<uint64_t> rejected{0};
+  std::atomic<uint64_t> published{0};
+  std::atomic<uint64_t> deadlines_missed{0};
+};
+
+// At most one message per period; counts what it swallowed.
+class RateLimitedLog {
+ public:
+  explicit RateLimitedLog(std::chrono::nanoseconds period = std::chrono::seconds(1)) : period_(period) {}
+  // Returns the number of suppressed events to report, or nullopt to stay silent.
+  std::optional<uint64_t> allow();
+
+ private:
+  std::chrono::nanoseconds period_;
+  std::chrono::steady_clock::time_point last_{};
+  uint64_t suppressed_ = 0;
+  std::mutex mutex_;
+};
+
+class Node;
+
+template <class T>
+class Publisher {
+ public:
+  // tracked: counted in the heartbeat and reported to lockstep (false for the
+  // node's own housekeeping topics).
+  Publisher(Node& node, std::string topic, eprosima::fastdds::dds::DataWriter* writer, bool tracked = true)
+      : node_(node), topic_(std::move(topic)), writer_(writer), tracked_(tracked) {}
+
+  // Stamps header.seq (and header.stamp_ns from the node's clock when it is 0, and
+  // frame_id "world" when empty), refuses samples with non-finite fields, writes.
+  bool publish(T& sample);
+  // Writes the sample as it is, header included (tools that replay or relay);
+  // still refuses non-finite fields.
+  bool publish_as_is(const T& sample);
+
+  size_t matched() const;
+  bool wait_for_matched(size_t count, std::chrono::nanoseconds timeout) const;
+  // Waits until every matched reliable reader acknowledged what was written.
+  bool flush(std::chrono::nanoseconds timeout) const;
+  const std::string& topic() const { return topic_; }
+  uint64_t last_seq() const { return seq_; }
+
+ private:
+  Node& node_;
+  std::string topic_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+  bool tracked_;
+  std::mutex mutex_;
+  uint64_t seq_ = 0;
+  RateLimitedLog refused_log_;
+};
+
+struct SubscriptionOptions {
+  bool check_ranges = true;  // non-finite samples are always dropped
+};
+
+template <class T>
+class Subscription : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&)>;
+  Subscription(Node& node, std::string topic, Callback callback, SubscriptionOptions options)
+      : node_(node), topic_(std::move(topic)), callback_(std::move(callback)), options_(options) {}
+
+  // The newest valid sample, if any arrived.
+  std::optional<T> latest() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return latest_;
+  }
+  uint64_t count() const { return count_.load(); }
+  uint64_t rejected() const { return rejected_.load(); }
+  const std::string& topic() const { return topic_; }
+  size_t matched() const;
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+
+  eprosima::fastdds::dds::DataReader* reader = nullptr;
+
+ private:
+  Node& node_;
+  std::string topic_;
+  Callback callback_;
+  SubscriptionOptions options_;
+  mutable std::mutex mutex_;
+  std::optional<T> latest_;
+  std::atomic<uint64_t> count_{0};
+  std::atomic<uint64_t> rejected_{0};
+  RateLimitedLog rejected_log_;
+};
+
+class Node {
+ public:
+  explicit Node(NodeOptions options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  const NodeOptions& options() const { return options_; }
+  const std::string& name() const { return options_.name; }
+  const std::string& vehicle() const { return options_.vehicle; }
+  // "<vehicle>/<suffix>": a topic in this node's namespace.
+  std::string ns(const std::string& suffix) const { return options_.vehicle + "/" + suffix; }
+
+  template <class T>
+  std::shared_ptr<Publisher<T>> publisher(const std::string& topic, QosProfile profile) {
+    auto* writer = create_writer(topic, make_type<T>(), profile);
+    return std::make_shared<Publisher<T>>(*this, topic, writer);
+  }
+
+  // A publisher of the node's housekeeping (heartbeats, lockstep messages): not
+  // counted in the heartbeat, not reported in step acknowledgements.
+  template <class T>
+  std::shared_ptr<Publisher<T>> housekeeping_publisher(const std::string& topic, QosProfile profile) {
+    auto* writer = create_writer(topic, make_type<T>(), profile);
+    return std::make_shared<Publisher<T>>(*this, topic, writer, false);
+  }
+
+  template <class T>
+  std::shared_ptr<Subscription<T>> subscribe(const std::string& topic, QosProfile profile,
+                                             typename Subscription<T>::Callback callback = {},
+                                             SubscriptionOptions subscription_options = {}) {
+    auto subscription = std::make_shared<Subscription<T>>(*this, topic, std::move(callback), subscription_options);
+    subscription->reader = create_reader(topic, make_type<T>(), profile, subscription.get());
+    keep_alive_.push_back(subscription);
+    return subscription;
+  }
+
+  // Runs `task` every `period` of the node's clock, from spin(). Register before spin().
+  void every(std::chrono::nanoseconds period, std::function<void()> task);
+  // Runs tasks until shutdown is requested (signal or stop()).
+  void spin();
+  void stop() { stop_requested_ = true; }
+  bool stopping() const;
+
+  // The node's time: UTC ns (Wall) or simulated ns (Sim, Master).
+  int64_t now_ns() const;
+  void set_time_ns(int64_t time_ns);  // Master only
+
+  NodeCounters& counters() { return counters_; }
+  void set_state(msg::ParticipantState state, const std::string& detail);
+
+  eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+
+  // Lockstep bookkeeping, used by Publisher/Subscription and LockstepMaster.
+  void note_published(const std::string& topic, uint64_t seq);
+  void note_received(const std::string& topic, uint64_t seq);
+  // Topic -> last seq published since the previous call.
+  std::vector<std::pair<std::string, uint64_t>> take_published();
+  // Waits until every listed (topic, seq) that this node subscribes to has been
+  // received. False on timeout.
+  bool wait_received(const std::vector<std::pair<std::string, uint64_t>>& required,
+                     std::chrono::nanoseconds timeout);
+  bool subscribes_to(const std::string& topic) const;
+
+ private:
+  template <class T>
+  static eprosima::fastdds::dds::TypeSupport make_type() {
+    return eprosima::fastdds::dds::TypeSupport(new typename reflect::PubSubTypeOf<T>::type());
+  }
+  eprosima::fastdds::dds::Topic* topic_for(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
+                                                    QosProfile profile);
+  eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
+                                                    QosProfile profile,
+                                                    eprosima::fastdds::dds::DataReaderListener* listener);
+  void spin_wall();
+  void spin_sim();
+  void heartbeat_loop();
+  void publish_heartbeat();
+
+  struct Task {
+    std::chrono::nanoseconds period;
+    std::function<void()> run;
+    std::chrono::steady_clock::time_point next_wall{};
+    int64_t next_sim_ns = 0;
+  };
+
+  NodeOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<std::shared_ptr<void>> keep_alive_;
+  std::vector<Task> tasks_;
+  NodeCounters counters_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<int64_t> sim_time_ns_{0};
+
+  // Lockstep state.
+  mutable std::mutex lockstep_mutex_;
+  std::condition_variable received_cv_;
+  std::map<std::string, uint64_t> received_seq_;
+  std::map<std::string, uint64_t> published_since_ack_;
+  std::map<std::string, int> subscribed_topics_;
+  std::mutex clock_mutex_;
+  std::condition_variable clock_cv_;
+  std::deque<msg::Clock> clock_queue_;
+  std::shared_ptr<Subscription<msg::Clock>> clock_subscription_;
+  std::shared_ptr<Publisher<msg::StepAck>> ack_publisher_;
+  std::shared_ptr<Publisher<msg::LockstepAnnounce>> announce_publisher_;
+
+  // Health.
+  std::mutex state_mutex_;
+  msg::ParticipantState state_ = msg::PARTICIPANT_STARTING;
+  std::string state_detail_;
+  std::shared_ptr<Publisher<msg::Heartbeat>> heartbeat_publisher_;
+  std::thread heartbeat_thread_;
+};
+
+// ---- template implementations ----
+
+template <class T>
+bool Publisher<T>::publish(T& sample) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (sample.header().stamp_ns() == 0) sample.header().stamp_ns(node_.now_ns());
+  if (sample.header().frame_id().empty()) sample.header().frame_id("world");
+  sample.header().seq(seq_ + 1);
+  if (auto error = finite_error(sample)) {
+    node_.counters().rejected++;
+    if (auto suppressed = refused_log_.allow())
+      spdlog::error("refusing to publish on '{}': non-finite {} ({} more refused)", topic_, *error, *suppressed);
+    return false;
+  }
+  if (!writer_->write(&sample)) {
+    spdlog::error("write on '{}' failed", topic_);
+    return false;
+  }
+  ++seq_;
+  if (tracked_) {
+    node_.counters().published++;
+    node_.note_published(topic_, seq_);
+  }
+  return true;
+}
+
+template <class T>
+bool Publisher<T>::publish_as_is(const T& sample) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (auto error = finite_error(sample)) {
+    node_.counters().rejected++;
+    if (auto suppressed = refused_log_.allow())
+      spdlog::error("refusing to publish on '{}': non-finite {} ({} more refused)", topic_, *error, *suppressed);
+    return false;
+  }
+  if (!writer_->write(const_cast<T*>(&sample))) return false;
+  seq_ = sample.header().seq();
+  if (tracked_) {
+    node_.counters().published++;
+    node_.note_published(topic_, seq_);
+  }
+  return true;
+}
+
+template <class T>
+size_t Publisher<T>::matched() const {
+  eprosima::fastdds::dds::PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return static_cast<size_t>(status.current_count);
+}
+
+template <class T>
+bool Publisher<T>::wait_for_matched(size_t count, std::chrono::nanoseconds timeout) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (matched() < count) {
+    if (std::chrono::steady_clock::now() >= end || node_.stopping()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+template <class T>
+bool Publisher<T>::flush(std::chrono::nanoseconds timeout) const {
+  const eprosima::fastrtps::Duration_t wait(static_cast<double>(timeout.count()) * 1e-9);
+  return writer_->wait_for_acknowledgments(wait) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+}
+
+template <class T>
+size_t Subscription<T>::matched() const {
+  eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+  reader->get_subscription_matched_status(status);
+  return static_cast<size_t>(status.current_count);
+}
+
+template <class T>
+void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data_reader) {
+  T sample;
+  eprosima::fastdds::dds::SampleInfo info;
+  while (data_reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    node_.counters().received++;
+    std::optional<std::string> error =
+        options_.check_ranges ? validation_error(sample) : finite_error(sample);
+    if (error) {
+      rejected_++;
+      node_.counters().rejected++;
+      if (auto suppressed = rejected_log_.allow())
+        spdlog::warn("dropped a sample on '{}': {} ({} more dropped since the last report)", topic_, *error,
+                     *suppressed);
+      node_.note_received(topic_, sample.header().seq());
+      continue;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      latest_ = sample;
+    }
+    count_++;
+    if (callback_) callback_(sample);
+    // After the callback: a lockstep step waiting for this sample sees its effects.
+    node_.note_received(topic_, sample.header().seq());
+  }
+}
+
+}  // namespace autotrans::runtime

@@ -1,0 +1,28 @@
+// Named QoS profiles: every topic of the contract uses one of these, so that any
+// writer and reader of a topic match (docs/contract.md).
+#pragma once
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <optional>
+#include <string>
+
+namespace autotrans::runtime {
+
+enum class QosProfile {
+  Sensor,    // best effort, keep last 1, volatile: the newest measurement is all that matters
+  Command,   // reliable, keep last 4, volatile: setpoints must arrive, stale ones may be replaced
+  Latched,   // reliable, transient local, keep last 1: plans and maps; a late joiner gets the latest
+  Status,    // reliable, keep last 32, volatile: heartbeats and statuses of many writers
+  Lockstep,  // reliable, keep last 256, volatile: clock and step acknowledgements
+};
+
+const char* to_string(QosProfile profile);
+std::optional<QosProfile> qos_from_string(const std::string& name);
+
+// In lockstep mode every profile is made reliable: a lost sample would stall a step.
+eprosima::fastdds::dds::DataWriterQos writer_qos(QosProfile profile, bool lockstep);
+eprosima::fastdds::dds::DataReaderQos reader_qos(QosProfile profile, bool lockstep);
+
+}  // namespace autotrans::runtime

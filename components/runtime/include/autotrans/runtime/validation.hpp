@@ -1,0 +1,83 @@
+// Checks of a sample before it crosses a DDS boundary.
+//
+// finite_error(): the first non-finite floating-point field, by path
+//   ("pieces[2].coeffs[5]"), for every contract type, generated from the IDL.
+// range_error(): the physical sanity checks a reader applies (unit quaternions and
+//   cable directions, non-negative rotor speeds and thrust, consistent sequence
+//   lengths). Publishers refuse non-finite samples; subscribers drop samples failing
+//   either check, count them and say why.
+#pragma once
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <type_traits>
+
+#include "autotrans_reflect.hpp"
+
+namespace autotrans::runtime {
+
+namespace detail {
+
+struct FiniteCheck {
+  std::string path;
+  std::optional<std::string> error;
+
+  template <class T>
+  void field(const char* name, const T& value) {
+    if (error) return;
+    if constexpr (reflect::IsStruct<T>::value) {
+      const std::string saved = path;
+      path = path.empty() ? std::string(name) : path + "." + name;
+      reflect::visit_fields(value, *this);
+      path = saved;
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) error = (path.empty() ? std::string() : path + ".") + name;
+    }
+  }
+  template <class Container>
+  void elements(const char* name, const Container& values) {
+    size_t index = 0;
+    for (const auto& value : values) {
+      if (error) return;
+      field((std::string(name) + "[" + std::to_string(index++) + "]").c_str(), value);
+    }
+  }
+  template <class T, size_t N>
+  void array(const char* name, const std::array<T, N>& values) { elements(name, values); }
+  template <class T>
+  void sequence(const char* name, const std::vector<T>& values) { elements(name, values); }
+};
+
+}  // namespace detail
+
+template <class T>
+std::optional<std::string> finite_error(const T& sample) {
+  detail::FiniteCheck check;
+  reflect::visit_fields(sample, check);
+  return check.error;
+}
+
+// Range checks, per type. Types without physical constraints pass.
+std::optional<std::string> range_error(const msg::VehicleState& sample);
+std::optional<std::string> range_error(const msg::RotorSpeeds& sample);
+std::optional<std::string> range_error(const msg::MotorCommand& sample);
+std::optional<std::string> range_error(const msg::RateThrustCommand& sample);
+std::optional<std::string> range_error(const msg::PointCloud& sample);
+std::optional<std::string> range_error(const msg::MapUpdate& sample);
+std::optional<std::string> range_error(const msg::Trajectory& sample);
+std::optional<std::string> range_error(const msg::Clock& sample);
+std::optional<std::string> range_error(const msg::LockstepAnnounce& sample);
+template <class T>
+std::optional<std::string> range_error(const T&) {
+  return std::nullopt;
+}
+
+// Non-finite first, then ranges: the reason a subscriber drops a sample.
+template <class T>
+std::optional<std::string> validation_error(const T& sample) {
+  if (auto error = finite_error(sample)) return "non-finite " + *error;
+  return range_error(sample);
+}
+
+}  // namespace autotrans::runtime

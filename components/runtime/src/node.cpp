@@ -1,0 +1,405 @@
+#include "autotrans/runtime/node.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+
+#include "autotrans/runtime/shutdown.hpp"
+
+namespace autotrans::runtime {
+
+using namespace eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+// ---- options ----
+
+ParamSchema runtime_schema() {
+  ParamSchema schema;
+  schema.text("vehicle", "uav0", {}, "topic namespace of this vehicle")
+      .integer("domain_id", 0, 0, 232, "DDS domain id")
+      .text("clock", "wall", {"wall", "sim"}, "wall: real time; sim: time from the simulator's clock topic")
+      .boolean("lockstep", false, "answer every simulator step (needs clock: sim)")
+      .number("lockstep_timeout_s", 10.0, 0.01, 3600.0, "wall time to wait for a step's inputs")
+      .number("heartbeat_period_s", 1.0, 0.05, 60.0, "period of the health heartbeat")
+      .text("log_level", "info", {"trace", "debug", "info", "warn", "error", "off"}, "spdlog level")
+      .text("transport", "default", {"default", "udp"}, "default: shared memory and UDP; udp: UDP only");
+  return schema;
+}
+
+std::string config_dir() {
+  if (const char* dir = std::getenv("AUTOTRANS_CONFIG_DIR")) return dir;
+  return std::string(AUTOTRANS_SOURCE_DIR) + "/config";
+}
+
+namespace {
+
+void apply_env(Params& params, const char* variable, const char* key) {
+  if (const char* value = std::getenv(variable)) params.set_value(key, value, std::string("env ") + variable, "", 0);
+}
+
+}  // namespace
+
+NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args) {
+  Params params(runtime_schema());
+  std::string file = config_dir() + "/runtime.yaml";
+  std::vector<std::pair<std::string, std::string>> flags;
+  std::vector<std::string> rest;
+  static const std::map<std::string, std::string> flag_keys = {
+      {"--vehicle", "vehicle"}, {"--domain", "domain_id"}, {"--clock", "clock"},
+      {"--log-level", "log_level"}, {"--transport", "transport"}};
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--runtime-config" || flag_keys.count(arg)) {
+      if (i + 1 >= args.size()) throw ConfigError("", 0, arg, "needs a value");
+      if (arg == "--runtime-config") {
+        file = args[++i];
+      } else {
+        flags.emplace_back(flag_keys.at(arg), args[++i]);
+      }
+    } else if (arg == "--lockstep") {
+      flags.emplace_back("lockstep", "true");
+    } else {
+      rest.push_back(arg);
+    }
+  }
+  params.load_file(file);
+  apply_env(params, "AUTOTRANS_VEHICLE", "vehicle");
+  apply_env(params, "AUTOTRANS_DOMAIN", "domain_id");
+  apply_env(params, "AUTOTRANS_CLOCK", "clock");
+  apply_env(params, "AUTOTRANS_LOCKSTEP", "lockstep");
+  for (const auto& [key, value] : flags) params.set_value(key, value, "command line", "", 0);
+  args = rest;
+
+  NodeOptions options;
+  options.name = name;
+  options.vehicle = params.text("vehicle");
+  if (options.vehicle.empty() || options.vehicle.find('/') != std::string::npos)
+    throw ConfigError(params.origin("vehicle"), 0, "vehicle", "must be a non-empty name without '/'");
+  options.domain_id = static_cast<int>(params.integer("domain_id"));
+  options.clock = params.text("clock") == "sim" ? ClockSource::Sim : ClockSource::Wall;
+  options.lockstep = params.boolean("lockstep");
+  if (options.lockstep && options.clock != ClockSource::Sim)
+    throw ConfigError(params.origin("lockstep"), 0, "lockstep", "lockstep needs clock: sim");
+  options.lockstep_timeout_s = params.number("lockstep_timeout_s");
+  options.heartbeat_period_s = params.number("heartbeat_period_s");
+  options.log_level = params.text("log_level");
+  options.transport = params.text("transport");
+  return options;
+}
+
+// ---- logging ----
+
+std::optional<uint64_t> RateLimitedLog::allow() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  if (last_.time_since_epoch().count() != 0 && now - last_ < period_) {
+    ++suppressed_;
+    return std::nullopt;
+  }
+  last_ = now;
+  const uint64_t suppressed = suppressed_;
+  suppressed_ = 0;
+  return suppressed;
+}
+
+// ---- node ----
+
+Node::Node(NodeOptions options) : options_(std::move(options)) {
+  auto logger = spdlog::stderr_color_mt(options_.vehicle + "/" + options_.name);
+  logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  logger->set_level(spdlog::level::from_str(options_.log_level));
+  spdlog::set_default_logger(logger);
+  install_shutdown_handlers();
+
+  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
+  qos.name(options_.vehicle + "/" + options_.name);
+  if (options_.transport == "udp") {
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+  participant_ = DomainParticipantFactory::get_instance()->create_participant(options_.domain_id, qos,
+                                                                             options_.participant_listener);
+  if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options_.domain_id));
+  publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
+
+  heartbeat_publisher_ = housekeeping_publisher<msg::Heartbeat>("health", QosProfile::Status);
+  if (options_.clock == ClockSource::Sim) {
+    clock_subscription_ = subscribe<msg::Clock>("clock", QosProfile::Lockstep, [this](const msg::Clock& clock) {
+      {
+        std::lock_guard<std::mutex> lock(clock_mutex_);
+        clock_queue_.push_back(clock);
+      }
+      clock_cv_.notify_all();
+    });
+    if (options_.lockstep) {
+      ack_publisher_ = housekeeping_publisher<msg::StepAck>("lockstep/ack", QosProfile::Lockstep);
+      announce_publisher_ = housekeeping_publisher<msg::LockstepAnnounce>("lockstep/announce", QosProfile::Latched);
+    }
+  }
+  heartbeat_thread_ = std::thread([this] { heartbeat_loop(); });
+}
+
+Node::~Node() {
+  stop_requested_ = true;
+  if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
+  if (announce_publisher_) {
+    msg::LockstepAnnounce leave;
+    leave.participant(options_.vehicle + "/" + options_.name);
+    leave.period_ns(1);
+    leave.leaving(true);
+    announce_publisher_->publish(leave);
+    announce_publisher_->flush(std::chrono::milliseconds(500));
+  }
+  // Readers first, so no listener runs while its subscription object goes away.
+  if (participant_) {
+    participant_->delete_contained_entities();
+    DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  spdlog::drop(options_.vehicle + "/" + options_.name);
+}
+
+Topic* Node::topic_for(const std::string& name, TypeSupport type) {
+  auto it = topics_.find(name);
+  if (it != topics_.end()) {
+    if (it->second->get_type_name() != type.get_type_name())
+      throw std::runtime_error("topic '" + name + "' is already used with type " + it->second->get_type_name());
+    return it->second;
+  }
+  if (type.register_type(participant_) != ReturnCode::RETCODE_OK &&
+      participant_->find_type(type.get_type_name()).empty())
+    throw std::runtime_error("cannot register type " + type.get_type_name());
+  Topic* topic = participant_->create_topic(name, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  if (!topic) throw std::runtime_error("cannot create topic '" + name + "'");
+  topics_[name] = topic;
+  return topic;
+}
+
+DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosProfile profile) {
+  DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), writer_qos(profile, options_.lockstep));
+  if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'");
+  return writer;
+}
+
+DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosProfile profile,
+                                DataReaderListener* listener) {
+  {
+    std::lock_guard<std::mutex> lock(lockstep_mutex_);
+    subscribed_topics_[topic]++;
+  }
+  DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), reader_qos(profile, options_.lockstep),
+                                                      listener, StatusMask::data_available());
+  if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'");
+  return reader;
+}
+
+bool Node::stopping() const { return stop_requested_.load() || shutdown_requested(); }
+
+int64_t Node::now_ns() const {
+  if (options_.clock == ClockSource::Wall)
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  return sim_time_ns_.load();
+}
+
+void Node::set_time_ns(int64_t time_ns) {
+  if (options_.clock != ClockSource::Master) throw std::logic_error("set_time_ns: only the clock master sets time");
+  sim_time_ns_ = time_ns;
+}
+
+void Node::set_state(msg::ParticipantState state, const std::string& detail) {
+  std::lock_guard<std::mutex> lock(state_mutex_);
+  state_ = state;
+  state_detail_ = detail;
+}
+
+void Node::every(std::chrono::nanoseconds period, std::function<void()> task) {
+  if (period.count() <= 0) throw std::invalid_argument("every: period must be positive");
+  tasks_.push_back(Task{period, std::move(task)});
+}
+
+void Node::note_published(const std::string& topic, uint64_t seq) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  published_since_ack_[topic] = seq;
+}
+
+void Node::note_received(const std::string& topic, uint64_t seq) {
+  {
+    std::lock_guard<std::mutex> lock(lockstep_mutex_);
+    auto& last = received_seq_[topic];
+    if (seq > last) last = seq;
+  }
+  received_cv_.notify_all();
+}
+
+std::vector<std::pair<std::string, uint64_t>> Node::take_published() {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  std::vector<std::pair<std::string, uint64_t>> published(published_since_ack_.begin(), published_since_ack_.end());
+  published_since_ack_.clear();
+  return published;
+}
+
+bool Node::subscribes_to(const std::string& topic) const {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  return subscribed_topics_.count(topic) != 0;
+}
+
+bool Node::wait_received(const std::vector<std::pair<std::string, uint64_t>>& required,
+                         std::chrono::nanoseconds timeout) {
+  std::unique_lock<std::mutex> lock(lockstep_mutex_);
+  auto satisfied = [&] {
+    for (const auto& [topic, seq] : required) {
+      if (!subscribed_topics_.count(topic)) continue;
+      auto it = received_seq_.find(topic);
+      if (it == received_seq_.end() || it->second < seq) return false;
+    }
+    return true;
+  };
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!satisfied()) {
+    if (stopping()) return false;
+    if (received_cv_.wait_until(lock, std::min(end, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) ==
+            std::cv_status::timeout &&
+        std::chrono::steady_clock::now() >= end)
+      return satisfied();
+  }
+  return true;
+}
+
+void Node::spin() {
+  set_state(msg::PARTICIPANT_RUNNING, "");
+  if (options_.clock == ClockSource::Sim) {
+    spin_sim();
+  } else {
+    spin_wall();
+  }
+  set_state(msg::PARTICIPANT_STOPPING, "");
+}
+
+void Node::spin_wall() {
+  const auto start = std::chrono::steady_clock::now();
+  for (auto& task : tasks_) task.next_wall = start;
+  while (!stopping()) {
+    auto next = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    for (auto& task : tasks_) next = std::min(next, task.next_wall);
+    std::this_thread::sleep_until(next);
+    const auto now = std::chrono::steady_clock::now();
+    for (auto& task : tasks_) {
+      if (now < task.next_wall || stopping()) continue;
+      task.run();
+      task.next_wall += task.period;
+      if (std::chrono::steady_clock::now() >= task.next_wall + task.period) {
+        // More than a whole period late: count it and start afresh instead of bursting.
+        counters_.deadlines_missed++;
+        task.next_wall = std::chrono::steady_clock::now() + task.period;
+      }
+    }
+  }
+}
+
+void Node::spin_sim() {
+  // The step grid this node answers on: the gcd of its task periods.
+  int64_t grid_ns = 0;
+  for (const auto& task : tasks_) grid_ns = std::gcd(grid_ns, static_cast<int64_t>(task.period.count()));
+  const std::string me = options_.vehicle + "/" + options_.name;
+  if (options_.lockstep) {
+    if (grid_ns == 0) throw std::logic_error("a lockstep participant needs at least one periodic task");
+    msg::LockstepAnnounce announce;
+    announce.participant(me);
+    announce.period_ns(grid_ns);
+    announce.offset_ns(0);
+    announce_publisher_->publish(announce);
+  }
+  bool first = true;
+  std::map<std::string, uint64_t> required;  // every delivery announced so far
+  const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(options_.lockstep_timeout_s * 1e9));
+  while (!stopping()) {
+    msg::Clock clock;
+    {
+      std::unique_lock<std::mutex> lock(clock_mutex_);
+      if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) continue;
+      clock = std::move(clock_queue_.front());
+      clock_queue_.pop_front();
+    }
+    const int64_t t = clock.time_ns();
+    sim_time_ns_ = t;
+    if (options_.lockstep && clock.lockstep()) {
+      for (const auto& delivery : clock.deliveries()) {
+        auto& seq = required[delivery.topic()];
+        seq = std::max(seq, delivery.seq());
+      }
+      if (grid_ns == 0 || t % grid_ns != 0) continue;
+      if (!wait_received({required.begin(), required.end()}, timeout)) {
+        if (stopping()) break;
+        counters_.deadlines_missed++;
+        spdlog::warn("step {}: inputs did not arrive within {} s; going on without them", clock.step(),
+                     options_.lockstep_timeout_s);
+      }
+      for (auto& task : tasks_)
+        if (t % task.period.count() == 0) task.run();
+      msg::StepAck ack;
+      ack.participant(me);
+      ack.step(clock.step());
+      for (const auto& [topic, seq] : take_published()) {
+        msg::PublishedSample sample;
+        sample.topic(topic);
+        sample.seq(seq);
+        ack.published().push_back(sample);
+      }
+      ack_publisher_->publish(ack);
+      continue;
+    }
+    // Simulated time without lockstep: run whatever is due, never wait.
+    for (auto& task : tasks_) {
+      if (first) task.next_sim_ns = t;
+      if (t >= task.next_sim_ns) {
+        task.run();
+        const int64_t period = task.period.count();
+        task.next_sim_ns = (t / period + 1) * period;
+      }
+    }
+    first = false;
+  }
+}
+
+void Node::heartbeat_loop() {
+  const auto period = std::chrono::nanoseconds(static_cast<int64_t>(options_.heartbeat_period_s * 1e9));
+  auto next = std::chrono::steady_clock::now();
+  while (!stop_requested_.load()) {
+    publish_heartbeat();
+    next += period;
+    while (!stop_requested_.load() && std::chrono::steady_clock::now() < next)
+      std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(next - std::chrono::steady_clock::now(),
+                                                                     std::chrono::milliseconds(20)));
+  }
+  set_state(msg::PARTICIPANT_STOPPING, "");
+  publish_heartbeat();
+}
+
+void Node::publish_heartbeat() {
+  msg::Heartbeat heartbeat;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    heartbeat.state(state_);
+    heartbeat.detail(state_detail_);
+  }
+  heartbeat.participant(options_.name);
+  heartbeat.vehicle(options_.vehicle);
+  heartbeat.samples_received(counters_.received.load());
+  heartbeat.samples_rejected(counters_.rejected.load());
+  heartbeat.samples_published(counters_.published.load());
+  heartbeat.deadlines_missed(counters_.deadlines_missed.load());
+  heartbeat.pid(static_cast<uint32_t>(getpid()));
+  // Heartbeats carry wall time even in simulation: they are about the process.
+  heartbeat.header().stamp_ns(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+  heartbeat_publisher_->publish(heartbeat);
+}
+
+}  // namespace autotrans::runtime

@@ -1,0 +1,73 @@
+#include "autotrans/runtime/qos.hpp"
+
+namespace autotrans::runtime {
+
+using namespace eprosima::fastdds::dds;
+
+const char* to_string(QosProfile profile) {
+  switch (profile) {
+    case QosProfile::Sensor: return "sensor";
+    case QosProfile::Command: return "command";
+    case QosProfile::Latched: return "latched";
+    case QosProfile::Status: return "status";
+    case QosProfile::Lockstep: return "lockstep";
+  }
+  return "?";
+}
+
+std::optional<QosProfile> qos_from_string(const std::string& name) {
+  for (auto profile : {QosProfile::Sensor, QosProfile::Command, QosProfile::Latched, QosProfile::Status,
+                       QosProfile::Lockstep})
+    if (name == to_string(profile)) return profile;
+  return std::nullopt;
+}
+
+namespace {
+
+struct Policy {
+  bool reliable;
+  bool transient_local;
+  int writer_depth;
+  int reader_depth;
+};
+
+Policy policy_of(QosProfile profile, bool lockstep) {
+  Policy policy{};
+  switch (profile) {
+    case QosProfile::Sensor: policy = {false, false, 1, 1}; break;
+    case QosProfile::Command: policy = {true, false, 4, 4}; break;
+    // Reader depth above 1: a late joiner receives the latest of every writer.
+    case QosProfile::Latched: policy = {true, true, 1, 16}; break;
+    case QosProfile::Status: policy = {true, false, 32, 32}; break;
+    case QosProfile::Lockstep: policy = {true, false, 256, 256}; break;
+  }
+  if (lockstep) policy.reliable = true;
+  return policy;
+}
+
+}  // namespace
+
+DataWriterQos writer_qos(QosProfile profile, bool lockstep) {
+  const Policy policy = policy_of(profile, lockstep);
+  DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = policy.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = policy.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  qos.history().kind = KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = policy.writer_depth;
+  // Samples of unbounded types (point clouds, maps) are sized per sample.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+DataReaderQos reader_qos(QosProfile profile, bool lockstep) {
+  const Policy policy = policy_of(profile, lockstep);
+  DataReaderQos qos = DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = policy.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = policy.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  qos.history().kind = KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = policy.reader_depth;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+}  // namespace autotrans::runtime

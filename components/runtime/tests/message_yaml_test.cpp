@@ -1,0 +1,63 @@
+#include "autotrans/runtime/message_yaml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using autotrans::runtime::ConfigError;
+using autotrans::runtime::from_yaml;
+using autotrans::runtime::to_yaml;
+namespace msg = autotrans::msg;
+
+TEST(MessageYaml, TrajectoryRoundTripIsExact) {
+  msg::Trajectory trajectory;
+  trajectory.header().stamp_ns(1234567890123456789LL);
+  trajectory.header().seq(42);
+  trajectory.status(msg::PLAN_FAILED);
+  trajectory.reason("goal \"inside\" an obstacle");
+  msg::TrajectoryPiece piece;
+  piece.duration(0.1 + 0.2);  // not representable exactly in decimal
+  piece.degree(7);
+  for (int i = 0; i < 24; ++i) piece.coeffs().push_back(std::pow(-1.0, i) / (i + 3.0));
+  trajectory.pieces().push_back(piece);
+  trajectory.pieces().push_back(piece);
+
+  msg::Trajectory back;
+  from_yaml(to_yaml(trajectory), "test", back);
+  EXPECT_EQ(back.header().stamp_ns(), trajectory.header().stamp_ns());
+  EXPECT_EQ(back.status(), msg::PLAN_FAILED);
+  EXPECT_EQ(back.reason(), trajectory.reason());
+  ASSERT_EQ(back.pieces().size(), 2u);
+  EXPECT_EQ(back.pieces()[1].duration(), piece.duration());
+  EXPECT_EQ(back.pieces()[1].coeffs(), piece.coeffs());  // bit-exact doubles
+  EXPECT_EQ(to_yaml(back), to_yaml(trajectory));
+}
+
+TEST(MessageYaml, PartialYamlKeepsOtherFields) {
+  msg::MotorCommand command;
+  command.rotor_speeds({1, 2, 3, 4});
+  from_yaml("header: {frame_id: body}\n", "test", command);
+  EXPECT_EQ(command.header().frame_id(), "body");
+  EXPECT_EQ(command.rotor_speeds()[2], 3.0);
+  from_yaml("rotor_speeds: [10, 20, 30, 40.5]", "test", command);
+  EXPECT_EQ(command.rotor_speeds()[3], 40.5);
+}
+
+TEST(MessageYaml, ErrorsNameFieldAndLine) {
+  msg::VehicleState state;
+  try {
+    from_yaml("quad_position: {x: 1}\npayload_velocity:\n  w: 3\n", "cmdline", state);
+    FAIL() << "unknown field accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(error.key(), "payload_velocity.w");
+    EXPECT_EQ(error.line(), 3);
+    EXPECT_EQ(error.file(), "cmdline");
+  }
+  msg::MotorCommand command;
+  EXPECT_THROW(from_yaml("rotor_speeds: [1, 2, 3]", "t", command), ConfigError);
+  msg::Heartbeat heartbeat;
+  EXPECT_THROW(from_yaml("state: PARTICIPANT_FLYING", "t", heartbeat), ConfigError);
+  EXPECT_THROW(from_yaml("pid: -1", "t", heartbeat), ConfigError);
+  from_yaml("state: PARTICIPANT_DEGRADED", "t", heartbeat);
+  EXPECT_EQ(heartbeat.state(), msg::PARTICIPANT_DEGRADED);
+}

@@ -1,0 +1,12 @@
+# Settings every participant shares (schema: components/runtime/src/node.cpp,
+# runtime_schema). Environment variables AUTOTRANS_VEHICLE, AUTOTRANS_DOMAIN,
+# AUTOTRANS_CLOCK, AUTOTRANS_LOCKSTEP and the flags --vehicle, --domain, --clock,
+# --lockstep, --log-level, --transport override them, in that order.
+vehicle: uav0              # topic namespace: <vehicle>/state, <vehicle>/motor_command, ...
+domain_id: 0               # DDS domain
+clock: wall                # wall (real flight, real-time simulation) or sim (time from the clock topic)
+lockstep: false            # with clock: sim, answer every simulator step (docs/lockstep.md)
+lockstep_timeout_s: 10.0   # wall time to wait for a step's inputs before going on and counting a miss
+heartbeat_period_s: 1.0    # health heartbeat period
+log_level: info            # trace, debug, info, warn, error, off
+transport: default         # default: shared memory + UDP; udp: UDP only
