@@ -1,4 +1,22 @@
-# Conformance tests: real participant processes in an isolated network namespace.
+# Conformance tests: real participant processes in an isolated network namespace
+# (tests/isolated.sh), with their own /dev/shm. Skipped (77) without root.
+add_executable(lockstep_fixture conformance/lockstep_fixture.cpp)
+target_link_libraries(lockstep_fixture PRIVATE autotrans_runtime)
+target_compile_options(lockstep_fixture PRIVATE ${AUTOTRANS_WARNINGS})
+
+add_executable(raw_publisher conformance/raw_publisher.cpp)
+target_link_libraries(raw_publisher PRIVATE autotrans_runtime)
+target_compile_options(raw_publisher PRIVATE ${AUTOTRANS_WARNINGS})
+
+foreach(name lockstep topic_tools validation launch shutdown doctor)
+  add_test(NAME conformance_${name}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh
+                   ${CMAKE_CURRENT_SOURCE_DIR}/conformance/${name}.sh $<TARGET_FILE_DIR:autotrans>)
+  set_tests_properties(conformance_${name} PROPERTIES
+    LABELS conformance SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE
+    ENVIRONMENT "AUTOTRANS_CONFIG_DIR=${CMAKE_SOURCE_DIR}/config")
+endforeach()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
   add_subdirectory(interop)
 endif()

@@ -41,7 +41,9 @@ Policy policy_of(QosProfile profile, bool lockstep) {
     case QosProfile::Status: policy = {true, false, 32, 32}; break;
     case QosProfile::Lockstep: policy = {true, false, 256, 256}; break;
   }
-  if (lockstep) policy.reliable = true;
+  // Lockstep: nothing may be lost, not even what was written before a reader
+  // matched (the first steps run while discovery may still be completing).
+  if (lockstep) policy.reliable = policy.transient_local = true;
   return policy;
 }
 

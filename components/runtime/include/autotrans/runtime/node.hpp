@@ -362,8 +362,11 @@ void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data
   while (data_reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     node_.counters().received++;
-    std::optional<std::string> error =
-        options_.check_ranges ? validation_error(sample) : finite_error(sample);
+    std::optional<std::string> error = validation_error(sample);
+    if (error && !options_.check_ranges) {
+      error = finite_error(sample);
+      if (error) *error = "non-finite " + *error;
+    }
     if (error) {
       rejected_++;
       node_.counters().rejected++;

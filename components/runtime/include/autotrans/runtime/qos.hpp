@@ -21,7 +21,8 @@ enum class QosProfile {
 const char* to_string(QosProfile profile);
 std::optional<QosProfile> qos_from_string(const std::string& name);
 
-// In lockstep mode every profile is made reliable: a lost sample would stall a step.
+// In lockstep mode every profile is made reliable and transient local: a lost
+// sample would stall a step.
 eprosima::fastdds::dds::DataWriterQos writer_qos(QosProfile profile, bool lockstep);
 eprosima::fastdds::dds::DataReaderQos reader_qos(QosProfile profile, bool lockstep);
 

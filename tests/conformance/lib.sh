@@ -1,0 +1,36 @@
+# Shared helpers of the conformance scripts (sourced; run inside tests/isolated.sh).
+set -euo pipefail
+BIN=${1:?usage: $0 BIN_DIR}
+AUTOTRANS="$BIN/autotrans"
+WORK=$(mktemp -d /tmp/autotrans-conformance.XXXXXX)
+PASSED=0
+FAILED=0
+cleanup_work() {
+  # Children first: no participant may outlive its test.
+  pkill -TERM -P $$ 2>/dev/null || true
+  sleep 0.3
+  pkill -KILL -P $$ 2>/dev/null || true
+  rm -rf "$WORK"
+}
+trap cleanup_work EXIT
+pass() { PASSED=$((PASSED + 1)); echo "PASS: $*"; }
+fail() { FAILED=$((FAILED + 1)); echo "FAIL: $*"; }
+check() {  # check "description" command...
+  local what=$1; shift
+  if "$@"; then pass "$what"; else fail "$what"; fi
+}
+# Waits until FILE contains PATTERN (grep -E), up to SECONDS.
+wait_for_text() {
+  local file=$1 pattern=$2 seconds=${3:-10}
+  local end=$((SECONDS + seconds))
+  while [ $SECONDS -lt $end ]; do
+    grep -qE -- "$pattern" "$file" 2>/dev/null && return 0
+    sleep 0.1
+  done
+  return 1
+}
+dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' || true; }
+finish() {
+  echo "$PASSED passed, $FAILED failed"
+  [ "$FAILED" -eq 0 ]
+}

@@ -1,0 +1,163 @@
+// Three real participants for the lockstep conformance test, in one binary:
+//
+//   plant       the clock master: integrates a point mass (semi-implicit Euler at
+//               1 kHz) under gravity, driven by the controller's thrust vector,
+//               publishes `state` every step and logs every step bit-exactly (%a).
+//   filter      every 4 ms: first-order low-pass of the measured velocity, published
+//               as `external_forces` (force_quad = -drag * filtered velocity).
+//   controller  every 10 ms: PD to a target position using state and the filter's
+//               output, published as `rate_thrust_command` (thrust along body z,
+//               x/y force carried in body_rates for this fixture's point mass).
+//
+// The chain plant -> filter -> controller -> plant crosses three processes, so the
+// log is only reproducible if every step waits for exactly the right samples.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "autotrans/runtime/lockstep.hpp"
+#include "autotrans/runtime/message_helpers.hpp"
+#include "autotrans/runtime/node.hpp"
+
+using namespace autotrans;
+using runtime::Node;
+using runtime::QosProfile;
+using runtime::vector3;
+
+namespace {
+
+constexpr double kMass = 1.433;
+constexpr double kGravity = 9.81;
+constexpr double kStep = 0.001;
+
+std::string option(std::vector<std::string>& args, const std::string& flag, const std::string& fallback) {
+  for (size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == flag) {
+      std::string value = args[i + 1];
+      args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+      return value;
+    }
+  return fallback;
+}
+
+int run_plant(std::vector<std::string> args) {
+  const long steps = std::stol(option(args, "--steps", "3000"));
+  const std::string log_path = option(args, "--log", "plant.csv");
+  const bool realtime = option(args, "--realtime", "false") == "true";
+  auto options = runtime::node_options_from_args("plant", args);
+  options.clock = runtime::ClockSource::Master;
+  options.lockstep = !realtime;  // the master's endpoints use the lockstep QoS too
+  Node node(options);
+  auto state_publisher = node.publisher<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto command = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  runtime::LockstepMaster master(node, std::chrono::milliseconds(1), !realtime,
+                                 {node.vehicle() + "/filter", node.vehicle() + "/controller"},
+                                 std::chrono::seconds(10));
+  if (!realtime && !master.wait_for_participants(std::chrono::seconds(30))) {
+    std::fprintf(stderr, "plant: participants missing\n");
+    return 1;
+  }
+  if (realtime) {
+    // Give the followers time to discover the clock; nobody waits after this.
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+  }
+  FILE* log = std::fopen(log_path.c_str(), "w");
+  if (!log) return 1;
+  double position[3] = {0, 0, 0}, velocity[3] = {0, 0, 0};
+  long incomplete = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps && !node.stopping(); ++k) {
+    msg::VehicleState state;
+    state.header().stamp_ns(k * 1000000);
+    state.quad_position(vector3(position[0], position[1], position[2]));
+    state.quad_velocity(vector3(velocity[0], velocity[1], velocity[2]));
+    state.payload_position(vector3(position[0], position[1], position[2] - 0.668));
+    state.quad_attitude().w(1.0);
+    state.cable_direction().z(-1.0);
+    state_publisher->publish(state);
+    if (realtime) std::this_thread::sleep_until(start + std::chrono::milliseconds(k));
+    if (!master.step(static_cast<uint64_t>(k)).complete) ++incomplete;
+    double force[3] = {0, 0, 0};
+    if (auto c = command->latest()) force[0] = c->body_rates().x(), force[1] = c->body_rates().y(),
+                                    force[2] = c->collective_thrust();
+    for (int axis = 0; axis < 3; ++axis) {
+      const double acceleration = force[axis] / kMass - (axis == 2 ? kGravity : 0.0);
+      velocity[axis] += kStep * acceleration;
+      position[axis] += kStep * velocity[axis];
+    }
+    std::fprintf(log, "%ld,%a,%a,%a,%a,%a,%a,%a,%a,%a\n", k, position[0], position[1], position[2], velocity[0],
+                 velocity[1], velocity[2], force[0], force[1], force[2]);
+  }
+  std::fclose(log);
+  std::printf("plant: %ld steps, %ld incomplete, final position %.4f %.4f %.4f\n", steps, incomplete, position[0],
+              position[1], position[2]);
+  return incomplete == 0 || realtime ? 0 : 1;
+}
+
+int run_filter(std::vector<std::string> args) {
+  auto options = runtime::node_options_from_args("filter", args);
+  Node node(options);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto forces = node.publisher<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
+  double filtered[3] = {0, 0, 0};
+  node.every(std::chrono::milliseconds(4), [&] {
+    auto s = state->latest();
+    if (!s) return;
+    const double v[3] = {s->quad_velocity().x(), s->quad_velocity().y(), s->quad_velocity().z()};
+    for (int i = 0; i < 3; ++i) filtered[i] += 0.3 * (v[i] - filtered[i]);
+    msg::ExternalForces out;
+    out.header().stamp_ns(node.now_ns());
+    out.force_quad(vector3(-0.8 * filtered[0], -0.8 * filtered[1], -0.8 * filtered[2]));
+    forces->publish(out);
+  });
+  node.spin();
+  return 0;
+}
+
+int run_controller(std::vector<std::string> args) {
+  auto options = runtime::node_options_from_args("controller", args);
+  Node node(options);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto damping = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
+  auto command = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  const double target[3] = {1.0, -0.5, 1.0};
+  node.every(std::chrono::milliseconds(10), [&] {
+    auto s = state->latest();
+    if (!s) return;
+    const double p[3] = {s->quad_position().x(), s->quad_position().y(), s->quad_position().z()};
+    double d[3] = {0, 0, 0};
+    if (auto f = damping->latest()) d[0] = f->force_quad().x(), d[1] = f->force_quad().y(), d[2] = f->force_quad().z();
+    double force[3];
+    for (int i = 0; i < 3; ++i) force[i] = kMass * 4.0 * (target[i] - p[i]) + 4.0 * d[i];
+    force[2] += kMass * kGravity;
+    msg::RateThrustCommand out;
+    out.header().stamp_ns(node.now_ns());
+    out.collective_thrust(std::max(0.0, force[2]));
+    out.body_rates(vector3(force[0], force[1], 0.0));
+    command->publish(out);
+  });
+  node.spin();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::fprintf(stderr, "usage: lockstep_fixture plant|filter|controller [options]\n");
+    return 2;
+  }
+  const std::string role = args[0];
+  args.erase(args.begin());
+  try {
+    if (role == "plant") return run_plant(args);
+    if (role == "filter") return run_filter(args);
+    if (role == "controller") return run_controller(args);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());
+    return 2;
+  }
+  return 2;
+}

@@ -1,0 +1,59 @@
+// Writes VehicleState samples straight through Fast DDS, bypassing the runtime's
+// publish-side check: how a faulty foreign participant would send NaN. Used to
+// prove that readers built on the runtime drop and count such samples.
+//
+// usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN]
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "autotrans/runtime/qos.hpp"
+#include "autotrans_reflect.hpp"
+
+using namespace eprosima::fastdds::dds;
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN]\n");
+    return 2;
+  }
+  const int bad = std::stoi(argv[2]), good = std::stoi(argv[3]);
+  const int domain = argc > 4 ? std::stoi(argv[4]) : 0;
+  auto* participant = DomainParticipantFactory::get_instance()->create_participant(domain, PARTICIPANT_QOS_DEFAULT);
+  TypeSupport type(new autotrans::msg::VehicleStatePubSubType());
+  type.register_type(participant);
+  auto* topic = participant->create_topic(argv[1], type.get_type_name(), TOPIC_QOS_DEFAULT);
+  auto* publisher = participant->create_publisher(PUBLISHER_QOS_DEFAULT);
+  auto* writer = publisher->create_datawriter(
+      topic, autotrans::runtime::writer_qos(autotrans::runtime::QosProfile::Command, false));
+  PublicationMatchedStatus status;
+  for (int i = 0; i < 500 && (writer->get_publication_matched_status(status), status.current_count) < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (status.current_count < 1) {
+    std::fprintf(stderr, "raw_publisher: no reader on %s\n", argv[1]);
+    return 1;
+  }
+  uint64_t seq = 0;
+  for (int i = 0; i < bad + good; ++i) {
+    autotrans::msg::VehicleState state;
+    state.header().seq(++seq);
+    state.quad_attitude().w(1.0);
+    state.cable_direction().z(-1.0);
+    state.quad_position().x(static_cast<double>(i));
+    if (i < bad) state.payload_velocity().z(std::numeric_limits<double>::quiet_NaN());
+    writer->write(&state);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  participant->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant);
+  return 0;
+}
