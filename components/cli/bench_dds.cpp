@@ -147,7 +147,8 @@ Stats summarize(std::vector<int64_t> ns) {
 
 std::string status_text(int status) {
   if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  if (WIFSIGNALED(status))
+    return "killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
   return "status " + std::to_string(status);
 }
 
@@ -548,9 +549,10 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
   auto fail = [&](const std::string& why) {
     result.ok = false;
     result.failure = why;
+    const bool was_running = pong.running();
     const int status = pong.stop(std::chrono::seconds(3));
-    if (pong.killed() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      result.failure += " (pong participant: " + status_text(status) + ")";
+    if (was_running && (pong.killed() || !WIFEXITED(status) || WEXITSTATUS(status) != 0))
+      result.failure += " (then the pong participant ended: " + status_text(status) + ")";
     return result;
   };
 

@@ -143,6 +143,7 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   std::vector<std::pair<std::string, uint64_t>> needed(pending_deliveries_.begin(), pending_deliveries_.end());
   lock.unlock();
   const bool arrived = node_.wait_received(needed, timeout_);
+  node_.set_visible(needed);
   report.complete = report.late.empty() && arrived;
   if (!report.complete) {
     node_.counters().deadlines_missed++;

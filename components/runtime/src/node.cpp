@@ -245,6 +245,20 @@ std::vector<std::pair<std::string, uint64_t>> Node::take_published() {
   return published;
 }
 
+uint64_t Node::visible_seq(const std::string& topic) const {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  auto it = visible_seq_.find(topic);
+  return it == visible_seq_.end() ? ~uint64_t{0} : it->second;
+}
+
+void Node::set_visible(const std::vector<std::pair<std::string, uint64_t>>& cuts) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  for (const auto& [topic, seq] : cuts) {
+    auto& cut = visible_seq_[topic];
+    cut = std::max(cut, seq);
+  }
+}
+
 bool Node::subscribes_to(const std::string& topic) const {
   std::lock_guard<std::mutex> lock(lockstep_mutex_);
   return subscribed_topics_.count(topic) != 0;
@@ -341,6 +355,7 @@ void Node::spin_sim() {
         spdlog::warn("step {}: inputs did not arrive within {} s; going on without them", clock.step(),
                      options_.lockstep_timeout_s);
       }
+      set_visible({required.begin(), required.end()});
       for (auto& task : tasks_)
         if (t % task.period.count() == 0) task.run();
       msg::StepAck ack;

@@ -136,11 +136,11 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   Subscription(Node& node, std::string topic, Callback callback, SubscriptionOptions options)
       : node_(node), topic_(std::move(topic)), callback_(std::move(callback)), options_(options) {}
 
-  // The newest valid sample, if any arrived.
-  std::optional<T> latest() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return latest_;
-  }
+  // The newest valid sample, if any arrived. In lockstep, the newest one the
+  // current step may see: samples peers publish while answering the same step
+  // stay invisible until the next one (docs/lockstep.md).
+  std::optional<T> latest() const;
+  static constexpr uint64_t kNoCut = ~uint64_t{0};
   uint64_t count() const { return count_.load(); }
   uint64_t rejected() const { return rejected_.load(); }
   const std::string& topic() const { return topic_; }
@@ -157,6 +157,9 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   SubscriptionOptions options_;
   mutable std::mutex mutex_;
   std::optional<T> latest_;
+  // Lockstep only: the last samples, newest last, for the step's visibility cut.
+  std::deque<T> history_;
+  static constexpr size_t kHistory = 32;
   std::atomic<uint64_t> count_{0};
   std::atomic<uint64_t> rejected_{0};
   RateLimitedLog rejected_log_;
@@ -225,6 +228,10 @@ class Node {
   bool wait_received(const std::vector<std::pair<std::string, uint64_t>>& required,
                      std::chrono::nanoseconds timeout);
   bool subscribes_to(const std::string& topic) const;
+  // Lockstep: the highest seq of `topic` the current step may read, or ~0 for
+  // "no limit" (topics no lockstep writer announced, or outside lockstep).
+  uint64_t visible_seq(const std::string& topic) const;
+  void set_visible(const std::vector<std::pair<std::string, uint64_t>>& cuts);
 
  private:
   template <class T>
@@ -266,6 +273,7 @@ class Node {
   std::map<std::string, uint64_t> received_seq_;
   std::map<std::string, uint64_t> published_since_ack_;
   std::map<std::string, int> subscribed_topics_;
+  std::map<std::string, uint64_t> visible_seq_;
   std::mutex clock_mutex_;
   std::condition_variable clock_cv_;
   std::deque<msg::Clock> clock_queue_;
@@ -349,6 +357,16 @@ bool Publisher<T>::flush(std::chrono::nanoseconds timeout) const {
 }
 
 template <class T>
+std::optional<T> Subscription<T>::latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const uint64_t cut = node_.visible_seq(topic_);
+  if (cut == kNoCut) return latest_;
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it)
+    if (it->header().seq() <= cut) return *it;
+  return std::nullopt;
+}
+
+template <class T>
 size_t Subscription<T>::matched() const {
   eprosima::fastdds::dds::SubscriptionMatchedStatus status;
   reader->get_subscription_matched_status(status);
@@ -379,6 +397,10 @@ void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data
     {
       std::lock_guard<std::mutex> lock(mutex_);
       latest_ = sample;
+      if (node_.options().lockstep) {
+        history_.push_back(sample);
+        if (history_.size() > kHistory) history_.pop_front();
+      }
     }
     count_++;
     if (callback_) callback_(sample);
