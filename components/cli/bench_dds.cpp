@@ -4,18 +4,22 @@
 //
 // Ours: this process (ping) re-executes its own binary as `autotrans bench dds --pong`
 // (the pong participant). Both use the project runtime (runtime::Node, QoS profile
-// Command: reliable, keep last 4, volatile). The ping side stamps a sample, publishes
-// it on bench/ping and waits on a condition variable until the receive-thread callback
-// of bench/pong reports the echo of that exact header.seq; the pong side echoes every
-// sample from its receive-thread callback (publish_as_is keeps the seq). The RTT is
-// taken on std::chrono::steady_clock in the ping's main thread after it woke up, and
-// also at the moment the echo callback ran (before the wake-up).
+// Command by default: reliable, keep last 4, volatile). The ping side stamps a sample,
+// publishes it on bench/<session>/ping and waits on a condition variable until the
+// receive-thread callback of bench/<session>/pong reports the echo of that exact
+// header.seq; the pong echoes every sample from its receive-thread callback
+// (publish_as_is keeps the seq). The RTT is taken on std::chrono::steady_clock in the
+// ping's thread after it woke up, and also when the echo callback ran (before the
+// wake-up).
 //
 // ddsperf: `ddsperf pong` and `ddsperf ping size N` (one ping outstanding, a new ping
 // as soon as the pong arrived; reliable, keep last 1; KS topic whose payload is N
 // bytes including its 12-byte fixed part). ddsperf prints, every second, statistics
 // of HALF the round trip ((now - source timestamp) / 2); they are doubled here so
 // that both columns are round trips.
+//
+// Both stacks run with the same CPU placement (--pin): in a VM, a wake-up across CPUs
+// costs tens of microseconds more than one on the same CPU.
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
@@ -556,14 +560,17 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
     return result;
   };
 
+  EchoBox box;  // before the node: its callback must not outlive the box
   runtime::Node node(options);
-  EchoBox box;
   auto ping = node.publisher<msg::VehicleState>(ping_topic(session), qos);
   auto echo = node.subscribe<msg::VehicleState>(pong_topic(session), qos,
                                                 [&box](const msg::VehicleState& sample) {
                                                   const auto now = Clock::now();
                                                   {
+                                                    // A late echo of an older sample never
+                                                    // overwrites the newer one.
                                                     std::lock_guard<std::mutex> lock(box.mutex);
+                                                    if (sample.header().seq() <= box.seq) return;
                                                     box.seq = sample.header().seq();
                                                     box.at = now;
                                                   }
@@ -637,7 +644,8 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
   return result;
 }
 
-// The pong participant (internal mode): echoes every bench/ping sample on bench/pong.
+// The pong participant (internal mode): echoes every sample of bench/<session>/ping on
+// bench/<session>/pong.
 int run_pong(const runtime::NodeOptions& options, runtime::QosProfile qos, const std::string& session) {
   const pid_t parent = getppid();
   runtime::Node node(options);

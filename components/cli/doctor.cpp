@@ -2,11 +2,15 @@
 // about each problem: packages, configuration, leftover shared-memory files, the
 // loopback interface, and discovery plus a round trip between two participants.
 #include <dirent.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <unistd.h>
 
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -129,17 +133,22 @@ void check_shared_memory(Report& report, bool fix) {
 }
 
 void check_loopback(Report& report) {
-  std::ifstream flags_file("/sys/class/net/lo/flags");
-  unsigned flags = 0;
-  if (!(flags_file >> std::hex >> flags)) {
+  // Ask the kernel (SIOCGIFFLAGS): /sys may show another network namespace.
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  ifreq request{};
+  std::strncpy(request.ifr_name, "lo", IFNAMSIZ - 1);
+  const bool known = fd >= 0 && ioctl(fd, SIOCGIFFLAGS, &request) == 0;
+  if (fd >= 0) close(fd);
+  if (!known) {
     report.problem("no loopback interface", "ip link set lo up");
     return;
   }
-  if (!(flags & 0x1)) report.problem("loopback interface is down", "ip link set lo up (as root)");
-  if (!(flags & 0x1000))
+  const unsigned flags = static_cast<unsigned>(request.ifr_flags);
+  if (!(flags & IFF_UP)) report.problem("loopback interface is down", "ip link set lo up (as root)");
+  if (!(flags & IFF_MULTICAST))
     report.problem("loopback has no MULTICAST flag: DDS discovery between local processes may fail",
                    "ip link set lo multicast on (as root)");
-  if ((flags & 0x1) && (flags & 0x1000)) report.ok("loopback up with multicast");
+  if ((flags & IFF_UP) && (flags & IFF_MULTICAST)) report.ok("loopback up with multicast");
 }
 
 // Two participants over UDP only (no shared memory, no intra-process shortcut):

@@ -174,6 +174,7 @@ int topic_echo(std::vector<std::string> args) {
         },
         runtime::SubscriptionOptions{false});
   });
+  node.set_state(msg::PARTICIPANT_RUNNING, "echoing " + name);
   while (!runtime::shutdown_requested() && (count <= 0 || printed.load() < static_cast<uint64_t>(count)))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   return 0;
@@ -199,6 +200,7 @@ int topic_hz(std::vector<std::string> args) {
       while (arrivals.size() > static_cast<size_t>(window)) arrivals.pop_front();
     }, runtime::SubscriptionOptions{false});
   });
+  node.set_state(msg::PARTICIPANT_RUNNING, "measuring " + name);
   const auto start = std::chrono::steady_clock::now();
   while (!runtime::wait_for_shutdown(std::chrono::seconds(1))) {
     std::vector<double> periods;
@@ -263,8 +265,11 @@ int topic_pub(std::vector<std::string> args) {
       throw ConfigError(origin, 0, "", std::string("the sample would be dropped by every reader: ") + *error);
     Node node(options);
     auto publisher = node.publisher<T>(name, topic.qos);
-    if (!publisher->wait_for_matched(1, std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000))))
+    // A stream starts at once; a fixed count waits for a reader so it is not lost.
+    if (rate <= 0 &&
+        !publisher->wait_for_matched(1, std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000))))
       std::fprintf(stderr, "no reader of %s appeared within %.1f s; publishing anyway\n", name.c_str(), wait_s);
+    node.set_state(msg::PARTICIPANT_RUNNING, "publishing " + name);
     const bool keep_stamp = sample.header().stamp_ns() != 0;
     uint64_t sent = 0;
     auto next = std::chrono::steady_clock::now();

@@ -12,13 +12,14 @@ participants:
     args: [topic, pub, motor_command, "{rotor_speeds: [1, 2, 3, 4]}", --rate, "20"]
   - name: flaky
     exec: /bin/sh
-    args: [-c, "sleep 3; exit 3"]
+    args: [-c, "sleep 5; exit 3"]
 YAML
 status=0
 timeout 30 "$AUTOTRANS" launch "$WORK/dies.yaml" --status-period 1 > "$WORK/dies.out" 2> "$WORK/dies.err" || status=$?
 check "launch exits 1 when a required participant dies (got $status)" test $status -eq 1
 check "the death is reported" grep -q "required participant flaky died (exit 3)" "$WORK/dies.err"
-check "the table shows motors publishing ~20/s" grep -qE '^motors +[0-9]+ up +running +0 +(1[89]|2[01])\.[0-9]' "$WORK/dies.out"
+grep -A2 '^PARTICIPANT' "$WORK/dies.out" | tail -n 3
+check "the table shows motors running and publishing ~20/s" grep -qE '^motors +[0-9]+ up +running +0 +(1[89]|2[01])\.[0-9]' "$WORK/dies.out"
 check "no participant outlives the launch" test -z "$(pgrep -f 'rotor_speeds: \[1, 2, 3, 4\]' || true)"
 
 cat > "$WORK/respawn.yaml" <<YAML
