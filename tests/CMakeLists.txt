@@ -8,7 +8,11 @@ add_executable(raw_publisher conformance/raw_publisher.cpp)
 target_link_libraries(raw_publisher PRIVATE autotrans_runtime)
 target_compile_options(raw_publisher PRIVATE ${AUTOTRANS_WARNINGS})
 
-foreach(name lockstep topic_tools validation launch shutdown doctor)
+add_executable(large_samples conformance/large_samples.cpp)
+target_link_libraries(large_samples PRIVATE autotrans_runtime)
+target_compile_options(large_samples PRIVATE ${AUTOTRANS_WARNINGS})
+
+foreach(name lockstep topic_tools validation launch shutdown doctor large)
   add_test(NAME conformance_${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/conformance/${name}.sh $<TARGET_FILE_DIR:autotrans>)
