@@ -39,6 +39,7 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(components)
+add_subdirectory(sim)
 if(AUTOTRANS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

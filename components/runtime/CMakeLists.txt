@@ -1,15 +1,20 @@
 # The participant runtime: typed DDS publish/subscribe with QoS profiles,
 # validation, parameters, clock, lockstep, heartbeat, shutdown.
+# Parameter files alone (no DDS): for libraries such as sim/ and the planner.
+add_library(autotrans_params STATIC src/params.cpp)
+target_include_directories(autotrans_params PUBLIC include)
+target_link_libraries(autotrans_params PUBLIC yaml-cpp)
+target_compile_options(autotrans_params PRIVATE ${AUTOTRANS_WARNINGS})
+
 add_library(autotrans_runtime STATIC
   src/contract.cpp
   src/lockstep.cpp
   src/node.cpp
-  src/params.cpp
   src/qos.cpp
   src/shutdown.cpp
   src/validation.cpp)
 target_include_directories(autotrans_runtime PUBLIC include)
-target_link_libraries(autotrans_runtime PUBLIC autotrans_msgs fastrtps spdlog::spdlog yaml-cpp)
+target_link_libraries(autotrans_runtime PUBLIC autotrans_params autotrans_msgs fastrtps spdlog::spdlog yaml-cpp)
 target_compile_options(autotrans_runtime PRIVATE ${AUTOTRANS_WARNINGS})
 target_compile_definitions(autotrans_runtime PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
 
