@@ -1,0 +1,115 @@
+// The simulated vehicle: the physics of the true vehicle (the nominal one of
+// config/vehicle.yaml plus the mismatches and disturbances of config/sim.yaml),
+// stepped at a fixed rate, with the sensors a real vehicle has. No DDS here;
+// bridge/sim puts it on the bus, `autotrans sim` runs it headless.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+
+#include "autotrans/runtime/params.hpp"
+#include "autotrans/sim/disturbances.hpp"
+#include "autotrans/sim/physics.hpp"
+#include "autotrans/sim/sensors.hpp"
+
+namespace autotrans::sim {
+
+struct MocapNoise {
+  double rate_hz = 200;
+  double position_noise = 0;   // m, standard deviation per axis
+  double velocity_noise = 0;   // m/s
+  double attitude_noise = 0;   // rad, per axis of a small rotation
+  double latency = 0;          // s
+};
+
+struct RotorTelemetryNoise {
+  double rate_hz = 500;
+  double noise = 0;            // rad/s, standard deviation
+  double delay = 0;            // s
+};
+
+struct SimParams {
+  double step = 0.001;         // s
+  uint64_t seed = 1;
+  double added_mass = 0;       // kg, hooked onto the payload at added_mass_time
+  double added_mass_time = 0;  // s
+  WindParams wind;
+  Aerodynamics aero;
+  double thrust_coefficient_scale = 1;  // true k_f / nominal
+  double time_constant_scale = 1;       // true tau_m / nominal
+  Eigen::Vector3d mount_offset = Eigen::Vector3d::Zero();  // true mount - nominal, body, m
+  ImuNoise imu, cable_imu;
+  RotorTelemetryNoise rotor_telemetry;
+  MocapNoise mocap;
+};
+
+runtime::ParamSchema sim_schema();
+// Checks physical sense (positive rates dividing the step rate, non-negative noise);
+// throws ConfigError naming the key.
+SimParams sim_from(const runtime::Params& params);
+
+// The state as an estimator or motion capture reports it (with noise and latency).
+struct StateEstimate {
+  double stamp = 0;  // s, the time it describes
+  Eigen::Vector3d quad_position, quad_velocity, quad_acceleration;
+  Eigen::Quaterniond quad_attitude;
+  Eigen::Vector3d body_rates;
+  Eigen::Vector3d payload_position, payload_velocity, payload_acceleration;
+  Eigen::Vector3d cable_direction, cable_direction_rate;
+};
+
+// What became available during one step.
+struct StepOutput {
+  StepInfo physics;
+  std::optional<ImuReading> imu;                 // body frame
+  std::optional<ImuReading> cable_imu;           // cable frame (docs/simulator.md)
+  std::optional<Eigen::Vector4d> rotor_speeds;   // rad/s, measured
+  std::optional<StateEstimate> state;            // measured
+};
+
+class Simulator {
+ public:
+  Simulator(const VehicleParams& nominal, const SimParams& params);
+
+  // At rest, cable hanging, payload at payload_position, rotors at hover speed.
+  void reset(const Eigen::Vector3d& payload_position, double yaw);
+  void set_rotor_command(const Eigen::Vector4d& command) { command_ = command; }
+  const Eigen::Vector4d& rotor_command() const { return command_; }
+  StepOutput step();
+
+  double time() const { return static_cast<double>(steps_) * params_.step; }
+  uint64_t steps() const { return steps_; }
+  const Physics& physics() const { return physics_; }
+  Physics& physics() { return physics_; }
+  const SimParams& params() const { return params_; }
+  const VehicleParams& true_vehicle() const { return true_vehicle_; }
+  const Eigen::Vector3d& wind() const { return wind_velocity_; }
+  // The exact state, as ground truth.
+  StateEstimate truth() const;
+
+ private:
+  static VehicleParams make_true_vehicle(const VehicleParams& nominal, const SimParams& params);
+  bool due(double rate_hz) const;
+
+  SimParams params_;
+  VehicleParams true_vehicle_;
+  Physics physics_;
+  Wind wind_;
+  ImuModel imu_, cable_imu_;
+  std::mt19937_64 random_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  DelayLine<StateEstimate> mocap_delay_;
+  DelayLine<Eigen::Vector4d> rotor_delay_;
+  Eigen::Vector4d command_ = Eigen::Vector4d::Zero();
+  Eigen::Vector3d wind_velocity_ = Eigen::Vector3d::Zero();
+  uint64_t steps_ = 0;
+  bool mass_added_ = false;
+};
+
+// The cable frame of the cable IMU: z from the payload up the cable (-rho), x the
+// world x axis made orthogonal to it (world y when the cable lies along x).
+Eigen::Matrix3d cable_frame(const Eigen::Vector3d& cable_direction);
+
+}  // namespace autotrans::sim
