@@ -3,6 +3,8 @@ add_library(autotrans_sim STATIC
   src/disturbances.cpp
   src/physics.cpp
   src/rotor_model.cpp
+  src/rotor_schedule.cpp
+  src/truth_log.cpp
   src/sensors.cpp
   src/sim_config.cpp
   src/simulator.cpp
@@ -18,3 +20,9 @@ if(AUTOTRANS_BUILD_TESTS)
   target_compile_definitions(sim_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
   gtest_discover_tests(sim_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endif()
+
+# Benchmark, not a test (docs/benchmarks.md).
+add_executable(sim_bench bench/sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE autotrans_sim)
+target_compile_options(sim_bench PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(sim_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
