@@ -1,5 +1,6 @@
 # Physics of the quadrotor, cable and payload; no DDS inside.
 add_library(autotrans_sim STATIC
+  src/crash.cpp
   src/disturbances.cpp
   src/physics.cpp
   src/rotor_model.cpp
@@ -10,7 +11,7 @@ add_library(autotrans_sim STATIC
   src/simulator.cpp
   src/vehicle.cpp)
 target_include_directories(autotrans_sim PUBLIC include)
-target_link_libraries(autotrans_sim PUBLIC autotrans_params Eigen3::Eigen)
+target_link_libraries(autotrans_sim PUBLIC autotrans_params autotrans_scenario Eigen3::Eigen)
 target_compile_options(autotrans_sim PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)

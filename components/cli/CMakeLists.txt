@@ -5,8 +5,9 @@ add_executable(autotrans
   launch.cpp
   launch_file.cpp
   doctor.cpp
-  bench_dds.cpp)
-target_link_libraries(autotrans PRIVATE autotrans_runtime)
+  bench_dds.cpp
+  sim_command.cpp)
+target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim)
 target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)

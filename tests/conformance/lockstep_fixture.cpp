@@ -19,8 +19,10 @@
 #include "autotrans/runtime/lockstep.hpp"
 #include "autotrans/runtime/message_helpers.hpp"
 #include "autotrans/runtime/node.hpp"
+#include "autotrans/sim/vehicle.hpp"
 
 using namespace autotrans;
+namespace sim = autotrans::sim;
 using runtime::Node;
 using runtime::QosProfile;
 using runtime::vector3;
@@ -141,6 +143,34 @@ int run_controller(std::vector<std::string> args) {
   return 0;
 }
 
+// motors: every 2 ms, holds the payload's height from the simulator bridge's
+// `state` with a PD on collective thrust (equal rotor speeds, no attitude control:
+// for runs without mount offset), published as `motor_command`.
+int run_motors(std::vector<std::string> args) {
+  const double target_z = std::stod(option(args, "--target-z", "1.2"));
+  auto options = runtime::node_options_from_args("motors", args);
+  autotrans::runtime::Params vehicle_params(sim::vehicle_schema());
+  vehicle_params.load_file(runtime::config_dir() + "/vehicle.yaml");
+  const sim::VehicleParams vehicle = sim::vehicle_from(vehicle_params);
+  Node node(options);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto motors = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  const double mass = vehicle.quad_mass + vehicle.payload_mass;
+  node.every(std::chrono::milliseconds(2), [&] {
+    auto s = state->latest();
+    if (!s) return;
+    const double thrust = mass * (vehicle.gravity + 6.0 * (target_z - s->payload_position().z()) -
+                                  4.0 * s->payload_velocity().z());
+    const double speed = std::sqrt(std::max(0.0, thrust) / (4 * vehicle.rotor.thrust_coefficient));
+    msg::MotorCommand command;
+    command.header().stamp_ns(node.now_ns());
+    command.rotor_speeds({speed, speed, speed, speed});
+    motors->publish(command);
+  });
+  node.spin();
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +185,7 @@ int main(int argc, char** argv) {
     if (role == "plant") return run_plant(args);
     if (role == "filter") return run_filter(args);
     if (role == "controller") return run_controller(args);
+    if (role == "motors") return run_motors(args);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());
     return 2;

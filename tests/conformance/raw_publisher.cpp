@@ -3,6 +3,8 @@
 // prove that readers built on the runtime drop and count such samples.
 //
 // usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN]
+// The type follows the topic: `.../motor_command` carries MotorCommand (NaN rotor
+// speed when bad), anything else VehicleState (NaN payload velocity when bad).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -28,9 +30,12 @@ int main(int argc, char** argv) {
   const int bad = std::stoi(argv[2]), good = std::stoi(argv[3]);
   const int domain = argc > 4 ? std::stoi(argv[4]) : 0;
   auto* participant = DomainParticipantFactory::get_instance()->create_participant(domain, PARTICIPANT_QOS_DEFAULT);
-  TypeSupport type(new autotrans::msg::VehicleStatePubSubType());
+  const std::string topic_name = argv[1];
+  const bool motor = topic_name.size() >= 13 && topic_name.compare(topic_name.size() - 13, 13, "motor_command") == 0;
+  TypeSupport type(motor ? static_cast<eprosima::fastdds::dds::TopicDataType*>(new autotrans::msg::MotorCommandPubSubType())
+                         : new autotrans::msg::VehicleStatePubSubType());
   type.register_type(participant);
-  auto* topic = participant->create_topic(argv[1], type.get_type_name(), TOPIC_QOS_DEFAULT);
+  auto* topic = participant->create_topic(topic_name, type.get_type_name(), TOPIC_QOS_DEFAULT);
   auto* publisher = participant->create_publisher(PUBLISHER_QOS_DEFAULT);
   auto* writer = publisher->create_datawriter(
       topic, autotrans::runtime::writer_qos(autotrans::runtime::QosProfile::Command, false));
@@ -42,14 +47,22 @@ int main(int argc, char** argv) {
     return 1;
   }
   uint64_t seq = 0;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < bad + good; ++i) {
-    autotrans::msg::VehicleState state;
-    state.header().seq(++seq);
-    state.quad_attitude().w(1.0);
-    state.cable_direction().z(-1.0);
-    state.quad_position().x(static_cast<double>(i));
-    if (i < bad) state.payload_velocity().z(std::numeric_limits<double>::quiet_NaN());
-    writer->write(&state);
+    if (motor) {
+      autotrans::msg::MotorCommand command;
+      command.header().seq(++seq);
+      command.rotor_speeds({2000.0, i < bad ? nan : 2000.0, 2000.0, 2000.0});
+      writer->write(&command);
+    } else {
+      autotrans::msg::VehicleState state;
+      state.header().seq(++seq);
+      state.quad_attitude().w(1.0);
+      state.cable_direction().z(-1.0);
+      state.quad_position().x(static_cast<double>(i));
+      if (i < bad) state.payload_velocity().z(nan);
+      writer->write(&state);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));

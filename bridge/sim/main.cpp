@@ -1,0 +1,195 @@
+// autotrans-sim-bridge: the simulator on the bus, in place of a hardware bridge.
+// It is the clock master: in lockstep every step waits for the participants due at
+// it (docs/lockstep.md); in real time it steps on the wall clock and waits for
+// nobody. It reads `motor_command` (the last valid one is kept: a sample with
+// non-finite values is dropped and counted by the runtime) and publishes
+// `ground_truth`, `state`, `imu`, `cable_imu`, `rotor_speeds` and `clock`.
+//
+//   autotrans-sim-bridge --scenario FILE [--duration S] [--lockstep --participants uav0/indi,...]
+//                        [--set key=value ...] [--log truth.csv] [runtime flags]
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "autotrans/runtime/lockstep.hpp"
+#include "autotrans/runtime/node.hpp"
+#include "autotrans/scenario/scenario.hpp"
+#include "autotrans/sim/crash.hpp"
+#include "autotrans/sim/truth_log.hpp"
+#include "messages.hpp"
+
+using namespace autotrans;
+using runtime::ConfigError;
+using runtime::QosProfile;
+
+namespace {
+
+struct BridgeOptions {
+  std::string scenario;
+  double duration = 0;  // 0: until stopped
+  bool lockstep = false;
+  std::vector<std::string> participants;
+  std::vector<std::string> sets;
+  std::string log;
+  double ground_truth_rate_hz = 1000;
+};
+
+BridgeOptions parse(std::vector<std::string>& args) {
+  BridgeOptions options;
+  std::vector<std::string> rest;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& flag = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw ConfigError("", 0, flag, "needs a value");
+      return args[++i];
+    };
+    if (flag == "--scenario") {
+      options.scenario = value();
+    } else if (flag == "--duration") {
+      options.duration = std::stod(value());
+    } else if (flag == "--lockstep") {
+      options.lockstep = true;
+    } else if (flag == "--participants") {
+      std::stringstream list(value());
+      for (std::string name; std::getline(list, name, ',');)
+        if (!name.empty()) options.participants.push_back(name);
+    } else if (flag == "--set") {
+      options.sets.push_back(value());
+    } else if (flag == "--log") {
+      options.log = value();
+    } else if (flag == "--ground-truth-rate") {
+      options.ground_truth_rate_hz = std::stod(value());
+    } else {
+      rest.push_back(flag);
+    }
+  }
+  args = rest;
+  if (options.scenario.empty()) throw ConfigError("", 0, "--scenario", "required");
+  if (!(options.duration >= 0)) throw ConfigError("", 0, "--duration", "must not be negative");
+  return options;
+}
+
+int run(std::vector<std::string> args) {
+  BridgeOptions bridge = parse(args);
+  auto node_options = runtime::node_options_from_args("sim", args);
+  if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
+  node_options.clock = runtime::ClockSource::Master;
+  node_options.lockstep = bridge.lockstep;
+
+  scenario::Scenario world;
+  try {
+    world = scenario::load_scenario(bridge.scenario);
+  } catch (const scenario::ScenarioError& error) {
+    throw ConfigError(error.file(), error.line(), error.key(), error.what());
+  }
+  runtime::Params vehicle_params(sim::vehicle_schema()), sim_params(sim::sim_schema());
+  vehicle_params.load_file(runtime::config_dir() + "/vehicle.yaml");
+  sim_params.load_file(runtime::config_dir() + "/sim.yaml");
+  for (const auto& assignment : bridge.sets) {
+    if (assignment.rfind("vehicle.", 0) == 0) {
+      vehicle_params.set_from_string(assignment.substr(8), "--set");
+    } else {
+      sim_params.set_from_string(assignment, "--set");
+    }
+  }
+  sim::Simulator simulator(sim::vehicle_from(vehicle_params), sim::sim_from(sim_params));
+  const sim::CrashDetector crashes(world, simulator.true_vehicle());
+  simulator.reset(world.start.payload, world.start.yaw);
+  const double step = simulator.params().step;
+  const auto truth_every = static_cast<uint64_t>(std::max(1.0, std::round(1.0 / (bridge.ground_truth_rate_hz * step))));
+
+  runtime::Node node(node_options);
+  auto truth_pub = node.publisher<msg::VehicleState>(node.ns("ground_truth"), QosProfile::Sensor);
+  auto state_pub = node.publisher<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto imu_pub = node.publisher<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
+  auto cable_imu_pub = node.publisher<msg::ImuSample>(node.ns("cable_imu"), QosProfile::Sensor);
+  auto rotor_pub = node.publisher<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
+  auto motor_commands = node.subscribe<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  runtime::LockstepMaster master(node, std::chrono::nanoseconds(bridge::to_ns(step)), bridge.lockstep,
+                                 bridge.participants,
+                                 std::chrono::nanoseconds(bridge::to_ns(node_options.lockstep_timeout_s)));
+  if (bridge.lockstep && !master.wait_for_participants(std::chrono::seconds(60))) {
+    std::string missing;
+    for (const auto& name : master.missing()) missing += " " + name;
+    spdlog::error("lockstep participants did not join within 60 s:{}", missing);
+    return 1;
+  }
+  std::unique_ptr<sim::TruthLog> log;
+  if (!bridge.log.empty())
+    log = std::make_unique<sim::TruthLog>(bridge.log, "[vehicle]\n" + vehicle_params.describe() + "[sim]\n" +
+                                                          sim_params.describe());
+  node.set_state(msg::PARTICIPANT_RUNNING, "simulating " + world.name);
+  spdlog::info("simulating '{}' {} at {} Hz", world.name, bridge.lockstep ? "in lockstep" : "in real time", 1.0 / step);
+
+  const auto start = std::chrono::steady_clock::now();
+  uint64_t incomplete = 0;
+  std::optional<sim::Crash> crash;
+  const uint64_t last_step = bridge.duration > 0 ? static_cast<uint64_t>(std::llround(bridge.duration / step))
+                                                 : std::numeric_limits<uint64_t>::max();
+  for (uint64_t k = 0; k < last_step && !node.stopping(); ++k) {
+    const double t = simulator.time();
+    // Ground truth of time t, then the clock of step k, then the commands answering
+    // it. Sensors sample time t inside step() and are published after it: they are
+    // delivered with the next step's clock (one step of transport latency).
+    if (k % truth_every == 0) {
+      auto truth = bridge::to_msg(simulator.truth());
+      truth_pub->publish(truth);
+    }
+    if (!bridge.lockstep) std::this_thread::sleep_until(start + std::chrono::nanoseconds(bridge::to_ns(t)));
+    if (!master.step(k).complete) ++incomplete;
+    if (auto command = motor_commands->latest()) {
+      const auto& n = command->rotor_speeds();
+      simulator.set_rotor_command(Eigen::Vector4d(n[0], n[1], n[2], n[3]));
+    }
+    const sim::StepOutput out = simulator.step();
+    node.set_time_ns(bridge::to_ns(simulator.time()));
+    if (out.imu) {
+      auto m = bridge::to_msg(*out.imu, t, "body");
+      imu_pub->publish(m);
+    }
+    if (out.cable_imu) {
+      auto m = bridge::to_msg(*out.cable_imu, t, "cable");
+      cable_imu_pub->publish(m);
+    }
+    if (out.rotor_speeds) {
+      auto m = bridge::to_msg(*out.rotor_speeds, t);
+      rotor_pub->publish(m);
+    }
+    if (out.state) {
+      auto m = bridge::to_msg(*out.state);
+      state_pub->publish(m);
+    }
+    if (log) log->write(simulator.time(), simulator.physics().state(), out.physics.tension);
+    crash = crashes.check(simulator.physics());
+    if (crash) break;
+  }
+  if (log) log->close();
+  if (crash) {
+    const std::string what = "crash at t = " + std::to_string(simulator.time()) + " s: " + crash->body + " touched " +
+                             crash->obstacle;
+    spdlog::error("{} at ({:.3f}, {:.3f}, {:.3f})", what, crash->point.x(), crash->point.y(), crash->point.z());
+    node.set_state(msg::PARTICIPANT_DEGRADED, what);
+    return 3;
+  }
+  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected\n",
+              static_cast<unsigned long long>(simulator.steps()), simulator.time(),
+              static_cast<unsigned long long>(incomplete), static_cast<unsigned long long>(motor_commands->rejected()));
+  return incomplete == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    return run(args);
+  } catch (const ConfigError& error) {
+    std::fprintf(stderr, "autotrans-sim-bridge: %s\n", error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "autotrans-sim-bridge: %s\n", error.what());
+    return 1;
+  }
+}
