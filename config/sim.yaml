@@ -47,3 +47,16 @@ mocap:                        # the `state` topic: motion capture of quadrotor a
   velocity_noise: 0.01        # m/s
   attitude_noise_deg: 0.2
   latency_s: 0.004
+depth:                        # depth camera on the quadrotor (about a RealSense D435, reduced resolution)
+  rate_hz: 20
+  width: 160
+  height: 120
+  fov_h_deg: 87.0
+  fov_v_deg: 58.0
+  min_range: 0.2              # m
+  max_range: 8.0              # m
+  noise_coefficient: 0.005    # range noise sigma = c r^2, 1/m
+  position_x: 0.12            # camera position in the body frame, m
+  position_y: 0.0
+  position_z: 0.02
+  pitch_deg: 0.0              # pitched down, degrees

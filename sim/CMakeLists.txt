@@ -1,6 +1,7 @@
 # Physics of the quadrotor, cable and payload; no DDS inside.
 add_library(autotrans_sim STATIC
   src/crash.cpp
+  src/depth_camera.cpp
   src/disturbances.cpp
   src/physics.cpp
   src/rotor_model.cpp
@@ -15,7 +16,7 @@ target_link_libraries(autotrans_sim PUBLIC autotrans_params autotrans_scenario E
 target_compile_options(autotrans_sim PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)
-  add_executable(sim_unit_tests tests/physics_test.cpp tests/vehicle_test.cpp tests/sensors_test.cpp)
+  add_executable(sim_unit_tests tests/physics_test.cpp tests/vehicle_test.cpp tests/sensors_test.cpp tests/depth_camera_test.cpp)
   target_link_libraries(sim_unit_tests PRIVATE autotrans_sim GTest::gtest_main)
   target_compile_options(sim_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(sim_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

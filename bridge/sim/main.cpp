@@ -3,7 +3,7 @@
 // it (docs/lockstep.md); in real time it steps on the wall clock and waits for
 // nobody. It reads `motor_command` (the last valid one is kept: a sample with
 // non-finite values is dropped and counted by the runtime) and publishes
-// `ground_truth`, `state`, `imu`, `cable_imu`, `rotor_speeds` and `clock`.
+// `ground_truth`, `state`, `imu`, `cable_imu`, `rotor_speeds`, `depth_points` and `clock`.
 //
 //   autotrans-sim-bridge --scenario FILE [--duration S] [--lockstep --participants uav0/indi,...]
 //                        [--set key=value ...] [--log truth.csv] [runtime flags]
@@ -106,6 +106,10 @@ int run(std::vector<std::string> args) {
   auto imu_pub = node.publisher<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
   auto cable_imu_pub = node.publisher<msg::ImuSample>(node.ns("cable_imu"), QosProfile::Sensor);
   auto rotor_pub = node.publisher<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
+  auto depth_pub = node.publisher<msg::PointCloud>(node.ns("depth_points"), QosProfile::Sensor);
+  sim::DepthCamera camera(simulator.params().depth, simulator.params().seed * 8 + 4);
+  const auto depth_every = static_cast<uint64_t>(std::llround(1.0 / (simulator.params().depth.rate_hz * step)));
+  sim::DepthFrame frame;
   auto motor_commands = node.subscribe<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
   runtime::LockstepMaster master(node, std::chrono::nanoseconds(bridge::to_ns(step)), bridge.lockstep,
                                  bridge.participants,
@@ -160,6 +164,19 @@ int run(std::vector<std::string> args) {
     if (out.state) {
       auto m = bridge::to_msg(*out.state);
       state_pub->publish(m);
+    }
+    if (k % depth_every == 0) {
+      const auto& s = simulator.physics().state();
+      camera.capture(crashes.world(), s.quad_position, s.quad_attitude, frame);
+      msg::PointCloud cloud;
+      cloud.header().stamp_ns(bridge::to_ns(simulator.time()));
+      cloud.header().frame_id("sensor");
+      cloud.sensor_position(bridge::to_msg(frame.sensor_position));
+      cloud.sensor_attitude(runtime::quaternion(frame.sensor_attitude.w(), frame.sensor_attitude.x(),
+                                                frame.sensor_attitude.y(), frame.sensor_attitude.z()));
+      cloud.max_range(static_cast<float>(camera.params().max_range));
+      cloud.points_xyz(frame.points_xyz);
+      depth_pub->publish(cloud);
     }
     if (log) log->write(simulator.time(), simulator.physics().state(), out.physics.tension);
     crash = crashes.check(simulator.physics());

@@ -75,6 +75,7 @@ then Cyclone DDS's ddsperf ping/pong with a payload of the same serialized size.
                  same: both on one CPU; none: not pinned. Applies to ddsperf too.
   --qos NAME     command (default: reliable, keep last 4) or sensor (best effort;
                  ddsperf then runs with -u)
+ddsperf is $AUTOTRANS_DDSPERF when set, else the one on PATH, else /usr/bin/ddsperf.
 Exit status: 0 measured (targets are reported, not asserted), 1 could not
 measure, 2 bad input.
 )";
@@ -860,7 +861,8 @@ int bench_dds(std::vector<std::string> args) {
   const std::string transport_text =
       options.transport == "udp"
           ? "Fast DDS " FASTRTPS_VERSION_STR ", UDPv4 only (--transport udp)"
-          : "Fast DDS " FASTRTPS_VERSION_STR ", builtin transports: shared memory + UDPv4 (one host: data over shared memory)";
+          : "Fast DDS " FASTRTPS_VERSION_STR
+            ", builtin transports: shared memory + UDPv4 (one host: data over shared memory)";
   const Machine machine = describe_machine();
   const msg::VehicleState sample = bench_sample();
   const uint32_t wire_size = serialized_size(sample);
@@ -885,11 +887,11 @@ int bench_dds(std::vector<std::string> args) {
               transport_text.c_str(), qos_text.c_str(), ping_topic(session).c_str(), pong_topic(session).c_str(),
               options.domain_id, static_cast<unsigned long long>(samples), static_cast<unsigned long long>(warmup));
   if (program)
-    std::printf("ddsperf:   %s: Cyclone DDS, UDPv4 on lo (CYCLONEDDS_URI selects lo; Cyclone's shared memory is off),\n"
-                "           KS topic of %u bytes, %s, keep last 1. The pong echoes from its listener; the ping sends\n"
-                "           the next ping from its listener (\"listener\", ddsperf's default) or from a thread woken by\n"
-                "           a waitset (\"waitset\"). ddsperf prints half round trips each second: shown doubled,\n"
-                "           count-weighted over the seconds after the first.\n",
+    std::printf("ddsperf:   %s: Cyclone DDS, UDPv4 on lo (CYCLONEDDS_URI selects lo; Cyclone's shared\n"
+                "           memory is off), KS topic of %u bytes, %s, keep last 1. The pong echoes from its\n"
+                "           listener; the ping sends the next ping from its listener (\"listener\", ddsperf's\n"
+                "           default) or from a thread woken by a waitset (\"waitset\"). ddsperf prints half round\n"
+                "           trips each second: shown doubled, count-weighted over the seconds after the first.\n",
                 program->c_str(), payload_size, best_effort ? "best effort (-u)" : "reliable");
   std::fflush(stdout);
 

@@ -6,7 +6,8 @@ add_library(autotrans_scenario STATIC
   src/scenario.cpp
   src/world.cpp
   src/geometry.cpp
-  src/bvh.cpp)
+  src/bvh.cpp
+  src/voxel_grid.cpp)
 target_include_directories(autotrans_scenario PUBLIC include PRIVATE src)
 target_include_directories(autotrans_scenario SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(autotrans_scenario PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${OCTOMAP_LIBRARIES})

@@ -47,6 +47,7 @@ runtime::ParamSchema sim_schema() {
       .number("mocap.velocity_noise", 0.01, -big, big, "m/s per axis")
       .number("mocap.attitude_noise_deg", 0.2, -big, big, "degrees per axis")
       .number("mocap.latency_s", 0.004, -big, big, "s");
+  add_depth_schema(s);
   return s;
 }
 
@@ -105,6 +106,7 @@ SimParams sim_from(const runtime::Params& p) {
   s.mocap.velocity_noise = non_negative("mocap.velocity_noise");
   s.mocap.attitude_noise = non_negative("mocap.attitude_noise_deg") * M_PI / 180.0;
   s.mocap.latency = non_negative("mocap.latency_s");
+  s.depth = depth_from(p, s.step);
   return s;
 }
 

@@ -39,10 +39,10 @@ Simulator::Simulator(const VehicleParams& nominal, const SimParams& params)
       true_vehicle_(make_true_vehicle(nominal, params)),
       physics_(true_vehicle_, params.aero),
       // Independent streams per random process, all from one seed.
-      wind_(params.wind, params.seed * 4 + 0),
-      imu_(params.imu, params.seed * 4 + 1),
-      cable_imu_(params.cable_imu, params.seed * 4 + 2),
-      random_(params.seed * 4 + 3),
+      wind_(params.wind, params.seed * 8 + 0),
+      imu_(params.imu, params.seed * 8 + 1),
+      cable_imu_(params.cable_imu, params.seed * 8 + 2),
+      random_(params.seed * 8 + 3),
       mocap_delay_(delay_steps(params.mocap.latency, params.step)),
       rotor_delay_(delay_steps(params.rotor_telemetry.delay, params.step)) {
   mass_added_ = params.added_mass_time <= 0;

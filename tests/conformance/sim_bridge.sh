@@ -34,6 +34,7 @@ PY
 bridge=$!
 "$AUTOTRANS" topic hz uav0/state --duration 3 > "$WORK/state_hz.txt" &
 "$AUTOTRANS" topic hz uav0/imu --duration 3 > "$WORK/imu_hz.txt" &
+timeout 4 "$AUTOTRANS" topic echo uav0/depth_points -n 1 > "$WORK/depth.yaml" &
 sleep 1
 "$BIN/raw_publisher" uav0/motor_command 5 0 > /dev/null 2>&1 || true
 wait $bridge || true
@@ -42,6 +43,14 @@ state_rate=$(rate_of "$WORK/state_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt
 check "state at ${state_rate:-?} Hz (configured 200)" python3 -c "import sys; sys.exit(0 if abs(float('${state_rate:-0}') - 200) < 20 else 1)"
 check "imu at ${imu_rate:-?} Hz (configured 500)" python3 -c "import sys; sys.exit(0 if abs(float('${imu_rate:-0}') - 500) < 50 else 1)"
 cat "$WORK/rt.out"
+check "a depth frame of the room arrived" python3 - "$WORK/depth.yaml" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+values = re.search(r"points_xyz: \[([^\]]*)\]", text)
+n = len(values.group(1).split(",")) // 3 if values else 0
+print(f"{n} points")
+sys.exit(0 if n > 1000 else 1)
+PY
 check "the 5 NaN motor commands were rejected and counted" grep -q "5 motor commands rejected" "$WORK/rt.out"
 check "and the simulation went on to the end" grep -q "^sim: 6000 steps" "$WORK/rt.out"
 finish

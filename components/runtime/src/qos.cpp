@@ -58,6 +58,16 @@ DataWriterQos writer_qos(QosProfile profile, bool lockstep) {
   qos.history().depth = policy.writer_depth;
   // Samples of unbounded types (point clouds, maps) are sized per sample.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (policy.reliable) {
+    // Heartbeats every 100 ms instead of 3 s: readers of other DDS implementations
+    // acknowledge on heartbeats, and flush() waits for those acknowledgements.
+    qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+    // Ignore negative acknowledgements for 1 ms after a send: the immediate ACKNACK
+    // of a reader that already has the sample otherwise wakes the writer's event
+    // thread on every write and roughly doubles the round trip (docs/benchmarks.md).
+    // A genuine loss is still repaired, at most 1 ms later.
+    qos.reliable_writer_qos().times.nackSupressionDuration = eprosima::fastrtps::Duration_t(0, 1000000);
+  }
   return qos;
 }
 

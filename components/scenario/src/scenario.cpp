@@ -320,14 +320,14 @@ void check_scenario(const Scenario& scenario, const std::string& file,
       positive(sphere->radius, path + ".radius");
     } else if (const auto* octomap = std::get_if<OctomapFile>(&obstacle)) {
       finite(octomap->offset, path + ".offset");
-      const fs::path file(octomap->file);
-      const std::string extension = file.extension().string();
+      const fs::path octree(octomap->file);
+      const std::string extension = octree.extension().string();
       if (extension != ".bt" && extension != ".ot") {
         fail(path + ".file", "expected an OcTree file ending in .bt or .ot, got '" +
                                  octomap->file + "'");
       }
       std::error_code error;
-      if (!fs::is_regular_file(file, error)) fail(path + ".file", "no such file: " + octomap->file);
+      if (!fs::is_regular_file(octree, error)) fail(path + ".file", "no such file: " + octomap->file);
     }
   }
 }
@@ -378,6 +378,12 @@ ScenarioError::ScenarioError(std::string file, int line, std::string key,
       file_(std::move(file)),
       line_(line),
       key_(std::move(key)) {}
+
+Obstacle::Obstacle(const Obstacle& other) = default;
+Obstacle::Obstacle(Obstacle&& other) noexcept = default;
+Obstacle& Obstacle::operator=(const Obstacle& other) = default;
+Obstacle& Obstacle::operator=(Obstacle&& other) noexcept = default;
+Obstacle::~Obstacle() = default;
 
 const char* kind_name(const Obstacle& obstacle) {
   switch (obstacle.index()) {

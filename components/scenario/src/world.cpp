@@ -11,6 +11,7 @@
 
 #include "bvh.hpp"
 #include "geometry.hpp"
+#include "voxel_grid.hpp"
 
 namespace autotrans::scenario {
 
@@ -119,7 +120,8 @@ void add_occupied_leaves(const Tree& tree, std::uint32_t obstacle, const Vector3
   }
 }
 
-void load_octomap(const OctomapFile& octomap, std::uint32_t obstacle, std::vector<Leaf>& leaves) {
+// Appends the occupied leaves; returns the tree's resolution (m).
+double load_octomap(const OctomapFile& octomap, std::uint32_t obstacle, std::vector<Leaf>& leaves) {
   const std::string key = "obstacles[" + std::to_string(obstacle) + "].octomap.file";
   const std::string extension = std::filesystem::path(octomap.file).extension().string();
   if (extension == ".bt") {
@@ -128,7 +130,7 @@ void load_octomap(const OctomapFile& octomap, std::uint32_t obstacle, std::vecto
       throw ScenarioError(octomap.file, 0, key, "cannot read a binary OcTree (.bt)");
     }
     add_occupied_leaves(tree, obstacle, octomap.offset, leaves);
-    return;
+    return tree.getResolution();
   }
   std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::read(octomap.file));
   if (!tree) throw ScenarioError(octomap.file, 0, key, "cannot read an OcTree (.ot)");
@@ -143,6 +145,7 @@ void load_octomap(const OctomapFile& octomap, std::uint32_t obstacle, std::vecto
                         "unsupported tree type '" + tree->getTreeType() +
                             "' (expected OcTree, ColorOcTree or OcTreeStamped)");
   }
+  return tree->getResolution();
 }
 
 // Which solid a query ended on.
@@ -168,6 +171,7 @@ struct World::Impl {
   Bvh solid_tree;
   std::vector<Leaf> leaves;
   Bvh leaf_tree;
+  std::vector<VoxelGrid> grids;  // one per octomap obstacle with leaves, for rays
 
   // Outside the bounds is solid: sd = -sd_box(bounds).
   double bounds_signed_distance(const Vector3d& p) const {
@@ -266,15 +270,13 @@ struct World::Impl {
         hit = true;
       }
     });
-    leaf_tree.best_first(best, node_bound, [&](std::uint32_t i, double& current) {
-      const Leaf& leaf = leaves[i];
-      double t_in = 0.0, t_out = 0.0, t = 0.0;
-      if (geometry::box_ray_interval(o - leaf.center, d, Vector3d::Constant(leaf.half), t_in, t_out) &&
-          geometry::first_hit(t_in, t_out, t) && t <= current) {
-        current = t;
+    for (const VoxelGrid& grid : grids) {
+      double t = 0.0;
+      if (grid.raycast(o, d, inv, best, t) && t <= best) {
+        best = t;
         hit = true;
       }
-    });
+    }
     if (!hit) return std::nullopt;
     return best;
   }
@@ -359,7 +361,17 @@ World::World(Scenario scenario) {
       impl->solids.push_back({Solid::Shape::Sphere, index, sphere->center,
                               Vector3d::Constant(sphere->radius)});
     } else if (const auto* octomap = std::get_if<OctomapFile>(&obstacle)) {
-      load_octomap(*octomap, index, impl->leaves);
+      const std::size_t first = impl->leaves.size();
+      const double resolution = load_octomap(*octomap, index, impl->leaves);
+      if (impl->leaves.size() > first) {
+        std::vector<Aabb> cubes;
+        cubes.reserve(impl->leaves.size() - first);
+        for (std::size_t i = first; i < impl->leaves.size(); ++i) {
+          const Leaf& leaf = impl->leaves[i];
+          cubes.push_back({leaf.center.array() - leaf.half, leaf.center.array() + leaf.half});
+        }
+        impl->grids.emplace_back(cubes, resolution);
+      }
     }
   }
   std::vector<Aabb> boxes;

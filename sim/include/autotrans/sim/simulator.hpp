@@ -10,6 +10,7 @@
 #include <string>
 
 #include "autotrans/runtime/params.hpp"
+#include "autotrans/sim/depth_camera.hpp"
 #include "autotrans/sim/disturbances.hpp"
 #include "autotrans/sim/physics.hpp"
 #include "autotrans/sim/sensors.hpp"
@@ -43,6 +44,7 @@ struct SimParams {
   ImuNoise imu, cable_imu;
   RotorTelemetryNoise rotor_telemetry;
   MocapNoise mocap;
+  DepthCameraParams depth;
 };
 
 runtime::ParamSchema sim_schema();

@@ -102,7 +102,18 @@ struct OctomapFile {
   bool operator==(const OctomapFile&) const = default;
 };
 
-using Obstacle = std::variant<AxisAlignedBox, TurnedBox, Cylinder, Sphere, OctomapFile>;
+// One obstacle item: a std::variant (std::visit, std::get_if, index() work as usual).
+// A class rather than an alias only so that its copy and move are compiled out of
+// line: GCC 12 reports false -Wmaybe-uninitialized when a caller's push_back moves
+// an inlined five-way variant.
+struct Obstacle : std::variant<AxisAlignedBox, TurnedBox, Cylinder, Sphere, OctomapFile> {
+  using variant::variant;
+  Obstacle(const Obstacle& other);
+  Obstacle(Obstacle&& other) noexcept;
+  Obstacle& operator=(const Obstacle& other);
+  Obstacle& operator=(Obstacle&& other) noexcept;
+  ~Obstacle();
+};
 
 // "box", "cylinder", "sphere" or "octomap": the obstacle's key in the file.
 const char* kind_name(const Obstacle& obstacle);
