@@ -37,6 +37,21 @@ if(AUTOTRANS_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
+# autotrans_unit_test(<name> SOURCES a_test.cpp ... LIBS lib ...): one GoogleTest
+# executable whose tests ctest discovers under the label "unit". A no-op when
+# tests are off, so components call it unconditionally.
+function(autotrans_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT AUTOTRANS_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${AUTOTRANS_WARNINGS})
+  target_compile_definitions(${name} PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
 add_subdirectory(idl)
 add_subdirectory(components)
 add_subdirectory(sim)

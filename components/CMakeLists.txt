@@ -1,3 +1,8 @@
 add_subdirectory(scenario)
 add_subdirectory(runtime)
+add_subdirectory(optim)
+add_subdirectory(planner)
+add_subdirectory(nmpc)
+add_subdirectory(estimator)
+add_subdirectory(indi)
 add_subdirectory(cli)

@@ -17,7 +17,6 @@
 
 #include "autotrans/scenario/world.hpp"
 
-extern long g_steps, g_jumps, g_rays;
 namespace {
 
 using autotrans::scenario::World;
@@ -222,6 +221,5 @@ int main(int argc, char** argv) {
                 100.0 * stats.hit_fraction, stats.mean_depth);
     report_queries("geb079", world, lo, hi, rng);
   }
-  extern long g_steps, g_jumps, g_rays; std::printf("steps/ray %.1f jumps/ray %.1f\n", double(g_steps)/g_rays, double(g_jumps)/g_rays);
   return 0;
 }

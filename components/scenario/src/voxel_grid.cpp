@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-long g_steps=0, g_jumps=0, g_rays=0;
 namespace autotrans::scenario {
 
 namespace {
@@ -58,7 +57,8 @@ void chessboard_distance_transform(std::vector<std::uint8_t>& cells, const std::
       for (std::ptrdiff_t i = 0; i < size[0]; ++i) cells[cell(i, j, k)] = padded[static_cast<std::size_t>(at(i, j, k))];
 }
 
-VoxelGrid::VoxelGrid(const std::vector<Aabb>& cubes, double resolution) : resolution_(resolution) {
+VoxelGrid::VoxelGrid(const std::vector<Aabb>& cubes, double resolution)
+    : resolution_(resolution), inv_resolution_(1.0 / resolution) {
   if (cubes.empty() || !(resolution > 0.0)) throw std::invalid_argument("VoxelGrid: no cubes");
   Eigen::Vector3d lo = cubes.front().lo, hi = cubes.front().hi;
   for (const Aabb& cube : cubes) {
@@ -83,81 +83,63 @@ VoxelGrid::VoxelGrid(const std::vector<Aabb>& cubes, double resolution) : resolu
   chessboard_distance_transform(free_, size_);
 }
 
-bool VoxelGrid::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d,
-                        double t_max, double& t_hit) const {
+bool VoxelGrid::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max,
+                        double& t_hit) const {
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  // Clip the ray to the grid's box.
+  // Voxel coordinates: u(t) = u0 + t du, voxel idx spans [idx, idx + 1) on each axis.
+  double u0[3], du[3], inv[3], never[3];
+  int step[3], side[3], n[3];
   double t0 = 0.0, t1 = t_max;
   for (int i = 0; i < 3; ++i) {
-    const double lo = origin_[i], hi = origin_[i] + size_[static_cast<std::size_t>(i)] * resolution_;
-    if (d[i] == 0.0) {
-      if (o[i] < lo || o[i] > hi) return false;
+    n[i] = size_[static_cast<std::size_t>(i)];
+    u0[i] = (o[i] - origin_[i]) * inv_resolution_;
+    du[i] = d[i] * inv_resolution_;
+    step[i] = d[i] > 0.0 ? 1 : (d[i] < 0.0 ? -1 : 0);
+    side[i] = d[i] > 0.0 ? 1 : 0;
+    // t of plane P on axis i: (P - u0) inv + never; never is infinite where the ray
+    // is parallel to the planes (and inv 0 there, so no 0 * inf).
+    inv[i] = step[i] == 0 ? 0.0 : 1.0 / du[i];
+    never[i] = step[i] == 0 ? kInfinity : 0.0;
+    // Clip to the grid's box [0, n].
+    if (step[i] == 0) {
+      if (u0[i] < 0.0 || u0[i] > n[i]) return false;
       continue;
     }
-    double ta = (lo - o[i]) * inv_d[i], tb = (hi - o[i]) * inv_d[i];
+    double ta = -u0[i] * inv[i], tb = (n[i] - u0[i]) * inv[i];
     if (ta > tb) std::swap(ta, tb);
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
   if (t0 > t1) return false;
 
-  int idx[3], step[3], n[3];
-  double next[3];
+  int idx[3];
   for (int i = 0; i < 3; ++i) {
-    n[i] = size_[static_cast<std::size_t>(i)];
-    const double u = (o[i] + t0 * d[i] - origin_[i]) / resolution_;
-    idx[i] = std::clamp(static_cast<int>(std::floor(u)), 0, n[i] - 1);
-    step[i] = d[i] > 0.0 ? 1 : (d[i] < 0.0 ? -1 : 0);
+    // Truncation is floor here: clamped below at 0.
+    idx[i] = std::clamp(static_cast<int>(u0[i] + t0 * du[i]), 0, n[i] - 1);
   }
-  // Parameter at which the ray leaves voxel idx across axis i.
-  const auto boundary = [&](int i) {
-    if (step[i] == 0) return kInfinity;
-    return (origin_[i] + (idx[i] + (step[i] > 0 ? 1 : 0)) * resolution_ - o[i]) * inv_d[i];
-  };
-  for (int i = 0; i < 3; ++i) next[i] = boundary(i);
-
   double t = t0;
-  ++g_rays;
   for (;;) {
     const int k = free_[index(idx[0], idx[1], idx[2])];
     if (k == 0) {
       t_hit = t;
       return true;
     }
-    if (k == 1) {
-      ++g_steps;
-      const int axis = next[0] <= next[1] ? (next[0] <= next[2] ? 0 : 2) : (next[1] <= next[2] ? 1 : 2);
-      t = std::max(t, next[axis]);
-      if (t > t1) return false;
-      idx[axis] += step[axis];
-      if (idx[axis] < 0 || idx[axis] >= n[axis]) return false;
-      next[axis] = boundary(axis);
-      continue;
-    }
-    // Jump out of the free cube idx +- (k - 1) across its nearest face.
-    ++g_jumps; const int r = k - 1;
-    double exit = kInfinity;
-    int axis = 0;
-    for (int i = 0; i < 3; ++i) {
-      if (step[i] == 0) continue;
-      const int plane = step[i] > 0 ? idx[i] + r + 1 : idx[i] - r;
-      const double te = (origin_[i] + plane * resolution_ - o[i]) * inv_d[i];
-      if (te < exit) {
-        exit = te;
-        axis = i;
-      }
-    }
-    t = std::max(t, exit);
+    // The cube idx +- r is free; leave it across its nearest face (r = 0: one voxel
+    // step of the classic walk).
+    const int r = k - 1;
+    double exit[3];
+    for (int i = 0; i < 3; ++i) exit[i] = (idx[i] + side[i] + step[i] * r - u0[i]) * inv[i] + never[i];
+    const int axis = exit[0] <= exit[1] ? (exit[0] <= exit[2] ? 0 : 2) : (exit[1] <= exit[2] ? 1 : 2);
+    t = std::max(t, exit[axis]);
     if (t > t1) return false;
+    const int entered = idx[axis] + step[axis] * k;
+    if (entered < 0 || entered >= n[axis]) return false;
+    // Elsewhere the ray is still within the cube's extent (clamped against rounding).
     for (int i = 0; i < 3; ++i) {
-      if (i == axis) continue;
-      const double u = (o[i] + t * d[i] - origin_[i]) / resolution_;
-      const int cube_lo = std::max(idx[i] - r, 0), cube_hi = std::min(idx[i] + r, n[i] - 1);
-      idx[i] = std::clamp(static_cast<int>(std::floor(u)), cube_lo, cube_hi);
+      const int lo = std::max(idx[i] - r, 0), hi = std::min(idx[i] + r, n[i] - 1);
+      idx[i] = std::clamp(static_cast<int>(u0[i] + t * du[i]), lo, hi);
     }
-    idx[axis] += step[axis] * k;
-    if (idx[axis] < 0 || idx[axis] >= n[axis]) return false;
-    for (int i = 0; i < 3; ++i) next[i] = boundary(i);
+    idx[axis] = entered;
   }
 }
 

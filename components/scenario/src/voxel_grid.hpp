@@ -26,9 +26,7 @@ class VoxelGrid {
   VoxelGrid(const std::vector<Aabb>& cubes, double resolution);
 
   // First t in [0, t_max] at which o + t d is in an occupied voxel; false if none.
-  // inv_d: the componentwise inverse of d (infinite where d is 0).
-  bool raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d,
-               double t_max, double& t_hit) const;
+  bool raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_max, double& t_hit) const;
 
   const std::array<int, 3>& size() const { return size_; }
   // Chessboard distance of voxel (i, j, k) to the nearest occupied one, capped at 255.
@@ -45,6 +43,7 @@ class VoxelGrid {
 
   Eigen::Vector3d origin_;  // world position of the grid's lowest corner
   double resolution_;
+  double inv_resolution_;
   std::array<int, 3> size_;
   std::vector<std::uint8_t> free_;
 };

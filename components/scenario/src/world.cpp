@@ -255,11 +255,17 @@ struct World::Impl {
     }
     bool hit = exit <= max_range;
     double best = std::min(exit, max_range);
+    // Slab test per node: t = (plane - o) / d = plane * inv - o * inv, one fused
+    // multiply-add per plane.
     const Vector3d inv = d.cwiseInverse();
+    const Vector3d o_inv = o.cwiseProduct(inv);
     const auto node_bound = [&](const Bvh::Node& node) {
-      const Vector3d t1 = (node.lo - o).cwiseProduct(inv), t2 = (node.hi - o).cwiseProduct(inv);
-      const double t_in = std::max(t1.cwiseMin(t2).maxCoeff(), 0.0);
-      const double t_out = t1.cwiseMax(t2).minCoeff();
+      double t_in = 0.0, t_out = kInfinity;
+      for (int i = 0; i < 3; ++i) {
+        const double t1 = node.lo[i] * inv[i] - o_inv[i], t2 = node.hi[i] * inv[i] - o_inv[i];
+        t_in = std::max(t_in, std::min(t1, t2));
+        t_out = std::min(t_out, std::max(t1, t2));
+      }
       return t_in <= t_out ? t_in : kInfinity;
     };
     solid_tree.best_first(best, node_bound, [&](std::uint32_t i, double& current) {
@@ -272,7 +278,7 @@ struct World::Impl {
     });
     for (const VoxelGrid& grid : grids) {
       double t = 0.0;
-      if (grid.raycast(o, d, inv, best, t) && t <= best) {
+      if (grid.raycast(o, d, best, t) && t <= best) {
         best = t;
         hit = true;
       }

@@ -1,0 +1,7 @@
+# The planner: flatness map and penalties, MINCO trajectory class, ESDF,
+# kinodynamic A* front end. Each part is a small library with its tests beside it;
+# none of them uses DDS.
+add_subdirectory(flatness)
+add_subdirectory(minco)
+add_subdirectory(esdf)
+add_subdirectory(frontend)
