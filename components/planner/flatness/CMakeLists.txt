@@ -16,3 +16,11 @@ autotrans_unit_test(flatness_unit_tests
     tests/flatness_gradient_test.cpp
     tests/penalties_test.cpp
   LIBS autotrans_flatness)
+# Separate executable: it replaces global operator new to count allocations.
+autotrans_unit_test(flatness_allocation_tests
+  SOURCES tests/allocation_test.cpp
+  LIBS autotrans_flatness)
+
+add_executable(flatness_bench bench/flatness_bench.cpp)
+target_link_libraries(flatness_bench PRIVATE autotrans_flatness)
+target_compile_options(flatness_bench PRIVATE ${AUTOTRANS_WARNINGS})

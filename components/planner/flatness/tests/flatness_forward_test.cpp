@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -108,6 +109,17 @@ TEST(FlatnessForward, ForcesBalanceOnPayloadAndQuadrotor) {
                      s.cable_tension * s.cable_direction,
                  1e-11, "quadrotor balance");
     EXPECT_GT(s.cable_tension, 0.0);
+    // The paper's rigid-rod dynamics, eqs. (1) and (2):
+    //   (m_Q + m_L)(a_L + g e_z) = (rho . F - m_Q l |rho_dot|^2) rho
+    //   m_Q l rho_ddot + m_Q l |rho_dot|^2 rho = rho x (rho x F)
+    const double m_q = params.quadrotor_mass;
+    const double l = params.cable_length;
+    const Eigen::Vector3d& rho = s.cable_direction;
+    const double rate_sq = s.cable_direction_rate.squaredNorm();
+    expect_close((m_q + params.payload_mass) * (d.acceleration - gravity),
+                 (rho.dot(s.thrust_vector) - m_q * l * rate_sq) * rho, 1e-11, "eq. (1)");
+    expect_close(m_q * l * s.cable_direction_acceleration + m_q * l * rate_sq * rho,
+                 rho.cross(rho.cross(s.thrust_vector)), 1e-11, "eq. (2)");
   }
 }
 
@@ -156,7 +168,7 @@ TEST(FlatnessForward, AttitudeFollowsThrustAndYaw) {
     // psi is the yaw of the Z-X-Y Euler decomposition R = Rz(psi) Rx(roll) Ry(pitch):
     // R e_y = (-sin psi cos roll, cos psi cos roll, sin roll).
     const double heading = std::atan2(-rotation(0, 1), rotation(1, 1));
-    EXPECT_NEAR(std::remainder(heading - d.yaw, 2.0 * M_PI), 0.0, 1e-12);
+    EXPECT_NEAR(std::remainder(heading - d.yaw, 2.0 * std::numbers::pi), 0.0, 1e-12);
     // Equivalently y_B is perpendicular to x_C = (cos psi, sin psi, 0).
     EXPECT_NEAR(rotation.col(1).dot(Eigen::Vector3d(std::cos(d.yaw), std::sin(d.yaw), 0)), 0.0,
                 1e-12);

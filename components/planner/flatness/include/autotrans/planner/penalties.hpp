@@ -14,6 +14,7 @@
 //   cable taut     c = (-g + taut_margin) - a_L.z            m/s^2          eq. (21)
 // with F = f R e_z the thrust vector of FlatnessMap (depends on a_L, j_L, s_L).
 #include <Eigen/Core>
+#include <numbers>
 
 #include "autotrans/planner/flatness.hpp"
 
@@ -35,7 +36,7 @@ SmoothedL1 smoothed_l1(double violation, double smoothing);
 struct FeasibilityLimits {
   double thrust_min = 0.5;                        // N, collective thrust lower bound
   double thrust_max = 40.0;                       // N, collective thrust upper bound
-  double max_tilt = 60.0 * 3.14159265358979323846 / 180.0;  // rad, thrust axis from +z
+  double max_tilt = 60.0 * std::numbers::pi / 180.0;  // rad, thrust axis from +z
   double max_speed = 3.0;                         // m/s, payload speed
   double max_acceleration = 4.0;                  // m/s^2, payload acceleration
   double taut_margin = 0.5;                       // m/s^2, require a_L.z >= -g + taut_margin
