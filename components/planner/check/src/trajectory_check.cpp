@@ -1,0 +1,193 @@
+#include "autotrans/planner/trajectory_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace autotrans::planner {
+
+namespace {
+
+using Eigen::Vector3d;
+
+// Finite-difference step for the quadrotor's acceleration. Truncation error
+// h^2/12 |x_Q''''| stays below 1e-4 m/s^2 for |x_Q''''| up to 1e3 m/s^4; rounding
+// error eps |x| / h^2 about 1e-9 m/s^2.
+constexpr double kDifferenceStep = 1e-3;
+
+// Keeps the worst value of one kind of failure and when it first happened.
+struct Tracker {
+  const char* what;
+  const char* unit;
+  double limit;
+  bool failed = false;
+  double first_time = 0, worst = 0;
+
+  void violated(double t, double value, bool worse) {
+    if (!failed) {
+      failed = true;
+      first_time = t;
+      worst = value;
+    } else if (worse) {
+      worst = value;
+    }
+  }
+  void report(std::vector<std::string>& failures) const {
+    if (!failed) return;
+    char line[256];
+    std::snprintf(line, sizeof line, "%s: first at t = %.3f s, worst %.4g %s (limit %.4g %s)", what, first_time,
+                  worst, unit, limit, unit);
+    failures.emplace_back(line);
+  }
+};
+
+}  // namespace
+
+CheckLimits CheckLimits::for_scenario(const scenario::Scenario& scenario) {
+  CheckLimits limits;
+  limits.v_max = scenario.limits.v_max_or(limits.v_max);
+  limits.a_max = scenario.limits.a_max_or(limits.a_max);
+  return limits;
+}
+
+void CheckLimits::validate() const {
+  const auto positive = [](double value, const char* field) {
+    if (!(std::isfinite(value) && value > 0.0)) {
+      throw std::invalid_argument(std::string("CheckLimits.") + field + " must be positive and finite");
+    }
+  };
+  positive(quadrotor_mass, "quadrotor_mass");
+  positive(payload_mass, "payload_mass");
+  positive(cable_length, "cable_length");
+  positive(gravity, "gravity");
+  positive(quadrotor_radius, "quadrotor_radius");
+  positive(payload_radius, "payload_radius");
+  positive(thrust_min, "thrust_min");
+  positive(thrust_max, "thrust_max");
+  positive(tilt_max_deg, "tilt_max_deg");
+  positive(v_max, "v_max");
+  positive(a_max, "a_max");
+  positive(taut_margin, "taut_margin");
+  positive(sample_step, "sample_step");
+  positive(start_tolerance, "start_tolerance");
+  positive(goal_position_tolerance, "goal_position_tolerance");
+  positive(goal_speed_tolerance, "goal_speed_tolerance");
+  positive(goal_acceleration_tolerance, "goal_acceleration_tolerance");
+  if (!(thrust_min < thrust_max)) throw std::invalid_argument("CheckLimits.thrust_min must be below thrust_max");
+  if (!(tolerance >= 0.0 && tolerance < 1.0)) throw std::invalid_argument("CheckLimits.tolerance must be in [0, 1)");
+}
+
+CheckReport check_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
+                             const CheckLimits& limits) {
+  limits.validate();
+  CheckReport report;
+  if (trajectory.empty()) {
+    report.failures.emplace_back("the trajectory has no pieces");
+    return report;
+  }
+  const scenario::Scenario& problem = world.scenario();
+  const double g = limits.gravity, l = limits.cable_length, slack = 1.0 + limits.tolerance;
+  const Vector3d up = Vector3d::UnitZ();
+
+  // 1. Start at rest at start.payload, end at rest near goal.payload.
+  const double duration = trajectory.duration();
+  const double start_error = (trajectory.position(0.0) - problem.start.payload).norm();
+  const double start_speed = trajectory.derivative(0.0, 1).norm();
+  const double start_acceleration = trajectory.derivative(0.0, 2).norm();
+  char line[256];
+  if (start_error > limits.start_tolerance || start_speed > limits.start_tolerance ||
+      start_acceleration > limits.start_tolerance) {
+    std::snprintf(line, sizeof line, "does not start at rest at start.payload: %.4g m away, %.4g m/s, %.4g m/s^2",
+                  start_error, start_speed, start_acceleration);
+    report.failures.emplace_back(line);
+  }
+  const double goal_error = (trajectory.position(duration) - problem.goal.payload).norm();
+  const double goal_speed = trajectory.derivative(duration, 1).norm();
+  const double goal_acceleration = trajectory.derivative(duration, 2).norm();
+  if (goal_error > limits.goal_position_tolerance || goal_speed > limits.goal_speed_tolerance ||
+      goal_acceleration > limits.goal_acceleration_tolerance) {
+    std::snprintf(line, sizeof line, "does not end at rest at goal.payload: %.4g m away, %.4g m/s, %.4g m/s^2",
+                  goal_error, goal_speed, goal_acceleration);
+    report.failures.emplace_back(line);
+  }
+
+  // 2 and 3, sampled.
+  Tracker payload_contact{"payload sphere touches a solid", "m clearance", 0.0};
+  Tracker cable_contact{"cable touches a solid", "m clearance", 0.0};
+  Tracker quadrotor_contact{"quadrotor sphere touches a solid", "m clearance", 0.0};
+  Tracker thrust_low{"thrust below its minimum", "N", limits.thrust_min};
+  Tracker thrust_high{"thrust above its maximum", "N", limits.thrust_max};
+  Tracker tilt{"tilt above its maximum", "deg", limits.tilt_max_deg};
+  Tracker speed{"payload speed above v_max", "m/s", limits.v_max};
+  Tracker acceleration{"payload acceleration above a_max", "m/s^2", limits.a_max};
+  Tracker taut{"cable not taut (payload falls too fast)", "m/s^2 a_L.z", -g + limits.taut_margin};
+
+  // x_Q(t) = x_L - l rho(a_L(t)); evaluated past the ends by continuing the end pieces.
+  const auto quadrotor_position = [&](double t) -> Vector3d {
+    const Vector3d lift = trajectory.derivative_extended(t, 2) + g * up;
+    return trajectory.derivative_extended(t, 0) + l * lift / lift.norm();
+  };
+
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  report.min_clearance_payload = report.min_clearance_cable = report.min_clearance_quadrotor = kInf;
+  report.min_thrust = kInf;
+  report.max_thrust = report.max_tilt_deg = report.max_speed = report.max_acceleration = 0.0;
+  report.min_vertical_acceleration = kInf;
+  const int steps = static_cast<int>(std::ceil(duration / limits.sample_step));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = std::min(k * limits.sample_step, duration);
+    const Vector3d payload = trajectory.position(t);
+    const Vector3d velocity = trajectory.derivative(t, 1);
+    const Vector3d payload_acceleration = trajectory.derivative(t, 2);
+    const Vector3d quadrotor = quadrotor_position(t);
+    const double h = kDifferenceStep;
+    const Vector3d quadrotor_acceleration =
+        (quadrotor_position(t + h) - 2.0 * quadrotor + quadrotor_position(t - h)) / (h * h);
+
+    const double payload_clearance = world.signed_distance(payload) - limits.payload_radius;
+    const double quadrotor_clearance = world.signed_distance(quadrotor) - limits.quadrotor_radius;
+    const double cable_clearance = world.segment_clearance(quadrotor, payload);
+    const Vector3d thrust = limits.quadrotor_mass * (quadrotor_acceleration + g * up) +
+                            limits.payload_mass * (payload_acceleration + g * up);
+    const double thrust_norm = thrust.norm();
+    const double tilt_deg = std::acos(std::clamp(thrust.z() / thrust_norm, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+
+    if (payload_clearance < 0.0) payload_contact.violated(t, payload_clearance, payload_clearance < report.min_clearance_payload);
+    if (cable_clearance < 0.0) cable_contact.violated(t, cable_clearance, cable_clearance < report.min_clearance_cable);
+    if (quadrotor_clearance < 0.0) {
+      quadrotor_contact.violated(t, quadrotor_clearance, quadrotor_clearance < report.min_clearance_quadrotor);
+    }
+    if (thrust_norm < limits.thrust_min / slack) thrust_low.violated(t, thrust_norm, thrust_norm < report.min_thrust);
+    if (thrust_norm > limits.thrust_max * slack) thrust_high.violated(t, thrust_norm, thrust_norm > report.max_thrust);
+    if (tilt_deg > limits.tilt_max_deg * slack) tilt.violated(t, tilt_deg, tilt_deg > report.max_tilt_deg);
+    if (velocity.norm() > limits.v_max * slack) speed.violated(t, velocity.norm(), velocity.norm() > report.max_speed);
+    if (payload_acceleration.norm() > limits.a_max * slack) {
+      acceleration.violated(t, payload_acceleration.norm(), payload_acceleration.norm() > report.max_acceleration);
+    }
+    if (payload_acceleration.z() + g < limits.taut_margin / slack) {
+      taut.violated(t, payload_acceleration.z(), payload_acceleration.z() < report.min_vertical_acceleration);
+    }
+
+    report.min_clearance_payload = std::min(report.min_clearance_payload, payload_clearance);
+    report.min_clearance_cable = std::min(report.min_clearance_cable, cable_clearance);
+    report.min_clearance_quadrotor = std::min(report.min_clearance_quadrotor, quadrotor_clearance);
+    report.min_thrust = std::min(report.min_thrust, thrust_norm);
+    report.max_thrust = std::max(report.max_thrust, thrust_norm);
+    report.max_tilt_deg = std::max(report.max_tilt_deg, tilt_deg);
+    report.max_speed = std::max(report.max_speed, velocity.norm());
+    report.max_acceleration = std::max(report.max_acceleration, payload_acceleration.norm());
+    report.min_vertical_acceleration = std::min(report.min_vertical_acceleration, payload_acceleration.z());
+    ++report.samples;
+  }
+  for (const Tracker* tracker : {&payload_contact, &cable_contact, &quadrotor_contact, &thrust_low, &thrust_high,
+                                 &tilt, &speed, &acceleration, &taut}) {
+    tracker->report(report.failures);
+  }
+  report.valid = report.failures.empty();
+  return report;
+}
+
+}  // namespace autotrans::planner

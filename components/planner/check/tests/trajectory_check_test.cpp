@@ -1,0 +1,133 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "autotrans/planner/trajectory_check.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+scenario::Scenario open_scene() {
+  scenario::Scenario s;
+  s.name = "check-test";
+  s.bounds = {Vector3d(-2, -3, 0), Vector3d(12, 3, 4)};
+  s.start = {Vector3d(0, 0, 1), 0};
+  s.goal = {Vector3d(8, 0, 1), 0};
+  return s;
+}
+
+// Rest-to-rest degree-7 polynomial from a to b in time T: a + (b - a) s(t/T),
+// s(x) = 35x^4 - 84x^5 + 70x^6 - 20x^7 (zero velocity, acceleration and jerk at both ends).
+PayloadTrajectory rest_to_rest(const Vector3d& a, const Vector3d& b, double duration) {
+  PolynomialPiece piece;
+  piece.duration = duration;
+  piece.coefficients = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 8);
+  piece.coefficients.col(0) = a;
+  const double shape[8] = {0, 0, 0, 0, 35, -84, 70, -20};
+  for (int j = 4; j < 8; ++j) piece.coefficients.col(j) = (b - a) * shape[j] / std::pow(duration, j);
+  return PayloadTrajectory({piece});
+}
+
+// x_L = x0 + a t^2 / 2: constant acceleration, so rho is constant and the thrust is
+// (m_Q + m_L)(a + g e_z) exactly.
+PayloadTrajectory constant_acceleration(const Vector3d& start, const Vector3d& a, double duration) {
+  PolynomialPiece piece;
+  piece.duration = duration;
+  piece.coefficients = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 8);
+  piece.coefficients.col(0) = start;
+  piece.coefficients.col(2) = 0.5 * a;
+  return PayloadTrajectory({piece});
+}
+
+TEST(TrajectoryCheck, SlowRestToRestInFreeSpaceIsValid) {
+  const scenario::World world(open_scene());
+  const double duration = 8.0;  // peak speed 8 m * 35/16 / 8 s = 2.1875 m/s
+  const CheckReport report =
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), duration), CheckLimits{});
+  EXPECT_TRUE(report.valid) << (report.failures.empty() ? "" : report.failures.front());
+  EXPECT_NEAR(report.max_speed, 8.0 * 35.0 / 16.0 / duration, 1e-9);
+  EXPECT_EQ(report.samples, 8001);
+  // The payload 1 m above the floor: clearance 1 - r_L; the quadrotor l higher.
+  EXPECT_NEAR(report.min_clearance_payload, 1.0 - 0.12, 1e-3);
+}
+
+TEST(TrajectoryCheck, ThrustAndTiltOfConstantAccelerationAreExact) {
+  const scenario::World world(open_scene());
+  const Vector3d a(2.0, 0.0, 0.5);
+  const CheckReport report = check_trajectory(world, constant_acceleration(Vector3d(1, 0, 1), a, 1.0), CheckLimits{});
+  const double mass = scenario::DefaultVehicle::quadrotor_mass + scenario::DefaultVehicle::payload_mass;
+  const double expected = mass * std::hypot(a.x(), a.z() + 9.81);
+  EXPECT_NEAR(report.min_thrust, expected, 1e-5);
+  EXPECT_NEAR(report.max_thrust, expected, 1e-5);
+  EXPECT_NEAR(report.max_tilt_deg, std::atan2(a.x(), a.z() + 9.81) * 180 / std::numbers::pi, 1e-5);
+  // Not at rest at either end: both are failures.
+  ASSERT_FALSE(report.valid);
+  EXPECT_NE(report.failures.front().find("does not start at rest"), std::string::npos);
+}
+
+TEST(TrajectoryCheck, TooFastIsRefusedWithTheWorstSpeed) {
+  const scenario::World world(open_scene());
+  const CheckReport report =
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 4.0), CheckLimits{});
+  ASSERT_FALSE(report.valid);
+  bool found = false;
+  for (const std::string& failure : report.failures) {
+    if (failure.find("payload speed above v_max") != std::string::npos) {
+      found = true;
+      EXPECT_NE(failure.find("worst 4.375 m/s"), std::string::npos) << failure;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(TrajectoryCheck, AFallingPayloadIsNotTaut) {
+  const scenario::World world(open_scene());
+  const CheckReport report =
+      check_trajectory(world, constant_acceleration(Vector3d(1, 0, 3), Vector3d(0, 0, -9.5), 0.2), CheckLimits{});
+  ASSERT_FALSE(report.valid);
+  EXPECT_NEAR(report.min_vertical_acceleration, -9.5, 1e-12);
+  bool found = false;
+  for (const std::string& failure : report.failures) found |= failure.find("cable not taut") != std::string::npos;
+  EXPECT_TRUE(found);
+}
+
+TEST(TrajectoryCheck, AnObstacleOnlyTheCableMeetsIsAContact) {
+  scenario::Scenario s = open_scene();
+  // A thin bar across the path between payload and quadrotor heights: payload at
+  // z = 1 (top 1.12), quadrotor at 1.668 (bottom 1.488); the bar spans z 1.25..1.35.
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(3.9, -1, 1.25), Vector3d(4.1, 1, 1.35)});
+  const scenario::World world(s);
+  const CheckReport report =
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 8.0), CheckLimits{});
+  ASSERT_FALSE(report.valid);
+  EXPECT_LT(report.min_clearance_cable, 0.0);
+  EXPECT_GT(report.min_clearance_payload, 0.0);
+  EXPECT_GT(report.min_clearance_quadrotor, 0.0);
+  EXPECT_NE(report.failures.front().find("cable touches a solid"), std::string::npos) << report.failures.front();
+}
+
+TEST(TrajectoryCheck, EndingShortOfTheGoalIsRefused) {
+  const scenario::World world(open_scene());
+  const CheckReport report =
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(7.9, 0, 1), 8.0), CheckLimits{});
+  ASSERT_FALSE(report.valid);
+  EXPECT_NE(report.failures.front().find("does not end at rest at goal.payload: 0.1 m away"), std::string::npos)
+      << report.failures.front();
+}
+
+TEST(TrajectoryCheck, ScenarioLimitsOverrideTheVehicle) {
+  scenario::Scenario s = open_scene();
+  s.limits.a_max = 10.0;
+  const CheckLimits limits = CheckLimits::for_scenario(s);
+  EXPECT_EQ(limits.a_max, 10.0);
+  EXPECT_EQ(limits.v_max, 3.0);
+  CheckLimits bad;
+  bad.sample_step = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace autotrans::planner
