@@ -2,13 +2,14 @@
 # a Riccati-based interior-point QP solver and the real-time-iteration controller.
 # Depends on Eigen only.
 add_library(autotrans_nmpc STATIC
-  src/model.cpp)
+  src/model.cpp
+  src/riccati_qp.cpp)
 target_include_directories(autotrans_nmpc PUBLIC include)
 target_link_libraries(autotrans_nmpc PUBLIC Eigen3::Eigen)
 target_compile_options(autotrans_nmpc PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(nmpc_unit_tests
-  SOURCES tests/model_test.cpp
+  SOURCES tests/model_test.cpp tests/riccati_qp_test.cpp
   LIBS autotrans_nmpc)
 # Cross-check of the model against the simulator's physics (same system, independent code).
 autotrans_unit_test(nmpc_sim_check_tests
