@@ -1,0 +1,24 @@
+# Kinodynamic hybrid A* front end on the payload with whole-body bubble checks
+# (AutoTrans section IV-D). Eigen only.
+add_library(autotrans_frontend STATIC
+  src/double_integrator_obvp.cpp
+  src/whole_body_bubbles.cpp
+  src/kinodynamic_path.cpp
+  src/kinodynamic_astar_params.cpp
+  src/segment_feasibility.cpp
+  src/kinodynamic_astar.cpp)
+target_include_directories(autotrans_frontend PUBLIC include)
+target_link_libraries(autotrans_frontend PUBLIC Eigen3::Eigen)
+target_compile_options(autotrans_frontend PRIVATE ${AUTOTRANS_WARNINGS})
+
+autotrans_unit_test(frontend_unit_tests
+  SOURCES
+    tests/double_integrator_obvp_test.cpp
+    tests/whole_body_bubbles_test.cpp
+    tests/kinodynamic_astar_test.cpp
+    tests/kinodynamic_path_test.cpp
+  LIBS autotrans_frontend)
+
+add_executable(frontend_bench bench/frontend_bench.cpp)
+target_link_libraries(frontend_bench PRIVATE autotrans_frontend)
+target_compile_options(frontend_bench PRIVATE ${AUTOTRANS_WARNINGS})

@@ -1,0 +1,55 @@
+#pragma once
+// The front end's output: a payload path made of consecutive cubic segments (constant-
+// acceleration primitives, c3 = 0, followed by the analytic OBVP shot to the goal), and the
+// helpers that turn it into a MINCO seed (intermediate points + piece durations).
+// Frame: ENU world; units m, m/s, m/s^2, s. Times are measured from the path start.
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "autotrans/planner/double_integrator_obvp.hpp"
+
+namespace autotrans::planner {
+
+/// A payload waypoint: where the payload is at `time`, and its velocity there.
+struct PathWaypoint {
+  double time = 0.0;                                  ///< s since path start
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< m
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< m/s
+};
+
+struct KinodynamicPath {
+  std::vector<CubicSegment> segments;  ///< contiguous in position and velocity
+  /// integral |u|^2 dt + lambda_T * T of the whole path (m^2/s^3).
+  double cost = 0.0;
+
+  [[nodiscard]] bool empty() const { return segments.empty(); }
+  [[nodiscard]] double duration() const;
+  /// State at time t (clamped to [0, duration()]); at a segment boundary the later segment is used.
+  [[nodiscard]] Eigen::Vector3d position(double t) const;
+  [[nodiscard]] Eigen::Vector3d velocity(double t) const;
+  [[nodiscard]] Eigen::Vector3d acceleration(double t) const;
+  /// The segment boundaries: start, the end of every segment (size segments + 1).
+  [[nodiscard]] std::vector<PathWaypoint> waypoints() const;
+
+ private:
+  [[nodiscard]] const CubicSegment& segment_at(double& t) const;  // t -> local time
+};
+
+/// Seed for a MINCO trajectory of `durations.size()` pieces (s = 4, minimum snap; N = 7).
+struct MincoSeed {
+  Eigen::Matrix3d start_state;        ///< columns: position, velocity, acceleration at t = 0
+  Eigen::Matrix3d end_state;          ///< same at the end of the path
+  Eigen::Matrix3Xd intermediate_points;  ///< 3 x (M - 1), positions at the piece boundaries
+  Eigen::VectorXd durations;          ///< M piece durations, s (equal, summing to the path duration)
+};
+
+/// Samples `piece_count` (>= 1) equal-duration pieces along the path; throws
+/// std::invalid_argument on an empty path or piece_count < 1.
+[[nodiscard]] MincoSeed resample_for_minco(const KinodynamicPath& path, int piece_count);
+
+/// ceil(duration / target_piece_duration), at least 1: a piece count for resample_for_minco.
+[[nodiscard]] int piece_count_for_duration(const KinodynamicPath& path,
+                                           double target_piece_duration);
+
+}  // namespace autotrans::planner
