@@ -19,3 +19,16 @@ if(TARGET optim_alloc_tests)
   target_compile_definitions(optim_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(optim_alloc_tests PRIVATE -UNDEBUG)
 endif()
+
+# Benchmark (not a test). Compares against Debian's liblbfgs (package liblbfgs-dev) when
+# it is installed; without it only this solver is timed.
+add_executable(lbfgs_bench bench/lbfgs_bench.cpp)
+target_link_libraries(lbfgs_bench PRIVATE autotrans_optim)
+target_compile_options(lbfgs_bench PRIVATE ${AUTOTRANS_WARNINGS})
+find_library(LIBLBFGS_LIBRARY lbfgs)
+find_path(LIBLBFGS_INCLUDE_DIR lbfgs.h)
+if(LIBLBFGS_LIBRARY AND LIBLBFGS_INCLUDE_DIR)
+  target_include_directories(lbfgs_bench SYSTEM PRIVATE ${LIBLBFGS_INCLUDE_DIR})
+  target_link_libraries(lbfgs_bench PRIVATE ${LIBLBFGS_LIBRARY})
+  target_compile_definitions(lbfgs_bench PRIVATE AUTOTRANS_HAVE_LIBLBFGS)
+endif()

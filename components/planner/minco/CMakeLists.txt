@@ -17,3 +17,13 @@ autotrans_unit_test(minco_unit_tests
   SOURCES tests/banded_lu_test.cpp tests/virtual_time_test.cpp tests/minco_test.cpp
           tests/minco_gradient_test.cpp
   LIBS autotrans_minco)
+
+# The library sources again, with Eigen's allocation guard and assertions on.
+autotrans_unit_test(minco_alloc_tests
+  SOURCES tests/minco_alloc_test.cpp src/banded_lu.cpp src/minco.cpp
+  LIBS Eigen3::Eigen)
+if(TARGET minco_alloc_tests)
+  target_include_directories(minco_alloc_tests PRIVATE include)
+  target_compile_definitions(minco_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(minco_alloc_tests PRIVATE -UNDEBUG)
+endif()

@@ -15,6 +15,9 @@
 // Accuracy limit: the Armijo test compares cost values, so near a minimum with value f* the
 // search can resolve |x - x*| only down to about sqrt(eps |f*| / lambda_min); a gradient
 // tolerance tighter than that ends in kLineSearchFailed (x still the best point found).
+// At a minimiser on a kink (e.g. where a hinge penalty switches on) the gradient does not
+// vanish, so the gradient test is never met either: the run ends with kLineSearchFailed
+// once bisection collapses; set relative_cost_tolerance to stop earlier on such costs.
 #include <Eigen/Core>
 
 #include <algorithm>

@@ -9,6 +9,7 @@
 // the extra cost over unpivoted elimination is about 2x and the scaling stays linear.
 #include <Eigen/Core>
 
+#include <cassert>
 #include <vector>
 
 namespace autotrans::planner {
@@ -21,7 +22,10 @@ class BandedLu {
   int size() const { return n_; }
 
   // Entry (row, col) before factorisation; requires -upper <= row - col <= lower.
-  double& operator()(int row, int col) { return data_[index(row, col)]; }
+  double& operator()(int row, int col) {
+    assert(row - col <= lower_ && col - row <= upper_ + lower_);
+    return data_[index(row, col)];
+  }
   double operator()(int row, int col) const { return data_[index(row, col)]; }
 
   // Overwrites the stored matrix by its factors; throws std::runtime_error if singular.
