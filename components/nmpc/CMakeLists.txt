@@ -3,13 +3,14 @@
 # Depends on Eigen only.
 add_library(autotrans_nmpc STATIC
   src/model.cpp
-  src/riccati_qp.cpp)
+  src/riccati_qp.cpp
+  src/nmpc.cpp)
 target_include_directories(autotrans_nmpc PUBLIC include)
 target_link_libraries(autotrans_nmpc PUBLIC Eigen3::Eigen)
 target_compile_options(autotrans_nmpc PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(nmpc_unit_tests
-  SOURCES tests/model_test.cpp tests/riccati_qp_test.cpp
+  SOURCES tests/model_test.cpp tests/riccati_qp_test.cpp tests/nmpc_test.cpp
   LIBS autotrans_nmpc)
 # Cross-check of the model against the simulator's physics (same system, independent code).
 autotrans_unit_test(nmpc_sim_check_tests

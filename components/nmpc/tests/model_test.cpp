@@ -42,12 +42,7 @@ TEST(ModelParams, ValidateNamesTheBadField) {
   ModelParams p;
   EXPECT_NO_THROW(p.validate());
   p.cable_length = 0;
-  try {
-    p.validate();
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cable_length"), std::string::npos);
-  }
+  test::expect_rejected_naming(p, "cable_length");
   p = ModelParams{};
   p.payload_mass = std::nan("");
   EXPECT_THROW(PayloadModel{p}, std::invalid_argument);

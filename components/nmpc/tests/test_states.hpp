@@ -2,7 +2,11 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "autotrans/nmpc/model.hpp"
 
@@ -42,6 +46,17 @@ inline ExternalForces some_forces() {
   f.on_quad = Eigen::Vector3d(0.8, -0.5, 0.3);
   f.on_payload = Eigen::Vector3d(-0.2, 0.6, -0.4);
   return f;
+}
+
+// Expects params.validate() to throw std::invalid_argument whose message names `field`.
+template <class Params>
+void expect_rejected_naming(const Params& params, const std::string& field) {
+  try {
+    params.validate();
+    ADD_FAILURE() << "validate() accepted a bad " << field;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace autotrans::nmpc::test
