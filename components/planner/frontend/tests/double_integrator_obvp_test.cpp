@@ -39,17 +39,21 @@ TEST(DoubleIntegratorObvp, CubicMeetsBoundaryConditionsAndItsEffortIsTheClosedFo
 
 TEST(DoubleIntegratorObvp, OptimumIsStationaryAndBelowEveryOtherDuration) {
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d dp = random_vector(rng, 6.0), v0 = random_vector(rng, 3.0);
+  std::uniform_real_distribution<double> log_scale(-3.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Mixed scales: near-goal states (|dp| ~ mm) with large speeds and the reverse.
+    const Eigen::Vector3d dp = random_vector(rng, std::pow(10.0, log_scale(rng)));
+    const Eigen::Vector3d v0 = random_vector(rng, 3.0 * std::pow(10.0, log_scale(rng)));
     const double lambda = std::pow(10.0, std::uniform_real_distribution<double>(-1.0, 2.0)(rng));
     const ObvpOptimum best = optimal_obvp_to_rest(dp, v0, lambda);
     ASSERT_GT(best.duration, 0.0);
+    ASSERT_TRUE(std::isfinite(best.cost));
     EXPECT_NEAR(best.cost, obvp_cost_at_rest(dp, v0, lambda, best.duration), 1e-12 * best.cost);
     const double h = 1e-5 * best.duration;
     const double slope = (obvp_cost_at_rest(dp, v0, lambda, best.duration + h) -
                           obvp_cost_at_rest(dp, v0, lambda, best.duration - h)) / (2.0 * h);
     EXPECT_LT(std::abs(slope), 1e-5 * std::max(1.0, best.cost / best.duration));
-    for (double T = 0.01; T < 40.0; T *= 1.01) {
+    for (double T = 1e-4; T < 100.0; T *= 1.01) {
       ASSERT_GE(obvp_cost_at_rest(dp, v0, lambda, T), best.cost * (1.0 - 1e-12)) << "T " << T;
     }
   }
