@@ -9,6 +9,11 @@ target_include_directories(autotrans_nmpc PUBLIC include)
 target_link_libraries(autotrans_nmpc PUBLIC Eigen3::Eigen)
 target_compile_options(autotrans_nmpc PRIVATE ${AUTOTRANS_WARNINGS})
 
+# Times one RTI step in closed loop (not a test).
+add_executable(nmpc_bench bench/nmpc_bench.cpp)
+target_link_libraries(nmpc_bench PRIVATE autotrans_nmpc)
+target_compile_options(nmpc_bench PRIVATE ${AUTOTRANS_WARNINGS})
+
 autotrans_unit_test(nmpc_unit_tests
   SOURCES tests/model_test.cpp tests/riccati_qp_test.cpp tests/nmpc_test.cpp
   LIBS autotrans_nmpc)
