@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace autotrans::planner {
 
@@ -25,7 +26,7 @@ void BandedLu::factorize() {
   const int width = lower_ + upper_;  // U's upper bandwidth after interchanges
   for (int k = 0; k < n_; ++k) {
     const int last_row = std::min(n_ - 1, k + lower_);
-    const int last_col = std::min(n_ - 1, k + width);
+    const int count = std::min(n_ - 1, k + width) - k;  // columns k+1 .. k+count
     int pivot = k;
     for (int i = k + 1; i <= last_row; ++i) {
       if (std::abs((*this)(i, k)) > std::abs((*this)(pivot, k))) pivot = i;
@@ -35,52 +36,110 @@ void BandedLu::factorize() {
     if (diagonal == 0.0 || !std::isfinite(diagonal)) {
       throw std::runtime_error("BandedLu::factorize: singular at column " + std::to_string(k));
     }
-    if (pivot != k) {
-      for (int j = k; j <= last_col; ++j) std::swap((*this)(k, j), (*this)(pivot, j));
-    }
+    double* pivot_row = &data_[index(k, k)];
+    if (pivot != k) std::swap_ranges(pivot_row, pivot_row + count + 1, &data_[index(pivot, k)]);
     for (int i = k + 1; i <= last_row; ++i) {
-      const double multiplier = (*this)(i, k) / diagonal;
-      (*this)(i, k) = multiplier;  // L below the diagonal, in elimination order
+      double* row = &data_[index(i, k)];
+      const double multiplier = row[0] / diagonal;
+      row[0] = multiplier;  // L below the diagonal, in elimination order
       if (multiplier == 0.0) continue;
-      for (int j = k + 1; j <= last_col; ++j) (*this)(i, j) -= multiplier * (*this)(k, j);
+      for (int j = 1; j <= count; ++j) row[j] -= multiplier * pivot_row[j];
     }
   }
 }
+
+namespace {
+
+// Read-only view of the factors for the substitution templates below.
+struct FactorView {
+  int n, lower, upper;
+  std::size_t stride;
+  const double* data;
+  const int* pivots;
+  const double* row(int k) const { return data + static_cast<std::size_t>(k) * stride + lower; }
+  double at(int i, int k) const { return row(i)[k - i]; }
+};
 
 // A = P_0 L_0 P_1 L_1 ... P_{n-1} L_{n-1} U with P_k the interchange of rows k and
-// pivots_[k] and L_k the unit elimination of column k.
-void BandedLu::solve(Eigen::Ref<Eigen::MatrixXd> rhs) const {
-  const int width = lower_ + upper_;
-  for (int k = 0; k < n_; ++k) {  // y = L^{-1} P^T b, replaying the elimination
-    const int pivot = pivots_[static_cast<std::size_t>(k)];
-    if (pivot != k) rhs.row(k).swap(rhs.row(pivot));
-    for (int i = k + 1; i <= std::min(n_ - 1, k + lower_); ++i) {
-      rhs.row(i) -= (*this)(i, k) * rhs.row(k);
+// pivots[k] and L_k the unit elimination of column k. C right-hand columns (pointers to
+// contiguous columns) are solved at once: they are independent, so interleaving them hides
+// the latency of each column's serial recurrence.
+template <int C>
+void solve_columns(const FactorView& lu, double* const* x) {
+  const int width = lu.lower + lu.upper;
+  for (int k = 0; k < lu.n; ++k) {  // y = L^{-1} P^T b, replaying the elimination
+    for (int c = 0; c < C; ++c) std::swap(x[c][k], x[c][lu.pivots[k]]);
+    for (int i = k + 1; i <= std::min(lu.n - 1, k + lu.lower); ++i) {
+      const double l = lu.at(i, k);
+      for (int c = 0; c < C; ++c) x[c][i] -= l * x[c][k];
     }
   }
-  for (int k = n_ - 1; k >= 0; --k) {  // x = U^{-1} y
-    for (int j = k + 1; j <= std::min(n_ - 1, k + width); ++j) {
-      rhs.row(k) -= (*this)(k, j) * rhs.row(j);
+  for (int k = lu.n - 1; k >= 0; --k) {  // x = U^{-1} y
+    const double* row = lu.row(k);
+    double sum[C];
+    for (int c = 0; c < C; ++c) sum[c] = x[c][k];
+    for (int j = 1; j <= std::min(lu.n - 1 - k, width); ++j) {
+      for (int c = 0; c < C; ++c) sum[c] -= row[j] * x[c][k + j];
     }
-    rhs.row(k) /= (*this)(k, k);
+    for (int c = 0; c < C; ++c) x[c][k] = sum[c] / row[0];
   }
 }
 
-// A^T = U^T L_{n-1}^T P_{n-1} ... L_0^T P_0: solve U^T w = g, then apply
-// (P_0 L_0^{-T}) ... (P_{n-1} L_{n-1}^{-T}) from the right-most factor inwards.
-void BandedLu::solve_transposed(Eigen::Ref<Eigen::MatrixXd> rhs) const {
-  const int width = lower_ + upper_;
-  for (int k = 0; k < n_; ++k) {  // U^T w = g
-    for (int i = std::max(0, k - width); i < k; ++i) rhs.row(k) -= (*this)(i, k) * rhs.row(i);
-    rhs.row(k) /= (*this)(k, k);
-  }
-  for (int k = n_ - 1; k >= 0; --k) {
-    for (int i = k + 1; i <= std::min(n_ - 1, k + lower_); ++i) {
-      rhs.row(k) -= (*this)(i, k) * rhs.row(i);
+// A^T = U^T L_{n-1}^T P_{n-1} ... L_0^T P_0: solve U^T w = g, then apply P_k L_k^{-T} for
+// k = n-1 down to 0.
+template <int C>
+void solve_transposed_columns(const FactorView& lu, double* const* x) {
+  const int width = lu.lower + lu.upper;
+  for (int k = 0; k < lu.n; ++k) {  // U^T w = g, column-oriented: row k of U is contiguous
+    const double* row = lu.row(k);
+    for (int c = 0; c < C; ++c) x[c][k] /= row[0];
+    for (int j = 1; j <= std::min(lu.n - 1 - k, width); ++j) {
+      for (int c = 0; c < C; ++c) x[c][k + j] -= row[j] * x[c][k];
     }
-    const int pivot = pivots_[static_cast<std::size_t>(k)];
-    if (pivot != k) rhs.row(k).swap(rhs.row(pivot));
   }
+  for (int k = lu.n - 1; k >= 0; --k) {
+    double sum[C];
+    for (int c = 0; c < C; ++c) sum[c] = x[c][k];
+    for (int i = k + 1; i <= std::min(lu.n - 1, k + lu.lower); ++i) {
+      const double l = lu.at(i, k);
+      for (int c = 0; c < C; ++c) sum[c] -= l * x[c][i];
+    }
+    for (int c = 0; c < C; ++c) {
+      x[c][k] = sum[c];
+      std::swap(x[c][k], x[c][lu.pivots[k]]);
+    }
+  }
+}
+
+// Calls solve(std::integral_constant<int, C>, columns) for groups of three columns (the
+// x, y, z of MINCO), then for the remaining columns one by one.
+template <class Solve>
+void by_column_groups(Eigen::Ref<Eigen::MatrixXd> rhs, Solve&& solve) {
+  Eigen::Index c = 0;
+  for (; c + 3 <= rhs.cols(); c += 3) {
+    double* const x[3] = {rhs.col(c).data(), rhs.col(c + 1).data(), rhs.col(c + 2).data()};
+    solve(std::integral_constant<int, 3>{}, x);
+  }
+  for (; c < rhs.cols(); ++c) {
+    double* const x[1] = {rhs.col(c).data()};
+    solve(std::integral_constant<int, 1>{}, x);
+  }
+}
+
+}  // namespace
+
+void BandedLu::solve(Eigen::Ref<Eigen::MatrixXd> rhs) const {
+  const FactorView lu{n_, lower_, upper_, stride_, data_.data(), pivots_.data()};
+  by_column_groups(rhs, [&](auto columns, double* const* x) {
+    solve_columns<decltype(columns)::value>(lu, x);
+  });
+}
+
+void BandedLu::solve_transposed(Eigen::Ref<Eigen::MatrixXd> rhs) const {
+  const FactorView lu{n_, lower_, upper_, stride_, data_.data(), pivots_.data()};
+  by_column_groups(rhs, [&](auto columns, double* const* x) {
+    solve_transposed_columns<decltype(columns)::value>(lu, x);
+  });
 }
 
 }  // namespace autotrans::planner

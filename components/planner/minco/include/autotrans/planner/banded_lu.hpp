@@ -35,13 +35,15 @@ class BandedLu {
   void solve_transposed(Eigen::Ref<Eigen::MatrixXd> rhs) const;
 
  private:
+  // Row-major band: row i keeps columns i - lower .. i + lower + upper contiguously, so the
+  // elimination's row updates and the back substitution run over contiguous memory.
   std::size_t index(int row, int col) const {
-    return static_cast<std::size_t>(col) * stride_ +
-           static_cast<std::size_t>(lower_ + upper_ + row - col);
+    return static_cast<std::size_t>(row) * stride_ +
+           static_cast<std::size_t>(col - row + lower_);
   }
 
   int n_ = 0, lower_ = 0, upper_ = 0;
-  std::size_t stride_ = 0;  // 2 lower + upper + 1 stored diagonals per column
+  std::size_t stride_ = 0;  // 2 lower + upper + 1 stored entries per row
   std::vector<double> data_;
   std::vector<int> pivots_;
 };
