@@ -18,6 +18,10 @@ autotrans_unit_test(frontend_unit_tests
     tests/kinodynamic_astar_test.cpp
     tests/kinodynamic_path_test.cpp
   LIBS autotrans_frontend)
+# Own executable: it replaces the global operator new to count allocations.
+autotrans_unit_test(frontend_allocation_test
+  SOURCES tests/allocation_test.cpp
+  LIBS autotrans_frontend)
 
 add_executable(frontend_bench bench/frontend_bench.cpp)
 target_link_libraries(frontend_bench PRIVATE autotrans_frontend)
