@@ -211,7 +211,7 @@ KinodynamicAstarResult KinodynamicAstar::search(const Eigen::Vector3d& start_pos
       const std::uint64_t key = cell_key(end_position, end_velocity);
       if (key == current_key) continue;
       const std::int32_t existing = cells_.find(key);
-      const double cost = cost_to_come + (u.squaredNorm() + p.lambda_T) * tau;  // eq. (12)
+      const double cost = cost_to_come + (u.squaredNorm() + p.lambda_T) * tau;  // eq. (17)
       if (existing >= 0) {
         const Node& other = nodes_[static_cast<std::size_t>(existing)];
         if (other.closed || cost >= other.cost_to_come) continue;

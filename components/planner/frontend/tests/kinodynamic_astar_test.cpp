@@ -115,6 +115,19 @@ TEST(KinodynamicAstar, WindowInAWallIsPassedWithAllBubblesClear) {
             result.path.cost);
 }
 
+TEST(KinodynamicAstar, MovingStartKeepsItsVelocityAndStaysClear) {
+  const KinodynamicAstarParams p = base_params();
+  AnalyticField field = with_floor({});
+  field.add_box({4.8, -5, 0}, {5.2, 0.5, 5}).add_box({4.8, 2.1, 0}, {5.2, 5, 5});
+  KinodynamicAstar planner(p);
+  const Eigen::Vector3d start(0, -1, 1), start_velocity(2.0, -1.0, 0.5), goal(10, 1, 1.5);
+  const KinodynamicAstarResult result = planner.search(start, start_velocity, goal, field);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.path.segments.front().start_velocity, start_velocity);
+  EXPECT_LT((result.path.velocity(0.0) - start_velocity).norm(), 1e-15);
+  recheck(result.path, start, goal, field, p);
+}
+
 TEST(KinodynamicAstar, RandomPillarForestsGivePathsThatStayClear) {
   const KinodynamicAstarParams p = base_params();
   KinodynamicAstar planner(p);

@@ -8,7 +8,7 @@
 // Inputs are the grid of `input_samples_per_axis`^3 points on [-a_max, a_max]^3 restricted to
 // |u| <= a_max and u.z >= -g + tension_epsilon (cable stays taut). Every primitive keeps
 // |v| <= v_max (|v(t)| is convex in t, so the end points decide).
-// Cost (paper eq. (12)): C = integral |u|^2 dt + lambda_T T.
+// Cost (paper eq. (17), label equ:cost): C = integral |u|^2 dt + lambda_T T.
 // Heuristic: heuristic_weight times the optimal cost of the unconstrained double-integrator
 // OBVP to the goal at rest (double_integrator_obvp.hpp). Every path the search can return
 // is a feasible input history of that unconstrained problem, so with heuristic_weight = 1
@@ -49,8 +49,9 @@ struct KinodynamicAstarParams {
   /// Time weight lambda_T (the paper's rho_T / lambda) in C = int |u|^2 dt + lambda_T T,
   /// m^2/s^4 (so that lambda_T T has the units of the effort term, m^2/s^3).
   double lambda_T = 10.0;
-  /// >= 1; 1 keeps the heuristic admissible (A* order), larger values search greedily
-  /// (weighted A*, cost within this factor of the lattice optimum; Fast-Planner uses 5).
+  /// >= 1; 1 keeps the heuristic admissible, larger values search greedily (weighted A*,
+  /// far fewer expansions, costlier paths; Fast-Planner uses 5). The first accepted shot
+  /// ends the search either way, so no optimality is claimed for the returned path.
   double heuristic_weight = 5.0;
   int max_expansions = 50000;     ///< nodes popped before giving up
   int shot_interval = 3;          ///< try the analytic shot every this many expansions (>= 1)
