@@ -53,8 +53,8 @@ double cost_at(const Problem& p, const CostFunction& cost) { return cost(test::s
 
 // Central differences of K over every point coordinate and duration, compared with the
 // adjoint result to 1e-6 relative to the gradient's largest entry.
-void check_gradient(int pieces, const CostFunction& cost, unsigned seed) {
-  const Problem p = test::random_problem(pieces, seed);
+void check_gradient(const Problem& p, const CostFunction& cost) {
+  const int pieces = static_cast<int>(p.durations.size());
   Minco minco = test::solved(p);
   const Partials partials = cost(minco);
   Eigen::Matrix3Xd by_points;
@@ -84,19 +84,30 @@ void check_gradient(int pieces, const CostFunction& cost, unsigned seed) {
   }
   if (pieces > 1) {
     EXPECT_LT((by_points - fd_points).lpNorm<Eigen::Infinity>(),
-              1e-6 * fd_points.lpNorm<Eigen::Infinity>()) << "points, M = " << pieces;
+              1e-6 * fd_points.lpNorm<Eigen::Infinity>())
+        << "points, M = " << pieces;
   }
   EXPECT_LT((by_durations - fd_durations).lpNorm<Eigen::Infinity>(),
-            1e-6 * fd_durations.lpNorm<Eigen::Infinity>()) << "durations, M = " << pieces
-            << "\nadjoint " << by_durations.transpose() << "\nfd      " << fd_durations.transpose();
+            1e-6 * fd_durations.lpNorm<Eigen::Infinity>())
+      << "durations, M = " << pieces << "\nadjoint " << by_durations.transpose() << "\nfd      "
+      << fd_durations.transpose();
 }
 
 TEST(MincoGradient, EnergyMatchesFiniteDifferences) {
-  for (int pieces : {1, 2, 5, 20}) check_gradient(pieces, energy_cost, 100u + pieces);
+  for (int pieces : {1, 2, 5, 20})
+    check_gradient(test::random_problem(pieces, 100u + pieces), energy_cost);
 }
 
 TEST(MincoGradient, SampledStateCostMatchesFiniteDifferences) {
-  for (int pieces : {1, 2, 5, 20}) check_gradient(pieces, sampled_cost, 200u + pieces);
+  for (int pieces : {1, 2, 5, 20})
+    check_gradient(test::random_problem(pieces, 200u + pieces), sampled_cost);
+}
+
+TEST(MincoGradient, WideDurationRangeMatchesFiniteDifferences) {
+  Problem p = test::random_problem(8, 400u);
+  for (int i = 0; i < 8; ++i) p.durations(i) = 0.2 * std::pow(15.0, i / 7.0);  // 0.2 .. 3 s
+  check_gradient(p, energy_cost);
+  check_gradient(p, sampled_cost);
 }
 
 // The sum of both, with the energy gradient in the durations of the propagated total,

@@ -23,7 +23,8 @@ using test::solved;
 // Value of d^order p_i / dt^order at t from the coefficient rows, independent of Minco.
 Eigen::Vector3d evaluate(const Eigen::MatrixX3d& c, int piece, int order, double t) {
   Eigen::Vector3d value = Eigen::Vector3d::Zero();
-  for (int j = 0; j < 8; ++j) value += monomial_derivative(j, order, t) * c.row(8 * piece + j).transpose();
+  for (int j = 0; j < 8; ++j)
+    value += monomial_derivative(j, order, t) * c.row(8 * piece + j).transpose();
   return value;
 }
 
@@ -60,8 +61,10 @@ TEST(Minco, JunctionsAreC6) {
   const Minco minco = solved(p);
   for (int i = 0; i + 1 < 12; ++i) {
     for (int k = 0; k <= 6; ++k) {
-      EXPECT_LT(relative_gap(minco.derivative(i, p.durations(i), k), minco.derivative(i + 1, 0.0, k)),
-                1e-8) << "junction " << i << " order " << k;
+      EXPECT_LT(
+          relative_gap(minco.derivative(i, p.durations(i), k), minco.derivative(i + 1, 0.0, k)),
+          1e-8)
+          << "junction " << i << " order " << k;
     }
     // The seventh derivative is generally discontinuous (a real test of the above).
     EXPECT_GT(relative_gap(minco.derivative(i, p.durations(i), 7), minco.derivative(i + 1, 0.0, 7)),
@@ -72,8 +75,11 @@ TEST(Minco, JunctionsAreC6) {
 // The same conditions assembled densely in another row order (head; per junction: point,
 // continuity of orders 0..6; tail), solved by full-pivot LU.
 TEST(Minco, BandedSolveEqualsDenseSolve) {
-  for (int pieces : {1, 3, 10}) {
-    const test::Problem p = random_problem(pieces, 17u + pieces);
+  for (int pieces : {1, 3, 10, 11}) {
+    test::Problem p = random_problem(pieces, 17u + pieces);
+    if (pieces == 11) {  // durations from 0.1 s to 5 s: a badly scaled system
+      for (int i = 0; i < pieces; ++i) p.durations(i) = 0.1 * std::pow(50.0, i / 10.0);
+    }
     const int n = 8 * pieces;
     Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
     Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, 3);
@@ -93,14 +99,16 @@ TEST(Minco, BandedSolveEqualsDenseSolve) {
       }
     }
     for (int k = 0; k < 4; ++k, ++row) {
-      for (int j = 0; j < 8; ++j) a(row, n - 8 + j) = monomial_derivative(j, k, p.durations(pieces - 1));
+      for (int j = 0; j < 8; ++j)
+        a(row, n - 8 + j) = monomial_derivative(j, k, p.durations(pieces - 1));
       b.row(row) = p.tail.col(k).transpose();
     }
     ASSERT_EQ(row, n);
     const Eigen::MatrixXd dense = a.fullPivLu().solve(b);
     const Minco minco = solved(p);
     EXPECT_LT((minco.coefficients() - dense).lpNorm<Eigen::Infinity>(),
-              1e-9 * std::max(1.0, dense.lpNorm<Eigen::Infinity>())) << pieces;
+              1e-9 * std::max(1.0, dense.lpNorm<Eigen::Infinity>()))
+        << pieces;
   }
 }
 
@@ -181,7 +189,8 @@ TEST(Minco, EqualsKktSolutionOfTheMinimumSnapProblem) {
     const Eigen::MatrixXd optimum = kkt.fullPivLu().solve(rhs).topRows(n);
     const Minco minco = solved(p);
     EXPECT_LT((minco.coefficients() - optimum).lpNorm<Eigen::Infinity>(),
-              1e-8 * optimum.lpNorm<Eigen::Infinity>()) << pieces;
+              1e-8 * optimum.lpNorm<Eigen::Infinity>())
+        << pieces;
   }
 }
 
@@ -222,7 +231,8 @@ TEST(Minco, BadInputThrowsNamingTheArgument) {
   expect_rejects([&] { minco.set_conditions(bad, p.tail, 3); }, "head");
   expect_rejects([&] { minco.set_conditions(p.head, bad, 3); }, "tail");
   minco.set_conditions(p.head, p.tail, 3);
-  expect_rejects([&] { minco.set_parameters(Eigen::Matrix3Xd::Zero(3, 3), p.durations); }, "points");
+  expect_rejects([&] { minco.set_parameters(Eigen::Matrix3Xd::Zero(3, 3), p.durations); },
+                 "points");
   Eigen::Matrix3Xd points = p.points;
   points(0, 1) = INFINITY;
   expect_rejects([&] { minco.set_parameters(points, p.durations); }, "points");
@@ -237,13 +247,18 @@ TEST(Minco, BadInputThrowsNamingTheArgument) {
   minco.set_parameters(p.points, p.durations);
   Eigen::Matrix3Xd by_points;
   Eigen::VectorXd by_durations;
-  expect_rejects([&] {
-    minco.propagate_gradient(Eigen::MatrixX3d::Zero(8, 3), p.durations, by_points, by_durations);
-  }, "cost_by_coefficients");
-  expect_rejects([&] {
-    minco.propagate_gradient(Eigen::MatrixX3d::Zero(24, 3), Eigen::VectorXd::Zero(2), by_points,
-                             by_durations);
-  }, "cost_by_durations");
+  expect_rejects(
+      [&] {
+        minco.propagate_gradient(Eigen::MatrixX3d::Zero(8, 3), p.durations, by_points,
+                                 by_durations);
+      },
+      "cost_by_coefficients");
+  expect_rejects(
+      [&] {
+        minco.propagate_gradient(Eigen::MatrixX3d::Zero(24, 3), Eigen::VectorXd::Zero(2), by_points,
+                                 by_durations);
+      },
+      "cost_by_durations");
 }
 
 }  // namespace
