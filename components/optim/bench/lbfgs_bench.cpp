@@ -70,6 +70,7 @@ void report(const char* solver, const char* problem, int n, Solve&& solve) {
 // liblbfgs is a C API: its instance pointer carries the problem and counters (adapter only).
 struct LiblbfgsRun {
   const Problem* problem;
+  Eigen::VectorXd x, gradient;  // preallocated copies (the cost takes Eigen vectors)
   int evaluations = 0;
   int iterations = 0;
 };
@@ -78,10 +79,9 @@ lbfgsfloatval_t liblbfgs_evaluate(void* instance, const lbfgsfloatval_t* x,
                                   lbfgsfloatval_t* g, const int n, const lbfgsfloatval_t) {
   auto* run = static_cast<LiblbfgsRun*>(instance);
   ++run->evaluations;
-  const Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x, n);
-  Eigen::VectorXd gv(n);
-  const double value = (*run->problem)(xv, gv);
-  Eigen::Map<Eigen::VectorXd>(g, n) = gv;
+  run->x = Eigen::Map<const Eigen::VectorXd>(x, n);
+  const double value = (*run->problem)(run->x, run->gradient);
+  Eigen::Map<Eigen::VectorXd>(g, n) = run->gradient;
   return value;
 }
 
@@ -121,7 +121,7 @@ int main() {
                lp.m = params.memory;
                lp.epsilon = 1e-8;  // |g|_2 <= epsilon max(1, |x|_2)
                lp.max_iterations = params.max_iterations;
-               LiblbfgsRun run{&problem};
+               LiblbfgsRun run{&problem, Eigen::VectorXd(n), Eigen::VectorXd(n)};
                lbfgsfloatval_t fx = 0.0;
                const int code = lbfgs(n, x.data(), &fx, liblbfgs_evaluate, liblbfgs_progress,
                                       &run, &lp);
