@@ -1,0 +1,124 @@
+// The analytic gradient of TrajectoryCost against central finite differences, for the
+// full cost and for each term alone, on random seeds with obstacles near the path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "autotrans/planner/esdf.hpp"
+#include "optimizer_test_support.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+using test::balls_near_path;
+using test::central_differences;
+using test::random_seed;
+using test::relative_error;
+
+constexpr double kStep = 1e-6;
+constexpr double kTolerance = 1e-6;
+
+// Limits tight enough that every feasibility term is active on the random seeds.
+TrajectoryCostParams active_params() {
+  TrajectoryCostParams p;
+  p.limits.thrust_min = 13.0;
+  p.limits.thrust_max = 15.0;
+  p.limits.max_tilt = 8.0 * M_PI / 180.0;
+  p.limits.max_speed = 1.6;
+  p.limits.max_acceleration = 0.8;
+  p.limits.taut_margin = 9.8;  // a_L.z >= -0.01 m/s^2
+  // Weights of order one keep the terms comparable; smoothing widths small enough that
+  // both the cubic and the linear branch of phi occur.
+  p.energy_weight = 1e-3;
+  p.time_weight = 2.0;
+  p.collision = {5.0, 0.05};
+  p.feasibility = {{1.0, 0.5}, {10.0, 0.01}, {1.0, 0.1}, {1.0, 0.1}, {1.0, 0.1}};
+  return p;
+}
+
+// Leaves only the term selected by `keep` with a nonzero weight.
+TrajectoryCostParams only(const std::string& term) {
+  TrajectoryCostParams p = active_params();
+  if (term != "energy") p.energy_weight = 0.0;
+  if (term != "time") p.time_weight = 0.0;
+  if (term != "collision") p.collision.weight = 0.0;
+  if (term != "thrust") p.feasibility.thrust.weight = 0.0;
+  if (term != "tilt") p.feasibility.tilt.weight = 0.0;
+  if (term != "speed") p.feasibility.speed.weight = 0.0;
+  if (term != "acceleration") p.feasibility.acceleration.weight = 0.0;
+  if (term != "cable_taut") p.feasibility.cable_taut.weight = 0.0;
+  return p;
+}
+
+struct GradientCheck {
+  double error;
+  double cost;
+  CostBreakdown breakdown;
+};
+
+GradientCheck check_gradient(const TrajectoryCostParams& params, const ClearanceField& field,
+                             const OptimizationSeed& seed) {
+  TrajectoryCost cost(params, field);
+  cost.set_boundary(seed.head, seed.tail, static_cast<int>(seed.durations.size()));
+  Eigen::VectorXd x, analytic;
+  cost.pack(seed.points, seed.durations, x);
+  const double value = cost(x, analytic);
+  const CostBreakdown breakdown = cost.breakdown();
+  const Eigen::VectorXd numeric = central_differences(cost, x, kStep);
+  return {relative_error(analytic, numeric), value, breakdown};
+}
+
+TEST(TrajectoryCostGradient, FullCostMatchesCentralDifferencesOnRandomScenes) {
+  for (int pieces : {1, 2, 3, 5, 8}) {
+    for (unsigned s = 0; s < 4; ++s) {
+      const OptimizationSeed seed = random_seed(pieces, 100 * pieces + s);
+      const test::BallField field = balls_near_path(seed, 3 + pieces, 7 * s + pieces);
+      const GradientCheck check = check_gradient(active_params(), field, seed);
+      EXPECT_LT(check.error, kTolerance) << "M = " << pieces << " seed " << s;
+      EXPECT_GT(check.breakdown.collision, 0.0) << "no bubble near an obstacle, M = " << pieces;
+      EXPECT_GT(check.breakdown.feasibility, 0.0);
+      EXPECT_NEAR(check.breakdown.total(), check.cost, 1e-12 * std::abs(check.cost));
+    }
+  }
+}
+
+TEST(TrajectoryCostGradient, EachTermAloneMatchesCentralDifferences) {
+  for (const std::string term : {"energy", "time", "collision", "thrust", "tilt", "speed",
+                                 "acceleration", "cable_taut"}) {
+    for (int pieces : {1, 3, 6}) {
+      for (unsigned s = 0; s < 3; ++s) {
+        const OptimizationSeed seed = random_seed(pieces, 1000 + 10 * pieces + s);
+        const test::BallField field = balls_near_path(seed, 3 + pieces, 31 * s + pieces);
+        const GradientCheck check = check_gradient(only(term), field, seed);
+        EXPECT_GT(check.cost, 0.0) << term << " inactive, M = " << pieces << " seed " << s;
+        EXPECT_LT(check.error, kTolerance) << term << ", M = " << pieces << " seed " << s;
+      }
+    }
+  }
+}
+
+// The same with the ESDF of boxes (trilinear interpolant, C0 gradient across voxel faces:
+// a difference step of 1e-6 m rarely straddles a face; the seeds are fixed).
+TEST(TrajectoryCostGradient, FullCostWithAnEsdfOfBoxesMatchesCentralDifferences) {
+  scenario::Scenario problem;
+  problem.name = "gradient";
+  problem.bounds = {Eigen::Vector3d(-2.0, -3.0, 0.0), Eigen::Vector3d(12.0, 3.0, 4.0)};
+  problem.start.payload = Eigen::Vector3d(0.0, 0.0, 1.5);
+  problem.goal.payload = Eigen::Vector3d(9.0, 0.0, 1.5);
+  problem.obstacles.push_back(scenario::AxisAlignedBox{{1.3, 0.25, 0.0}, {1.8, 1.0, 4.0}});
+  problem.obstacles.push_back(scenario::AxisAlignedBox{{3.0, -1.0, 2.1}, {4.0, 1.0, 2.6}});
+  problem.obstacles.push_back(scenario::AxisAlignedBox{{5.5, -0.9, 0.0}, {6.2, -0.15, 3.0}});
+  const scenario::World world(problem);
+  const Esdf esdf(world, problem.bounds.min, problem.bounds.max, EsdfParams{0.1, 3.0});
+  const ClearanceFieldRef<Esdf> field(esdf);
+  for (int pieces : {2, 4, 6}) {
+    const OptimizationSeed seed = random_seed(pieces, 500 + pieces);
+    const GradientCheck check = check_gradient(active_params(), field, seed);
+    EXPECT_GT(check.breakdown.collision, 0.0) << "M = " << pieces;
+    EXPECT_LT(check.error, kTolerance) << "M = " << pieces;
+  }
+}
+
+}  // namespace
+}  // namespace autotrans::planner
