@@ -21,3 +21,14 @@ autotrans_unit_test(nmpc_unit_tests
 autotrans_unit_test(nmpc_sim_check_tests
   SOURCES tests/model_vs_sim_test.cpp
   LIBS autotrans_nmpc autotrans_sim)
+
+# Offline check against Ipopt (Debian coinor-libipopt-dev): the same OCP solved to convergence.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED ipopt)
+autotrans_unit_test(nmpc_ipopt_tests
+  SOURCES tests/nmpc_vs_ipopt_test.cpp
+  LIBS autotrans_nmpc ${IPOPT_LINK_LIBRARIES})
+if(TARGET nmpc_ipopt_tests)
+  target_include_directories(nmpc_ipopt_tests SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
+  target_compile_options(nmpc_ipopt_tests PRIVATE ${IPOPT_CFLAGS_OTHER})
+endif()
