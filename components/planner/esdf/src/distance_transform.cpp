@@ -1,61 +1,43 @@
 #include "distance_transform.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace autotrans::planner {
-
-namespace {
-
-// Runs squared_distance_1d on the `n` samples data[0], data[stride], ... in place,
-// dropping samples >= cap. Skipped: sequences without a sample below the cap (they
-// stay >= cap), and those with every value <= 1 (then d(p) = f(p): any other parabola
-// is at least 1 above it).
-void transform_strided(float* data, int n, std::size_t stride, float cap, EnvelopeWorkspace& workspace) {
-  float* input = workspace.input.data();
-  float largest = 0.0f;
-  bool any_site = false;
-  for (int q = 0; q < n; ++q) {
-    const float f = data[static_cast<std::size_t>(q) * stride];
-    input[q] = f < cap ? f : kNoSite;
-    any_site |= f < cap;
-    largest = std::max(largest, f);
-  }
-  if (!any_site || largest <= 1.0f) return;  // (all values >= cap already)
-  float* output = workspace.output.data();
-  squared_distance_1d(input, n, output, workspace);
-  for (int p = 0; p < n; ++p) data[static_cast<std::size_t>(p) * stride] = output[p];
-}
-
-}  // namespace
 
 EnvelopeWorkspace::EnvelopeWorkspace(int length)
     : apex(static_cast<std::size_t>(length)),
       apex_height(static_cast<std::size_t>(length)),
       boundary_numerator(static_cast<std::size_t>(length)),
-      boundary_denominator(static_cast<std::size_t>(length)),
-      input(static_cast<std::size_t>(length)),
-      output(static_cast<std::size_t>(length)) {}
+      boundary_denominator(static_cast<std::size_t>(length)) {}
 
-void squared_distance_1d(const float* f, int n, float* d, EnvelopeWorkspace& workspace) {
+void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorkspace& workspace, float cap) {
   int* apex = workspace.apex.data();
   double* apex_height = workspace.apex_height.data();
   double* numerator = workspace.boundary_numerator.data();
   double* denominator = workspace.boundary_denominator.data();
-  int top = -1;  // index of the last parabola on the envelope
+  int top = -1;          // index of the last parabola on the envelope
+  int rooted = 0;        // samples below the cap
+  float largest = 0.0f;  // of the rooted samples
   for (int q = 0; q < n; ++q) {
-    if (f[q] == kNoSite) continue;
-    const double height_q = static_cast<double>(f[q]) + static_cast<double>(q) * q;
+    const float f = values[static_cast<std::size_t>(q) * stride];
+    if (!(f < cap)) continue;
+    ++rooted;
+    largest = std::max(largest, f);
+    const double height_q = static_cast<double>(f) + static_cast<double>(q) * q;
     // Parabolas (p - r)^2 + f(r) and (p - q)^2 + f(q), r < q, meet at
     //   p = ((f(q) + q^2) - (f(r) + r^2)) / (2 (q - r)).
     // Pop r while that meeting point is at or before where r took over: r is then
     // nowhere lowest. Fractions compare by cross-multiplying (positive denominators;
     // integers below 2^53, so exact).
-    double meet_numerator = 0.0, meet_denominator = 1.0;
+    // The first parabola's boundary is -inf (numerator -inf, denominator 1), so the
+    // loop always stops at top = 0.
+    double meet_numerator = -std::numeric_limits<double>::infinity(), meet_denominator = 1.0;
     while (top >= 0) {
-      const int r = apex[top];
       meet_numerator = height_q - apex_height[top];
-      meet_denominator = 2.0 * (q - r);
-      if (top == 0 || meet_numerator * denominator[top] > numerator[top] * meet_denominator) break;
+      meet_denominator = 2.0 * (q - apex[top]);
+      if (meet_numerator * denominator[top] > numerator[top] * meet_denominator) break;
       --top;
     }
     ++top;
@@ -64,16 +46,26 @@ void squared_distance_1d(const float* f, int n, float* d, EnvelopeWorkspace& wor
     numerator[top] = meet_numerator;
     denominator[top] = meet_denominator;
   }
-  if (top < 0) {
-    std::fill(d, d + n, kNoSite);
-    return;
-  }
-  int k = 0;
-  for (int p = 0; p < n; ++p) {
-    while (k < top && numerator[k + 1] <= p * denominator[k + 1]) ++k;
-    // (p - a)^2 + f(a) = p^2 - 2 p a + (f(a) + a^2).
-    const int offset = p - apex[k];
-    d[p] = static_cast<float>(offset * offset) + f[apex[k]];
+  // Nothing rooted, or every sample rooted with a value <= 1: then d = f (any other
+  // parabola is at least 1 higher at p), so leave the samples.
+  if (top < 0 || (rooted == n && largest <= 1.0f)) return;
+  // Parabola k is lowest for integer p in [first_k, first_{k+1}), first_k = ceil(boundary_k).
+  int first = 0;
+  for (int k = 0; k <= top; ++k) {
+    int end = n;
+    if (k < top) {
+      double next = std::ceil(numerator[k + 1] / denominator[k + 1]);
+      // Exact ceiling of the fraction (the division may round across an integer).
+      if ((next - 1.0) * denominator[k + 1] >= numerator[k + 1]) next -= 1.0;
+      if (next * denominator[k + 1] < numerator[k + 1]) next += 1.0;
+      end = static_cast<int>(std::clamp(next, 0.0, static_cast<double>(n)));
+    }
+    for (int p = first; p < end; ++p) {
+      // (p - a)^2 + f(a) = p (p - 2 a) + (f(a) + a^2).
+      values[static_cast<std::size_t>(p) * stride] =
+          static_cast<float>(static_cast<double>(p) * (p - 2 * apex[k]) + apex_height[k]);
+    }
+    first = std::max(first, end);
   }
 }
 
@@ -107,14 +99,14 @@ void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sit
   EnvelopeWorkspace workspace(std::max({nx, ny, nz}));
   for (int k = 0; k < nz; ++k) {
     for (int i = 0; i < nx; ++i) {
-      transform_strided(out.data() + stride_z * static_cast<std::size_t>(k) + static_cast<std::size_t>(i),
-                        ny, stride_y, cap, workspace);
+      squared_distance_1d(out.data() + stride_z * static_cast<std::size_t>(k) + static_cast<std::size_t>(i), ny,
+                          stride_y, workspace, cap);
     }
   }
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      transform_strided(out.data() + stride_y * static_cast<std::size_t>(j) + static_cast<std::size_t>(i),
-                        nz, stride_z, cap, workspace);
+      squared_distance_1d(out.data() + stride_y * static_cast<std::size_t>(j) + static_cast<std::size_t>(i), nz,
+                          stride_z, workspace, cap);
     }
   }
 }

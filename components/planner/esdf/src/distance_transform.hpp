@@ -23,15 +23,16 @@ struct EnvelopeWorkspace {
   std::vector<double> apex_height;
   std::vector<double> boundary_numerator;
   std::vector<double> boundary_denominator;  // > 0
-  std::vector<float> input;   // a gathered strided sequence
-  std::vector<float> output;
 };
 
-// d(p) = min_q ((p - q)^2 + f(q)), p, q = 0 .. n-1: the lower envelope of the
-// parabolas rooted at (q, f(q)); f(q) = kNoSite contributes none. Writes kNoSite
-// everywhere when no f(q) is finite. f must hold integers (or kNoSite) below 2^24;
-// f and d must not overlap. O(n), no division.
-void squared_distance_1d(const float* f, int n, float* d, EnvelopeWorkspace& workspace);
+// In place on the n samples f(q) = values[q * stride]:
+//   d(p) = min_q ((p - q)^2 + f(q)),  p, q = 0 .. n-1,
+// the lower envelope of the parabolas rooted at (q, f(q)). Samples f(q) >= cap (and
+// kNoSite) root no parabola: results below cap are exact, the others come out >= cap;
+// with no parabola at all the samples are left as they are. f must hold integers
+// below 2^24 (or kNoSite). O(n), one division per envelope parabola.
+void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorkspace& workspace,
+                         float cap = kNoSite);
 
 // For every voxel, the squared distance (voxel units) from its centre to the nearest
 // site, or kNoSite when there is none. Sites are the voxels with a nonzero flag when

@@ -75,8 +75,11 @@ TEST(EsdfOctomap, Geb079Region) {
     for (int j = 0; j < esdf.size().y(); ++j)
       for (int i = 0; i < esdf.size().x(); ++i) {
         const double sd = world.signed_distance(esdf.voxel_center(i, j, k));
-        if (sd < -1e-9) ASSERT_TRUE(esdf.occupied(i, j, k)) << i << "," << j << "," << k;
-        if (sd > widening) ASSERT_FALSE(esdf.occupied(i, j, k)) << i << "," << j << "," << k;
+        if (sd < -1e-9) {
+          ASSERT_TRUE(esdf.occupied(i, j, k)) << i << "," << j << "," << k;
+        } else if (sd > widening) {
+          ASSERT_FALSE(esdf.occupied(i, j, k)) << i << "," << j << "," << k;
+        }
         occupied += esdf.occupied(i, j, k);
       }
   EXPECT_GT(occupied, 10000u);

@@ -27,9 +27,15 @@
 // 1-Lipschitz function adds at most sum_k w_k |c_k - p| <= h*sqrt(3)/2 (cell middle), so
 // at any point of the grid
 //   |distance(p) - sd(p)| <= (3*sqrt(3) - 1)/2 * h   (~ 2.10 h; 0.21 m at h = 0.1 m).
-// Measured errors are much smaller (the benchmark and tests print them). Thinner
-// solids may be widened by up to h/2 (WorldOccupancy's rules) or, for turned boxes,
-// cylinders and spheres thinner than a voxel, show gaps.
+// Measured max errors are 0.06-0.09 m at h = 0.1 m for analytic scenes and 0.14 m
+// on the geb079 laser map (tests print them). Thinner solids may be widened by up to
+// h/2 (WorldOccupancy's rules) or, for turned boxes, cylinders and spheres thinner
+// than a voxel, show gaps. Two differences from World::signed_distance are not
+// errors: inside overlapping solids (a cylinder standing on the floor, a wall of
+// leaves) World reports minus the depth into the single deepest solid, this field the
+// depth into their union; and a local grid cannot see solids beyond its faces, so
+// within max_distance of a face (not backed by the bounds) values can exceed the true
+// distance -- build the region with a margin of the largest clearance that matters.
 //
 // Points outside the grid: with q the nearest point of the box spanned by the voxel
 // centres, distance(p) = distance(q) - |p - q| (a lower bound for any 1-Lipschitz
