@@ -189,3 +189,26 @@ TEST(Nmpc, IteratedRtiConvergesToAFeasibleOptimum) {
   EXPECT_LT(defect, 1e-8);
   for (const Input& u : nmpc.predicted_inputs()) expect_valid_input(u, params, 0);
 }
+
+TEST(Nmpc, QuaternionSignOfStateAndReferenceDoesNotMatter) {
+  // q and -q are the same attitude: flipping the sign of the reference's and of the measured
+  // quaternion must give the same control.
+  const NmpcParams params;
+  const PayloadModel model(params.model);
+  const State start = model.hover_state(kHoverPayload + Eigen::Vector3d(0.2, -0.1, 0.1), 2.0);
+  auto first_input = [&](bool flip_reference, bool flip_state) {
+    Nmpc nmpc(params);
+    ReferencePoint point{model.hover_state(kHoverPayload, 0.5), model.hover_input()};
+    if (flip_reference) point.state.segment<4>(index::kAttitude) *= -1;
+    nmpc.set_reference(std::vector<ReferencePoint>(static_cast<size_t>(params.horizon + 1), point));
+    nmpc.initialize(start);
+    nmpc.prepare();
+    State measured = start;
+    if (flip_state) measured.segment<4>(index::kAttitude) *= -1;
+    return nmpc.feedback(measured);
+  };
+  const Input plain = first_input(false, false);
+  EXPECT_LT((first_input(true, false) - plain).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((first_input(false, true) - plain).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(plain.tail<3>().norm(), 0.1);  // a real correction (yaw 2.0 vs 0.5, position offset)
+}
