@@ -1,0 +1,102 @@
+#pragma once
+// The AutoTrans planner facade: scenario world -> ESDF -> kinodynamic A* seed -> MINCO
+// spatio-temporal optimisation -> independent check (with bounded retries at higher penalty
+// weights) -> an autotrans-trajectory/1 result. World frame ENU, SI units; the vehicle is
+// the spec's default vehicle (scenario::DefaultVehicle) with the scenario's limit overrides.
+//
+// Parameters: config/planner.yaml is the single source of truth (PlannerParams::from_file;
+// the struct defaults equal that file, a test asserts it).
+//
+// Limits: the search and the optimiser aim at `limit_fraction` of the vehicle's limits
+// (speed, acceleration, thrust maximum, tilt; the thrust minimum and the taut-cable margin
+// are raised by the same fraction), so a penalty method that approaches its bounds from
+// outside still lands inside the checker's 2 % tolerance.
+//
+// Retries: when the optimised trajectory fails check_trajectory, the optimiser is restarted
+// from its own result with every penalty weight (collision and feasibility) multiplied by
+// `retry_weight_factor` and the quadrature samples per piece doubled (a violation between
+// samples shows on the finer grid), at most `retries` times; then the plan fails with the
+// checker's first failure.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "autotrans/planner/esdf.hpp"
+#include "autotrans/planner/kinodynamic_astar.hpp"
+#include "autotrans/planner/trajectory.hpp"
+#include "autotrans/planner/trajectory_check.hpp"
+#include "autotrans/planner/trajectory_optimizer.hpp"
+#include "autotrans/scenario/world.hpp"
+
+namespace autotrans::runtime {
+class ParamSchema;
+class Params;
+}  // namespace autotrans::runtime
+
+namespace autotrans::planner {
+
+enum class Backend { kLbfgs, kIpopt };
+const char* to_string(Backend backend);  // "lbfgs", "ipopt"
+
+struct PlannerParams {
+  // Search settings; the scenario-dependent fields (bounds, v_max, a_max, vehicle geometry,
+  // gravity, tension_epsilon) are overwritten by the Planner for each scenario.
+  KinodynamicAstarParams astar;
+  // Cost weights, quadrature, margins and L-BFGS settings; `cost.limits`, `cost.system` and
+  // the radii are overwritten by the Planner from the vehicle and scenario.
+  TrajectoryOptimizerParams optimizer;
+  EsdfParams esdf;
+  double target_piece_duration = 0.5;  // s, MINCO piece count = ceil(path duration / this)
+  int min_pieces = 2;                  // clamp of that count
+  int max_pieces = 40;
+  double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
+  int retries = 2;                     // >= 0, optimiser restarts after a failed check
+  double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
+  double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
+
+  PlannerParams();  // defaults = config/planner.yaml
+  // Throws std::invalid_argument naming the field ("PlannerParams.retries").
+  void validate() const;
+
+  // Reads a planner YAML file (every key optional, unknown key = error) and then the
+  // "key=value" overrides; throws runtime::ConfigError naming file, line and key.
+  static PlannerParams from_file(const std::string& yaml_path,
+                                 const std::vector<std::string>& overrides);
+  // The schema of the file (keys, defaults, ranges, docs) and the conversion from values.
+  static runtime::ParamSchema schema();
+  static PlannerParams from_params(const runtime::Params& values);
+};
+
+struct PlanOutcome {
+  // status "ok"/"failed", reason, trajectory, backend, stats: time_ms.{total, frontend,
+  // backend, check, map}, iterations, evaluations, cost, pieces, retries, expansions.
+  // time_ms.total runs from plan() to the result (front end + back end + the independent
+  // checks, which time_ms.check reports alone); time_ms.map is the ESDF build.
+  TrajectoryFile file;
+  CheckReport check;  // independent check of the result (when a trajectory exists)
+  int exit_code = 3;  // 0 ok, 3 failed
+};
+
+class Planner {
+ public:
+  // Builds the ESDF over the scenario bounds (its time is stats time_ms.map). Throws
+  // std::invalid_argument for invalid params.
+  Planner(const scenario::World& world, const PlannerParams& params);
+  ~Planner();
+
+  // From the scenario's start to its goal, both at rest. Reasons on failure: "ipopt backend
+  // not built", "start in collision: ...", "goal in an obstacle: ...", "no path found: ...",
+  // "optimiser did not reach feasibility: <first failure of the check>".
+  PlanOutcome plan(Backend backend = Backend::kLbfgs);
+
+  const Esdf& esdf() const { return *esdf_; }
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  scenario::World world_;
+  PlannerParams params_;
+  std::unique_ptr<Esdf> esdf_;
+  double map_ms_ = 0.0;
+};
+
+}  // namespace autotrans::planner

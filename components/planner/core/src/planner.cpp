@@ -1,0 +1,184 @@
+#include "autotrans/planner/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+
+namespace autotrans::planner {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vehicle = scenario::DefaultVehicle;
+
+double milliseconds_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// The first body of the system hanging at rest at `payload` (cable straight down) that
+// touches a solid of the exact world, in words; nullopt when all are clear.
+std::optional<std::string> hanging_contact(const scenario::World& world,
+                                           const Eigen::Vector3d& payload) {
+  const Eigen::Vector3d quadrotor = payload + Vehicle::cable_length * Eigen::Vector3d::UnitZ();
+  const auto describe = [](const char* body, const scenario::Contact& contact) {
+    char line[256];
+    std::snprintf(line, sizeof line, "the %s touches %s (%.3f m deep)", body,
+                  contact.obstacle.c_str(), contact.depth);
+    return std::string(line);
+  };
+  if (auto contact = world.sphere_contact(payload, Vehicle::payload_radius)) {
+    return describe("payload sphere", *contact);
+  }
+  if (auto contact = world.segment_contact(payload, quadrotor)) return describe("cable", *contact);
+  if (auto contact = world.sphere_contact(quadrotor, Vehicle::quadrotor_radius)) {
+    return describe("quadrotor sphere", *contact);
+  }
+  return std::nullopt;
+}
+
+// Multiplies every penalty weight (collision and feasibility) by factor.
+void scale_penalties(TrajectoryCostParams& cost, double factor) {
+  cost.collision.weight *= factor;
+  for (PenaltyTerm* term : {&cost.feasibility.thrust, &cost.feasibility.tilt,
+                            &cost.feasibility.speed, &cost.feasibility.acceleration,
+                            &cost.feasibility.cable_taut}) {
+    term->weight *= factor;
+  }
+}
+
+}  // namespace
+
+const char* to_string(Backend backend) {
+  return backend == Backend::kIpopt ? "ipopt" : "lbfgs";
+}
+
+Planner::Planner(const scenario::World& world, const PlannerParams& params)
+    : world_(world), params_(params) {
+  params_.validate();
+  const Clock::time_point start = Clock::now();
+  const scenario::Bounds& bounds = world_.scenario().bounds;
+  esdf_ = std::make_unique<Esdf>(world_, bounds.min, bounds.max, params_.esdf);
+  map_ms_ = milliseconds_since(start);
+}
+
+Planner::~Planner() = default;
+
+PlanOutcome Planner::plan(Backend backend) {
+  const Clock::time_point start = Clock::now();
+  const scenario::Scenario& problem = world_.scenario();
+  const double fraction = params_.limit_fraction;
+  const double v_max = problem.limits.v_max_or(Vehicle::v_max);
+  const double a_max = problem.limits.a_max_or(Vehicle::a_max);
+
+  PlanOutcome outcome;
+  TrajectoryFile& file = outcome.file;
+  file.scenario = problem.name;
+  file.backend = to_string(backend);
+  file.yaw.value = problem.start.yaw;
+  file.stats["time_ms.map"] = map_ms_;
+  const auto fail = [&](const std::string& reason) -> PlanOutcome& {
+    file.status = "failed";
+    file.reason = reason;
+    file.stats["time_ms.total"] = milliseconds_since(start);
+    outcome.exit_code = 3;
+    return outcome;
+  };
+
+  if (backend == Backend::kIpopt) return fail("ipopt backend not built");
+  if (auto contact = hanging_contact(world_, problem.start.payload)) {
+    return fail("start in collision: " + *contact);
+  }
+  if (auto contact = hanging_contact(world_, problem.goal.payload)) {
+    return fail("goal in an obstacle: " + *contact);
+  }
+
+  // Front end.
+  KinodynamicAstarParams search = params_.astar;
+  search.bounds_min = problem.bounds.min;
+  search.bounds_max = problem.bounds.max;
+  search.v_max = fraction * v_max;
+  search.a_max = fraction * a_max;
+  search.tension_epsilon = Vehicle::taut_margin / fraction;
+  search.gravity = Vehicle::gravity;
+  search.cable_length = Vehicle::cable_length;
+  search.payload_radius = Vehicle::payload_radius;
+  search.quadrotor_radius = Vehicle::quadrotor_radius;
+  KinodynamicAstar astar(search);
+  const KinodynamicAstarResult path =
+      astar.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
+  file.stats["time_ms.frontend"] = milliseconds_since(start);
+  file.stats["expansions"] = path.expansions;
+  if (path.status == SearchStatus::kStartInCollision) {
+    return fail("start in collision: the hanging system is within the search safety margin (" +
+                std::to_string(search.safety_margin) + " m) of a solid");
+  }
+  if (path.status == SearchStatus::kGoalInCollision) {
+    return fail("goal in an obstacle's safety margin: the hanging system at the goal is within " +
+                std::to_string(search.safety_margin) + " m of a solid");
+  }
+  if (!path.ok()) return fail("no path found: " + path.message);
+
+  // Back end: MINCO seed from the path, both ends at rest.
+  const Clock::time_point backend_start = Clock::now();
+  const int pieces = std::clamp(piece_count_for_duration(path.path, params_.target_piece_duration),
+                                params_.min_pieces, params_.max_pieces);
+  const MincoSeed resampled = resample_for_minco(path.path, pieces);
+  OptimizationSeed seed;
+  seed.head.col(0) = problem.start.payload;
+  seed.tail.col(0) = problem.goal.payload;
+  seed.points = resampled.intermediate_points;
+  seed.durations = resampled.durations;
+
+  TrajectoryOptimizerParams optimizer_params = params_.optimizer;
+  TrajectoryCostParams& cost = optimizer_params.cost;
+  cost.system = SystemParams{Vehicle::quadrotor_mass, Vehicle::payload_mass, Vehicle::cable_length,
+                             Vehicle::gravity};
+  cost.payload_radius = Vehicle::payload_radius;
+  cost.quadrotor_radius = Vehicle::quadrotor_radius;
+  cost.limits.thrust_min = Vehicle::thrust_min / fraction;
+  cost.limits.thrust_max = fraction * Vehicle::thrust_max;
+  cost.limits.max_tilt = fraction * Vehicle::tilt_max_deg * std::numbers::pi / 180.0;
+  cost.limits.max_speed = fraction * v_max;
+  cost.limits.max_acceleration = fraction * a_max;
+  cost.limits.taut_margin = Vehicle::taut_margin / fraction;
+
+  CheckLimits check_limits = CheckLimits::for_scenario(problem);
+  check_limits.sample_step = params_.check_sample_step;
+  const ClearanceFieldRef<Esdf> field(*esdf_);
+  double check_ms = 0.0;
+  int iterations = 0, evaluations = 0, attempt = 0;
+  OptimizationResult result;
+  for (;; ++attempt) {
+    TrajectoryOptimizer optimizer(optimizer_params, field);
+    result = optimizer.optimize(seed);
+    iterations += result.iterations;
+    evaluations += result.evaluations;
+    const Clock::time_point check_start = Clock::now();
+    outcome.check = check_trajectory(world_, result.trajectory, check_limits);
+    check_ms += milliseconds_since(check_start);
+    if (outcome.check.valid || attempt >= params_.retries) break;
+    scale_penalties(cost, params_.retry_weight_factor);
+    cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
+    seed = result.solution;
+  }
+  file.trajectory = result.trajectory;
+  file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
+  file.stats["time_ms.check"] = check_ms;
+  file.stats["iterations"] = iterations;
+  file.stats["evaluations"] = evaluations;
+  file.stats["cost"] = result.cost;
+  file.stats["pieces"] = pieces;
+  file.stats["retries"] = attempt;
+  if (!outcome.check.valid) {
+    const std::string first =
+        outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front();
+    return fail("optimiser did not reach feasibility: " + first);
+  }
+  file.status = "ok";
+  file.stats["time_ms.total"] = milliseconds_since(start);
+  outcome.exit_code = 0;
+  return outcome;
+}
+
+}  // namespace autotrans::planner

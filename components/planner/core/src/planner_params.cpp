@@ -1,0 +1,171 @@
+// PlannerParams: the schema of config/planner.yaml, the conversion of its values, and
+// validation. The schema's defaults are the struct's defaults (PlannerParams() reads them),
+// and the planner test asserts that config/planner.yaml repeats them exactly.
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "autotrans/planner/planner.hpp"
+#include "autotrans/runtime/params.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+constexpr double kBig = 1e12;
+
+// One "<prefix>.weight" / "<prefix>.smoothing" pair of a penalty term.
+void penalty_schema(runtime::ParamSchema& s, const std::string& prefix, double weight,
+                    double smoothing, const std::string& what, const std::string& unit) {
+  s.number(prefix + ".weight", weight, 0.0, kBig, "weight of the " + what + " penalty, 1")
+      .number(prefix + ".smoothing", smoothing, 1e-9, kBig,
+              "smoothing width mu of the " + what + " penalty, " + unit);
+}
+
+PenaltyTerm penalty_from(const runtime::Params& p, const std::string& prefix) {
+  return {p.number(prefix + ".weight"), p.number(prefix + ".smoothing")};
+}
+
+int integer(const runtime::Params& p, const std::string& key) {
+  return static_cast<int>(p.integer(key));
+}
+
+// Fills `out` from `p`; cross-field rules are ConfigErrors naming the key's origin.
+void fill(const runtime::Params& p, PlannerParams& out) {
+  out.esdf.resolution = p.number("esdf.resolution");
+  out.esdf.max_distance = p.number("esdf.max_distance");
+
+  KinodynamicAstarParams& a = out.astar;
+  a.position_resolution = p.number("search.position_resolution");
+  a.velocity_resolution = p.number("search.velocity_resolution");
+  a.primitive_duration = p.number("search.primitive_duration");
+  a.input_samples_per_axis = integer(p, "search.input_samples_per_axis");
+  a.lambda_T = p.number("search.lambda_T");
+  a.heuristic_weight = p.number("search.heuristic_weight");
+  a.max_expansions = integer(p, "search.max_expansions");
+  a.shot_interval = integer(p, "search.shot_interval");
+  a.shot_retries = integer(p, "search.shot_retries");
+  a.shot_slowdown = p.number("search.shot_slowdown");
+  a.safety_margin = p.number("search.safety_margin");
+  a.check_spacing = p.number("search.check_spacing");
+  a.cable_bubble_radius = p.number("cost.cable_bubble_radius");
+  if (!(a.check_spacing < 2.0 * a.safety_margin)) {
+    throw runtime::ConfigError(p.origin("search.check_spacing"), 0, "search.check_spacing",
+                               "must be below 2 * search.safety_margin");
+  }
+
+  out.target_piece_duration = p.number("pieces.target_duration");
+  out.min_pieces = integer(p, "pieces.min");
+  out.max_pieces = integer(p, "pieces.max");
+  if (out.min_pieces > out.max_pieces) {
+    throw runtime::ConfigError(p.origin("pieces.max"), 0, "pieces.max", "must be >= pieces.min");
+  }
+
+  TrajectoryCostParams& c = out.optimizer.cost;
+  c.samples_per_piece = integer(p, "cost.samples_per_piece");
+  c.energy_weight = p.number("cost.energy_weight");
+  c.time_weight = p.number("cost.time_weight");
+  c.safety_margin = p.number("cost.safety_margin");
+  c.cable_bubble_radius = p.number("cost.cable_bubble_radius");
+  c.collision = penalty_from(p, "cost.collision");
+  c.feasibility.thrust = penalty_from(p, "cost.thrust");
+  c.feasibility.tilt = penalty_from(p, "cost.tilt");
+  c.feasibility.speed = penalty_from(p, "cost.speed");
+  c.feasibility.acceleration = penalty_from(p, "cost.acceleration");
+  c.feasibility.cable_taut = penalty_from(p, "cost.cable_taut");
+  out.limit_fraction = p.number("limit_fraction");
+
+  optim::LbfgsParams& l = out.optimizer.lbfgs;
+  l.memory = integer(p, "lbfgs.memory");
+  l.gradient_tolerance = p.number("lbfgs.gradient_tolerance");
+  l.relative_cost_tolerance = p.number("lbfgs.relative_cost_tolerance");
+  l.past = integer(p, "lbfgs.past");
+  l.max_iterations = integer(p, "lbfgs.max_iterations");
+  l.max_line_search = integer(p, "lbfgs.max_line_search");
+
+  out.retries = integer(p, "retries.count");
+  out.retry_weight_factor = p.number("retries.weight_factor");
+  out.check_sample_step = p.number("check.sample_step");
+}
+
+void require(bool ok, const std::string& field, const std::string& rule) {
+  if (!ok) throw std::invalid_argument("PlannerParams." + field + " must be " + rule);
+}
+
+}  // namespace
+
+runtime::ParamSchema PlannerParams::schema() {
+  runtime::ParamSchema s;
+  s.number("esdf.resolution", 0.1, 0.01, 1.0, "voxel edge of the ESDF, m")
+      .number("esdf.max_distance", 3.0, 0.1, 100.0, "ESDF values are clamped to this, m")
+      .number("search.position_resolution", 0.1, 1e-3, 10.0, "A* position hash cell, m")
+      .number("search.velocity_resolution", 0.5, 1e-3, 10.0, "A* velocity hash cell, m/s")
+      .number("search.primitive_duration", 0.25, 0.01, 5.0, "A* motion primitive duration, s")
+      .integer("search.input_samples_per_axis", 3, 2, 15, "A* acceleration samples per axis")
+      .number("search.lambda_T", 10.0, 0.0, kBig, "A* time weight, m^2/s^4")
+      .number("search.heuristic_weight", 3.0, 1.0, 100.0, "A* heuristic inflation, 1")
+      .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
+      .integer("search.shot_interval", 3, 1, 1000, "expansions between analytic shots")
+      .integer("search.shot_retries", 3, 0, 100, "slower shots tried after a limit violation")
+      .number("search.shot_slowdown", 1.5, 1.000001, 100.0, "duration factor per slower shot")
+      .number("search.safety_margin", 0.1, 0.0, 10.0, "A* clearance beyond each bubble, m")
+      .number("search.check_spacing", 0.05, 1e-4, 10.0,
+              "A* collision sample spacing (body motion), m; < 2 search.safety_margin")
+      .number("pieces.target_duration", 1.0, 0.01, 100.0, "MINCO piece duration aimed at, s")
+      .integer("pieces.min", 2, 1, 10000, "fewest MINCO pieces")
+      .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
+      .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")
+      .number("cost.energy_weight", 1.0, 0.0, kBig, "weight of the snap energy, 1")
+      .number("cost.time_weight", 500.0, 0.0, kBig, "rho_T, cost per second of duration")
+      .number("cost.safety_margin", 0.1, 0.0, 10.0, "optimiser clearance beyond each bubble, m")
+      .number("cost.cable_bubble_radius", 0.05, 1e-3, 10.0,
+              "largest cable sphere radius (search and optimiser), m");
+  penalty_schema(s, "cost.collision", 1.0e4, 0.05, "collision", "m");
+  penalty_schema(s, "cost.thrust", 1.0e4, 0.1, "thrust", "N");
+  penalty_schema(s, "cost.tilt", 1.0e4, 0.01, "tilt", "1 (cosine)");
+  penalty_schema(s, "cost.speed", 1.0e4, 0.05, "speed", "m/s");
+  penalty_schema(s, "cost.acceleration", 1.0e4, 0.05, "acceleration", "m/s^2");
+  penalty_schema(s, "cost.cable_taut", 1.0e4, 0.05, "cable-taut", "m/s^2");
+  s.number("limit_fraction", 0.95, 1e-3, 1.0, "fraction of the vehicle limits planned for")
+      .integer("lbfgs.memory", 16, 1, 1000, "correction pairs kept")
+      .number("lbfgs.gradient_tolerance", 1e-5, 0.0, kBig, "stop when |g|_inf <= this max(1,|x|_inf)")
+      .number("lbfgs.relative_cost_tolerance", 1e-4, 0.0, 1.0, "stop on relative decrease below this")
+      .integer("lbfgs.past", 3, 1, 1000, "iterations of the relative decrease test")
+      .integer("lbfgs.max_iterations", 300, 0, 1000000, "iteration cap (0: none)")
+      .integer("lbfgs.max_line_search", 64, 1, 1000, "cost evaluations per line search")
+      .integer("retries.count", 2, 0, 20, "optimiser restarts after a failed check")
+      .number("retries.weight_factor", 10.0, 1.000001, 1e6, "penalty weight factor per retry")
+      .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s");
+  return s;
+}
+
+PlannerParams::PlannerParams() { fill(runtime::Params(schema()), *this); }
+
+PlannerParams PlannerParams::from_params(const runtime::Params& values) {
+  PlannerParams out;
+  fill(values, out);
+  return out;
+}
+
+PlannerParams PlannerParams::from_file(const std::string& yaml_path,
+                                       const std::vector<std::string>& overrides) {
+  runtime::Params values(schema());
+  values.load_file(yaml_path);
+  for (const std::string& assignment : overrides) values.set_from_string(assignment, "override");
+  return from_params(values);
+}
+
+void PlannerParams::validate() const {
+  astar.validate();
+  optimizer.validate();
+  esdf.validate();
+  require(std::isfinite(target_piece_duration) && target_piece_duration > 0.0,
+          "target_piece_duration", "finite and > 0");
+  require(min_pieces >= 1 && max_pieces >= min_pieces, "min_pieces", ">= 1 and <= max_pieces");
+  require(limit_fraction > 0.0 && limit_fraction <= 1.0, "limit_fraction", "in (0, 1]");
+  require(retries >= 0, "retries", ">= 0");
+  require(retry_weight_factor > 1.0, "retry_weight_factor", "> 1");
+  require(check_sample_step > 0.0 && check_sample_step <= 0.002, "check_sample_step",
+          "in (0, 0.002] s");
+}
+
+}  // namespace autotrans::planner

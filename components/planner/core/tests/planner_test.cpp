@@ -1,0 +1,98 @@
+// The planner facade end to end: conformance scenarios and a generated wall-with-gap scene
+// plan and pass the independent check; a goal inside an obstacle, a start in collision and
+// the missing Ipopt backend fail with exit code 3 and their reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "autotrans/planner/planner.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+const std::string kSource = AUTOTRANS_SOURCE_DIR;
+
+PlannerParams config() { return PlannerParams::from_file(kSource + "/config/planner.yaml", {}); }
+
+std::string failures(const PlanOutcome& outcome) {
+  std::string all = outcome.file.reason + "\n";
+  for (const std::string& line : outcome.check.failures) all += line + "\n";
+  return all;
+}
+
+void expect_success(const scenario::Scenario& problem) {
+  const scenario::World world(problem);
+  Planner planner(world, config());
+  const PlanOutcome outcome = planner.plan();
+  EXPECT_EQ(outcome.exit_code, 0) << problem.name << ": " << failures(outcome);
+  EXPECT_EQ(outcome.file.status, "ok");
+  EXPECT_TRUE(outcome.check.valid) << failures(outcome);
+  EXPECT_EQ(outcome.file.backend, "lbfgs");
+  EXPECT_EQ(outcome.file.scenario, problem.name);
+  const PayloadTrajectory& trajectory = outcome.file.trajectory;
+  ASSERT_FALSE(trajectory.empty());
+  EXPECT_EQ(trajectory.degree(), 7);
+  EXPECT_LT((trajectory.position(trajectory.duration()) - problem.goal.payload).norm(), 1e-6);
+  EXPECT_LT((trajectory.position(0.0) - problem.start.payload).norm(), 1e-9);
+  EXPECT_EQ(outcome.file.stats.at("pieces"), double(trajectory.pieces().size()));
+  EXPECT_GT(outcome.file.stats.at("iterations"), 0.0);
+  EXPECT_GT(outcome.file.stats.at("time_ms.map"), 0.0);
+  EXPECT_GE(outcome.file.stats.at("time_ms.total"), outcome.file.stats.at("time_ms.backend"));
+}
+
+TEST(Planner, ConformanceScenariosPlanAndPassTheCheck) {
+  int scenarios = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(kSource + "/tests/conformance/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++scenarios;
+    expect_success(scenario::load_scenario(entry.path().string()));
+  }
+  EXPECT_GE(scenarios, 2);
+}
+
+scenario::Scenario wall_with_gap() {
+  scenario::Scenario s;
+  s.name = "wall-with-gap";
+  s.bounds = {Eigen::Vector3d(-1.0, -3.0, 0.0), Eigen::Vector3d(8.0, 3.0, 3.0)};
+  s.start.payload = Eigen::Vector3d(0.0, 1.0, 1.0);
+  s.goal.payload = Eigen::Vector3d(7.0, -1.0, 1.2);
+  // A floor-to-ceiling wall at x = 3.8..4.2 with a 0.9 m wide vertical gap at y = -0.2..0.7.
+  s.obstacles.push_back(scenario::AxisAlignedBox{{3.8, -3.0, 0.0}, {4.2, -0.2, 3.0}});
+  s.obstacles.push_back(scenario::AxisAlignedBox{{3.8, 0.7, 0.0}, {4.2, 3.0, 3.0}});
+  return s;
+}
+
+TEST(Planner, GeneratedWallWithGapPlansAndPassesTheCheck) { expect_success(wall_with_gap()); }
+
+void expect_failure(const scenario::Scenario& problem, const std::string& reason_prefix,
+                    Backend backend = Backend::kLbfgs) {
+  const scenario::World world(problem);
+  Planner planner(world, config());
+  const PlanOutcome outcome = planner.plan(backend);
+  EXPECT_EQ(outcome.exit_code, 3);
+  EXPECT_EQ(outcome.file.status, "failed");
+  EXPECT_EQ(outcome.file.reason.rfind(reason_prefix, 0), 0u) << outcome.file.reason;
+  EXPECT_TRUE(outcome.file.trajectory.empty());
+}
+
+TEST(Planner, GoalInsideAnObstacleFailsWithItsReason) {
+  scenario::Scenario s = wall_with_gap();
+  s.obstacles.push_back(scenario::AxisAlignedBox{{6.5, -1.5, 0.8}, {7.5, -0.5, 1.6}});
+  expect_failure(s, "goal in an obstacle: the payload sphere touches obstacle 2 (box)");
+}
+
+TEST(Planner, StartInCollisionFailsWithItsReason) {
+  scenario::Scenario s = wall_with_gap();
+  // A shelf 0.4 m above the start payload: the cable and the quadrotor pass through it.
+  s.obstacles.push_back(scenario::AxisAlignedBox{{-0.5, 0.5, 1.4}, {0.5, 1.5, 1.5}});
+  expect_failure(s, "start in collision: the cable touches obstacle 2 (box)");
+}
+
+TEST(Planner, IpoptBackendIsNotBuiltYet) {
+  expect_failure(wall_with_gap(), "ipopt backend not built", Backend::kIpopt);
+}
+
+}  // namespace
+}  // namespace autotrans::planner

@@ -1,0 +1,49 @@
+# The AutoTrans planner (schema: components/planner/core/src/planner_params.cpp,
+# PlannerParams::schema). Every key is listed with its default; an unknown key is an
+# error naming file and line. `--set key=value` (PlannerParams::from_file overrides)
+# changes any key. The vehicle is the spec's default vehicle with the scenario's limits.
+esdf:
+  resolution: 0.1             # voxel edge, m
+  max_distance: 3.0           # ESDF values are clamped to +-this, m
+search:                       # kinodynamic A* front end (seed of the optimiser)
+  position_resolution: 0.1    # position hash cell, m
+  velocity_resolution: 0.5    # velocity hash cell, m/s
+  primitive_duration: 0.25    # constant-acceleration primitive, s
+  input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
+  lambda_T: 10.0              # time weight of the search cost, m^2/s^4
+  heuristic_weight: 3.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes
+  max_expansions: 50000       # nodes popped before "no path found"
+  shot_interval: 3            # expansions between analytic shots to the goal
+  shot_retries: 3             # slower shots tried when one breaks only dynamic limits
+  shot_slowdown: 1.5          # duration factor of each slower shot
+  safety_margin: 0.1          # clearance demanded beyond each bubble, m
+  check_spacing: 0.05         # largest body motion between collision samples, m (< 2 safety_margin)
+pieces:                       # MINCO piece count = ceil(path duration / target_duration), clamped
+  target_duration: 1.0        # s
+  min: 2
+  max: 40
+cost:                         # the optimiser's cost (paper eq. (23))
+  samples_per_piece: 12       # K trapezoid intervals per piece (doubled on every retry)
+  energy_weight: 1.0          # snap energy weight, 1 (energy in m^2/s^7)
+  time_weight: 500.0          # rho_T, cost per second of duration
+  safety_margin: 0.1          # clearance demanded beyond each bubble, m
+  cable_bubble_radius: 0.05   # largest cable sphere radius (search and optimiser), m
+  collision: {weight: 1.0e4, smoothing: 0.05}     # smoothing width in m
+  thrust: {weight: 1.0e4, smoothing: 0.1}         # N
+  tilt: {weight: 1.0e4, smoothing: 0.01}          # cosine of the tilt
+  speed: {weight: 1.0e4, smoothing: 0.05}         # m/s
+  acceleration: {weight: 1.0e4, smoothing: 0.05}  # m/s^2
+  cable_taut: {weight: 1.0e4, smoothing: 0.05}    # m/s^2
+limit_fraction: 0.95          # plan for this fraction of v_max, a_max, thrust_max, tilt_max (and thrust_min, taut margin / it)
+lbfgs:
+  memory: 16                  # correction pairs
+  gradient_tolerance: 1.0e-5  # converged when |g|_inf <= this * max(1, |x|_inf)
+  relative_cost_tolerance: 1.0e-4  # stalled when the cost drops less than this over `past` iterations
+  past: 3
+  max_iterations: 300         # per optimisation (0: unbounded)
+  max_line_search: 64         # cost evaluations per line search
+retries:                      # after the independent check rejects the optimised trajectory
+  count: 2                    # restarts from the last result
+  weight_factor: 10.0         # every penalty weight times this per restart (and samples_per_piece doubled)
+check:
+  sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)
