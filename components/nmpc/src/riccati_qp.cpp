@@ -113,9 +113,8 @@ void RiccatiQpSolver::factorize(const QpProblem& problem, const QpSolution& s) {
 
 void RiccatiQpSolver::solve_newton(const QpProblem& problem, const QpSolution& s, double sigma_mu, bool corrector) {
   const int n = horizon_;
-  // Complementarity residuals r_c = lambda s (+ ds_aff dlambda_aff) - sigma mu, and the
-  // LQ input gradient g_u = r_u + (r_cl + lambda_l r_sl)/s_l - (r_cu + lambda_u r_su)/s_u.
-  auto input_gradient = [&](int k, QpInputVector& lower_c, QpInputVector& upper_c) {
+  // Complementarity residuals r_c = lambda s (+ ds_aff dlambda_aff) - sigma mu (0 where unbounded).
+  auto complementarity_residuals = [&](int k, QpInputVector& lower_c, QpInputVector& upper_c) {
     const StageWork& w = work_[k];
     lower_c = (s.lower_multipliers[k].cwiseProduct(w.lower_slack) - QpInputVector::Constant(sigma_mu))
                   .cwiseProduct(w.lower_mask);
@@ -125,6 +124,11 @@ void RiccatiQpSolver::solve_newton(const QpProblem& problem, const QpSolution& s
       lower_c += w.affine_lower_product;
       upper_c += w.affine_upper_product;
     }
+  };
+  // LQ input gradient after eliminating slacks and multipliers:
+  //   g_u = r_u + (r_cl + lambda_l r_sl)/s_l - (r_cu + lambda_u r_su)/s_u.
+  auto input_gradient = [&](int k, const QpInputVector& lower_c, const QpInputVector& upper_c) {
+    const StageWork& w = work_[k];
     return QpInputVector(w.input_residual +
                          (lower_c + s.lower_multipliers[k].cwiseProduct(w.lower_slack_residual)).cwiseQuotient(w.lower_slack) -
                          (upper_c + s.upper_multipliers[k].cwiseProduct(w.upper_slack_residual)).cwiseQuotient(w.upper_slack));
@@ -137,6 +141,7 @@ void RiccatiQpSolver::solve_newton(const QpProblem& problem, const QpSolution& s
     StageWork& w = work_[k];
     QpStateVector next_value = cost_to_go_gradient_[k + 1];
     next_value.noalias() += cost_to_go_[k + 1] * w.dynamics_residual;
+    complementarity_residuals(k, lower_c, upper_c);
     QpInputVector g = input_gradient(k, lower_c, upper_c);
     g.noalias() += st.dynamics_input.transpose() * next_value;
     w.feedforward = -w.input_factor.solve(g);
@@ -158,7 +163,7 @@ void RiccatiQpSolver::solve_newton(const QpProblem& problem, const QpSolution& s
     next.noalias() += st.dynamics_state * w.step_state + st.dynamics_input * w.step_input;
     w.step_costate = cost_to_go_gradient_[k + 1];
     w.step_costate.noalias() += cost_to_go_[k + 1] * next;
-    input_gradient(k, lower_c, upper_c);  // recomputes r_c for this stage
+    complementarity_residuals(k, lower_c, upper_c);
     w.step_lower_slack = (w.lower_slack_residual + w.step_input).cwiseProduct(w.lower_mask);
     w.step_upper_slack = (w.upper_slack_residual - w.step_input).cwiseProduct(w.upper_mask);
     w.step_lower_multiplier =
