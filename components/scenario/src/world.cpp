@@ -256,12 +256,18 @@ struct World::Impl {
     bool hit = exit <= max_range;
     double best = std::min(exit, max_range);
     // Slab test per node: t = (plane - o) / d = plane * inv - o * inv, one fused
-    // multiply-add per plane.
+    // multiply-add per plane. An axis the ray is parallel to (d_i = 0) is tested
+    // directly: there inv is infinite and plane * inv - o * inv would be inf - inf
+    // (NaN), which culled nodes the ray passes through.
     const Vector3d inv = d.cwiseInverse();
     const Vector3d o_inv = o.cwiseProduct(inv);
     const auto node_bound = [&](const Bvh::Node& node) {
       double t_in = 0.0, t_out = kInfinity;
       for (int i = 0; i < 3; ++i) {
+        if (d[i] == 0.0) {
+          if (o[i] < node.lo[i] || o[i] > node.hi[i]) return kInfinity;
+          continue;
+        }
         const double t1 = node.lo[i] * inv[i] - o_inv[i], t2 = node.hi[i] * inv[i] - o_inv[i];
         t_in = std::max(t_in, std::min(t1, t2));
         t_out = std::min(t_out, std::max(t1, t2));
