@@ -2,7 +2,9 @@
 // a scenario; leaf counts, exact leaf-cube distances, the VoxelGrid raycast (empty
 // space skipping) against a brute-force first hit over the leaf cubes; the real
 // geb079.bt map against a brute-force scan; corrupt files.
+#include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <octomap/OcTreeStamped.h>
 
 #include <gtest/gtest.h>
 
@@ -274,6 +276,94 @@ TEST(OctomapLoad, OtFileLoadsTheSameLeaves) {
   EXPECT_EQ(ot.octomap_leaf_count(), pruned_leaf_count(map.voxels));
   const Vector3d p(1.01, 0.33, 0.77);
   EXPECT_EQ(ot.signed_distance(p), bt.signed_distance(p));
+}
+
+TEST(OctomapLoad, TwoOctomapObstaclesAndOtherKinds) {
+  // The same map twice (second copy shifted by 5 m in x) after a sphere: leaves of
+  // both count, contacts name the right obstacle index, rays see both grids.
+  const SmallMap map = make_small_map(0.25, 1);
+  const fs::path dir = temp_dir("two_maps");
+  write_small_scenario(dir, map, "[0, 0, 0]");
+  const fs::path file = dir / "two.yaml";
+  {
+    std::ofstream out(file);
+    out << "format: autotrans-scenario/1\nname: two-maps\n"
+           "bounds: {min: [-20, -20, -5], max: [20, 20, 15]}\n"
+           "start: {payload: [0, 0, 1]}\ngoal: {payload: [1, 1, 1]}\n"
+           "obstacles:\n"
+           "  - sphere: {center: [-10, -10, 5], radius: 1}\n"
+           "  - octomap: {file: maps/small.bt}\n"
+           "  - octomap: {file: maps/small.bt, offset: [5, 0, 0]}\n";
+  }
+  const World world(load_scenario(file.string()));
+  const std::size_t once = pruned_leaf_count(map.voxels);
+  EXPECT_EQ(world.octomap_leaf_count(), 2 * once);
+  const double r = map.resolution;
+  const Vector3d centre = Vector3d(map.isolated[0] + 0.5, map.isolated[1] + 0.5, map.isolated[2] + 0.5) * r;
+  const Vector3d shifted = centre + Vector3d(5.0, 0.0, 0.0);
+  auto contact = world.sphere_contact(shifted, 0.01);
+  ASSERT_TRUE(contact.has_value());
+  char name[128];
+  std::snprintf(name, sizeof name, "obstacle 2 (octomap leaf at (%.3f, %.3f, %.3f))", shifted.x(),
+                shifted.y(), shifted.z());
+  EXPECT_EQ(contact->obstacle, name);
+  EXPECT_NEAR(contact->depth, 0.5 * r + 0.01, 1e-12);
+  contact = world.sphere_contact(centre, 0.01);
+  ASSERT_TRUE(contact.has_value());
+  EXPECT_EQ(contact->obstacle.rfind("obstacle 1 (octomap leaf", 0), 0u) << contact->obstacle;
+  contact = world.sphere_contact({-10.0, -10.0, 5.5}, 0.1);
+  ASSERT_TRUE(contact.has_value());
+  EXPECT_EQ(contact->obstacle, "obstacle 0 (sphere)");
+  // Down onto the isolated voxel of each copy from above: its top face.
+  for (const Vector3d& c : {centre, shifted}) {
+    const auto t = world.raycast(c + Vector3d(0, 0, 3.0), {0, 0, -1}, 10.0);
+    ASSERT_TRUE(t.has_value());
+    EXPECT_NEAR(*t, 3.0 - 0.5 * r, 1e-9);
+  }
+}
+
+TEST(OctomapLoad, MapWithoutOccupiedLeaves) {
+  octomap::OcTree tree(0.1);
+  for (int i = 0; i < 10; ++i) tree.updateNode(octomap::point3d(0.05f + 0.1f * static_cast<float>(i), 0.05f, 0.05f), false);
+  const fs::path dir = temp_dir("free_only");
+  ASSERT_TRUE(tree.writeBinary((dir / "free.bt").string()));
+  Scenario s;
+  s.name = "free";
+  s.bounds = {{-1, -1, -1}, {2, 1, 1}};
+  s.obstacles.push_back(OctomapFile{(dir / "free.bt").string(), Vector3d::Zero()});
+  const World world(s);
+  EXPECT_EQ(world.octomap_leaf_count(), 0u);
+  EXPECT_NEAR(world.signed_distance({0.5, 0.05, 0.05}), 0.95, 1e-12);  // faces y = 1 and z = 1
+  const auto t = world.raycast({0.0, 0.05, 0.05}, {1, 0, 0}, 10.0);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(*t, 2.0, 1e-12);
+}
+
+TEST(OctomapLoad, ColorAndStampedTreesFromOtFiles) {
+  const fs::path dir = temp_dir("ot_kinds");
+  octomap::ColorOcTree color(0.1);
+  octomap::OcTreeStamped stamped(0.1);
+  for (int i = 0; i < 7; ++i) {
+    const octomap::point3d p(0.05f + 0.2f * static_cast<float>(i), 0.05f, 0.25f);
+    color.updateNode(p, true);
+    stamped.updateNode(p, true);
+  }
+  ASSERT_TRUE(color.write((dir / "color.ot").string()));
+  ASSERT_TRUE(stamped.write((dir / "stamped.ot").string()));
+  for (const char* name : {"color.ot", "stamped.ot"}) {
+    Scenario s;
+    s.name = name;
+    s.bounds = {{-1, -1, -1}, {2, 1, 1}};
+    s.obstacles.push_back(OctomapFile{(dir / name).string(), Vector3d::Zero()});
+    const World world(s);
+    EXPECT_EQ(world.octomap_leaf_count(), 7u) << name;
+    // Voxel 0 spans [0, 0.1] x [0, 0.1] x [0.2, 0.3]: 0.1 above its top face.
+    EXPECT_NEAR(world.signed_distance({0.05, 0.05, 0.4}), 0.1, 1e-6) << name;
+    // From the gap between voxels 0 and 1 to voxel 0's face x = 0.1.
+    const auto t = world.raycast({0.15, 0.05, 0.25}, {-1, 0, 0}, 10.0);
+    ASSERT_TRUE(t.has_value()) << name;
+    EXPECT_NEAR(*t, 0.05, 1e-6) << name;
+  }
 }
 
 // ---- Raycasts through the VoxelGrid ----
@@ -649,6 +739,16 @@ TEST(OctomapCorrupt, GarbageEmptyAndWrongKindGiveScenarioError) {
   expect_corrupt("garbage", garbage, ".bt");
   expect_corrupt("empty", "", ".bt");
   expect_corrupt("garbage_ot", garbage, ".ot");
+  // A valid .bt cut in half: the header is fine, the node data ends early.
+  {
+    octomap::OcTree tree = build_tree(make_small_map(0.1, 8));
+    const fs::path whole = temp_dir("corrupt_source") / "whole.bt";
+    ASSERT_TRUE(tree.writeBinary(whole.string()));
+    std::ifstream in(whole, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_GT(bytes.size(), 400u);  // header ~60 bytes, the rest node data
+    expect_corrupt("truncated", bytes.substr(0, bytes.size() / 2), ".bt");
+  }
   expect_corrupt("wrong_header", "# Octomap OcTree file\nid NoSuchTree\nsize 1\nres 0.1\ndata\n", ".ot");
 }
 

@@ -275,7 +275,9 @@ TEST(WorldRaycast, RandomRaysAgreeWithSphereTracing) {
   for (int i = 0; i < 2000; ++i) {
     const Vector3d o(ux(rng), uy(rng), uz(rng));
     if (ref_signed_distance(s, o) <= 0.0) continue;
-    const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    if (i % 4 == 0) d = Vector3d::Unit(i % 12 / 4) * (i % 8 == 0 ? 1.0 : -1.0);
+    if (i % 4 == 1) d = Vector3d(n(rng), n(rng), 0.0).normalized();
     const auto traced = sphere_trace(s, o, d);
     if (!traced) continue;
     const auto got = world.raycast(o, d, 100.0);
@@ -498,7 +500,11 @@ TEST(WorldBvh, EqualsLinearScanOn200RandomObstacles) {
     const Vector3d q = p + (i % 2 == 0 ? 1.0 : 8.0) * Vector3d(unit(rng), unit(rng), unit(rng));
     ASSERT_NEAR(world.segment_clearance(p, q), linear.segment_clearance(p, q), 1e-12)
         << p.transpose() << " -> " << q.transpose();
-    const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    // Random directions, directions along an axis and horizontal ones (zero
+    // components make the slab test's 1/d infinite).
+    Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    if (i % 3 == 0) d = Vector3d::Unit(i % 9 / 3) * (i % 2 == 0 ? 1.0 : -1.0);
+    if (i % 3 == 1) d = Vector3d(n(rng), n(rng), 0.0).normalized();
     const auto got = world.raycast(p, d, 20.0);
     const auto expected = linear.raycast(p, d, 20.0);
     ASSERT_EQ(got.has_value(), expected.has_value()) << p.transpose() << " d " << d.transpose();
