@@ -6,8 +6,12 @@ add_executable(autotrans
   launch_file.cpp
   doctor.cpp
   bench_dds.cpp
-  sim_command.cpp)
-target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim)
+  sim_command.cpp
+  check_command.cpp
+  planner_io.cpp
+  options.cpp)
+target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim autotrans_trajectory_check
+                      autotrans_trajectory_plot)
 target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)

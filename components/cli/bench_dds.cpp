@@ -44,6 +44,7 @@
 #include "autotrans/runtime/node.hpp"
 #include "autotrans/runtime/shutdown.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 
 extern char** environ;
 
@@ -81,23 +82,6 @@ measure, 2 bad input.
 )";
 
 // ---- argument helpers ----
-
-// Takes "--flag VALUE" out of args; empty when absent.
-std::string take_option(std::vector<std::string>& args, const std::string& flag) {
-  auto it = std::find(args.begin(), args.end(), flag);
-  if (it == args.end()) return "";
-  if (it + 1 == args.end()) throw ConfigError("", 0, flag, "needs a value");
-  std::string value = *(it + 1);
-  args.erase(it, it + 2);
-  return value;
-}
-
-bool take_flag(std::vector<std::string>& args, const std::string& flag) {
-  auto it = std::find(args.begin(), args.end(), flag);
-  if (it == args.end()) return false;
-  args.erase(it);
-  return true;
-}
 
 uint64_t take_count(std::vector<std::string>& args, const std::string& flag, uint64_t fallback, uint64_t min,
                     uint64_t max) {

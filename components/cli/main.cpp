@@ -23,6 +23,8 @@ constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
   bench dds [--samples N]                           VehicleState round trip vs Cyclone's ddsperf
   sim --scenario FILE --duration T [--rotors hover|RPM|FILE.csv] [--set key=value] [--log out.csv]
                                                     the simulator headless (no other participant)
+  check --scenario FILE --trajectory FILE [--png out.png]
+                                                    independent validity check of a trajectory
 
 Common flags: --vehicle NAME --domain ID --transport default|udp --log-level LEVEL
               --runtime-config FILE (default config/runtime.yaml)
@@ -52,6 +54,7 @@ int main(int argc, char** argv) {
     if (command == "doctor") return autotrans::cli::doctor_command(args);
     if (command == "bench") return autotrans::cli::bench_command(args);
     if (command == "sim") return autotrans::cli::sim_command(args);
+    if (command == "check") return autotrans::cli::check_command(args);
   } catch (const autotrans::runtime::ConfigError& error) {
     std::fprintf(stderr, "autotrans %s: %s\n", command.c_str(), error.what());
     return 2;

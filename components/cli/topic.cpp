@@ -17,6 +17,7 @@
 #include "autotrans/runtime/node.hpp"
 #include "autotrans/runtime/shutdown.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 
 namespace autotrans::cli {
 
@@ -25,35 +26,6 @@ using runtime::Node;
 using runtime::TopicInfo;
 
 namespace {
-
-// Takes "--flag VALUE" out of args; empty when absent.
-std::string take_option(std::vector<std::string>& args, const std::string& flag) {
-  auto it = std::find(args.begin(), args.end(), flag);
-  if (it == args.end()) return "";
-  if (it + 1 == args.end()) throw ConfigError("", 0, flag, "needs a value");
-  std::string value = *(it + 1);
-  args.erase(it, it + 2);
-  return value;
-}
-
-bool take_flag(std::vector<std::string>& args, const std::string& flag) {
-  auto it = std::find(args.begin(), args.end(), flag);
-  if (it == args.end()) return false;
-  args.erase(it);
-  return true;
-}
-
-double take_number(std::vector<std::string>& args, const std::string& flag, double fallback) {
-  const std::string text = take_option(args, flag);
-  if (text.empty()) return fallback;
-  try {
-    size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
-  throw ConfigError("", 0, flag, "expected a number, got '" + text + "'");
-}
 
 std::string known_topics(const std::string& vehicle) {
   std::string list;

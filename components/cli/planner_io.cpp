@@ -1,0 +1,36 @@
+#include "planner_io.hpp"
+
+#include "autotrans/runtime/params.hpp"
+
+namespace autotrans::cli {
+
+scenario::World load_world(const std::string& scenario_path) {
+  try {
+    return scenario::World(scenario::load_scenario(scenario_path));
+  } catch (const scenario::ScenarioError& error) {
+    throw runtime::ConfigError(error.file(), error.line(), error.key(), error.what());
+  }
+}
+
+planner::TrajectoryFile load_trajectory(const std::string& path) {
+  try {
+    return planner::read_trajectory_file(path);
+  } catch (const planner::TrajectoryError& error) {
+    throw runtime::ConfigError(path, 0, error.field(), error.what());
+  } catch (const std::invalid_argument& error) {
+    throw runtime::ConfigError(path, 0, "pieces", error.what());
+  }
+}
+
+void print_check_report(const planner::CheckReport& report, std::FILE* out) {
+  std::fprintf(out, "check: %s (%d samples)\n", report.valid ? "valid" : "NOT valid", report.samples);
+  std::fprintf(out, "  clearance, m:    payload %.3f  cable %.3f  quadrotor %.3f\n", report.min_clearance_payload,
+               report.min_clearance_cable, report.min_clearance_quadrotor);
+  std::fprintf(out, "  thrust, N:       %.2f .. %.2f   tilt max %.1f deg\n", report.min_thrust, report.max_thrust,
+               report.max_tilt_deg);
+  std::fprintf(out, "  payload:         speed max %.2f m/s  acceleration max %.2f m/s^2  a_z min %.2f m/s^2\n",
+               report.max_speed, report.max_acceleration, report.min_vertical_acceleration);
+  for (const std::string& failure : report.failures) std::fprintf(out, "  FAIL %s\n", failure.c_str());
+}
+
+}  // namespace autotrans::cli

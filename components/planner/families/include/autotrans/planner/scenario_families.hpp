@@ -1,0 +1,40 @@
+// The planning benchmark's scenario families (AutoTrans Table I), generated from a
+// seed so that every run plans the same problems:
+//   squares  12 random axis-aligned cubes in a 3-D volume between start and goal;
+//   gap      a thin wall across the whole volume with one slot lower than the
+//            hanging system (payload bottom to quadrotor top, 0.968 m), so it passes
+//            only with the cable swung through; a_max raised to 10 m/s^2 as the
+//            scenario spec suggests;
+//   clutter  a forest of vertical cylinders (trunks) with a few boxes.
+// Every generated scenario passes validate_scenario, and its start and goal keep the
+// whole hanging system (both spheres and the cable) clear of every solid by at least
+// `clearance`. World frame ENU, metres.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "autotrans/scenario/scenario.hpp"
+
+namespace autotrans::planner {
+
+enum class ScenarioFamily { kSquares, kGap, kClutter };
+
+const char* family_name(ScenarioFamily family);
+// "squares", "gap" or "clutter"; throws std::invalid_argument otherwise.
+ScenarioFamily family_from_name(const std::string& name);
+
+struct FamilyOptions {
+  double length = 20.0;           // m, start-to-goal distance along x
+  int square_count = 12;          // squares: number of cubes
+  double clutter_density = 0.25;  // clutter: trunks per m^2 of floor between start and goal
+  double clearance = 0.3;         // m, of the hanging system at start and goal
+};
+
+// Scenario number `index` of a family; the same (family, seed, index, options) give
+// the same scenario. Its name is "<family>-<seed>-<index>".
+scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, int index,
+                                     const FamilyOptions& options = {});
+
+}  // namespace autotrans::planner

@@ -1,0 +1,131 @@
+#include "autotrans/planner/scenario_families.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "autotrans/scenario/world.hpp"
+
+namespace autotrans::planner {
+
+namespace {
+
+using Eigen::Vector3d;
+using scenario::DefaultVehicle;
+
+constexpr double kHeight = 4.0;      // m, ceiling of every family
+constexpr double kHalfWidth = 4.0;   // m, the volume spans y in [-4, 4]
+constexpr double kCruise = 1.3;      // m, payload height at start and goal
+
+// The hanging system at rest keeps `clearance` from every solid.
+bool rest_is_clear(const scenario::World& world, const Vector3d& payload, double clearance) {
+  const Vector3d quadrotor = payload + Vector3d(0, 0, DefaultVehicle::cable_length);
+  return world.signed_distance(payload) >= DefaultVehicle::payload_radius + clearance &&
+         world.signed_distance(quadrotor) >= DefaultVehicle::quadrotor_radius + clearance &&
+         world.segment_clearance(payload, quadrotor) >= clearance;
+}
+
+scenario::Scenario empty_volume(ScenarioFamily family, std::uint64_t seed, int index, const FamilyOptions& options) {
+  scenario::Scenario s;
+  s.name = std::string(family_name(family)) + "-" + std::to_string(seed) + "-" + std::to_string(index);
+  s.seed = seed;
+  s.bounds = {Vector3d(-1.0, -kHalfWidth, 0.0), Vector3d(options.length + 1.0, kHalfWidth, kHeight)};
+  s.start = {Vector3d(0.0, 0.0, kCruise), 0.0};
+  s.goal = {Vector3d(options.length, 0.0, kCruise), 0.0};
+  return s;
+}
+
+void add_squares(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
+  std::uniform_real_distribution<double> x(1.5, options.length - 1.5), y(-kHalfWidth + 0.5, kHalfWidth - 0.5),
+      z(0.4, kHeight - 0.4), side(0.6, 1.4);
+  for (int k = 0; k < options.square_count; ++k) {
+    const Vector3d centre(x(rng), y(rng), z(rng));
+    const Vector3d half = Vector3d::Constant(0.5 * side(rng));
+    s.obstacles.push_back(scenario::AxisAlignedBox{centre - half, centre + half});
+  }
+}
+
+void add_gap_wall(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
+  constexpr double kThickness = 0.15;
+  std::uniform_real_distribution<double> slot_height(0.55, 0.80), slot_width(1.4, 2.2), slot_y(-1.5, 1.5),
+      slot_bottom(0.6, 1.6);
+  const double wall_x = 0.5 * options.length, h = slot_height(rng), w = slot_width(rng), yc = slot_y(rng);
+  const double z0 = slot_bottom(rng), z1 = z0 + h;
+  const double x0 = wall_x - 0.5 * kThickness, x1 = wall_x + 0.5 * kThickness;
+  // Below, above, left and right of the slot.
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(x0, -kHalfWidth, 0.0), Vector3d(x1, kHalfWidth, z0)});
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(x0, -kHalfWidth, z1), Vector3d(x1, kHalfWidth, kHeight)});
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(x0, -kHalfWidth, z0), Vector3d(x1, yc - 0.5 * w, z1)});
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(x0, yc + 0.5 * w, z0), Vector3d(x1, kHalfWidth, z1)});
+  s.limits.a_max = 10.0;
+}
+
+void add_clutter(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
+  const double area = (options.length - 3.0) * 2.0 * kHalfWidth;
+  const int trunks = static_cast<int>(std::lround(options.clutter_density * area));
+  std::uniform_real_distribution<double> x(1.5, options.length - 1.5), y(-kHalfWidth + 0.3, kHalfWidth - 0.3),
+      radius(0.1, 0.3), unit(0.0, 1.0);
+  for (int k = 0; k < trunks; ++k) {
+    s.obstacles.push_back(scenario::Cylinder{Eigen::Vector2d(x(rng), y(rng)), radius(rng), 0.0, kHeight});
+  }
+  // A few low boxes (bushes) and hanging ones (branches).
+  for (int k = 0; k < trunks / 6; ++k) {
+    const Vector3d centre(x(rng), y(rng), unit(rng) < 0.5 ? 0.3 : kHeight - 0.4);
+    const Vector3d half(0.2 + 0.3 * unit(rng), 0.2 + 0.3 * unit(rng), 0.3 + 0.2 * unit(rng));
+    s.obstacles.push_back(scenario::TurnedBox{centre, 2.0 * half, 180.0 * unit(rng)});
+  }
+}
+
+}  // namespace
+
+const char* family_name(ScenarioFamily family) {
+  switch (family) {
+    case ScenarioFamily::kSquares:
+      return "squares";
+    case ScenarioFamily::kGap:
+      return "gap";
+    case ScenarioFamily::kClutter:
+      return "clutter";
+  }
+  return "?";
+}
+
+ScenarioFamily family_from_name(const std::string& name) {
+  if (name == "squares") return ScenarioFamily::kSquares;
+  if (name == "gap") return ScenarioFamily::kGap;
+  if (name == "clutter") return ScenarioFamily::kClutter;
+  throw std::invalid_argument("unknown scenario family '" + name + "' (squares, gap, clutter)");
+}
+
+scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, int index,
+                                     const FamilyOptions& options) {
+  if (!(options.length >= 6.0)) throw std::invalid_argument("FamilyOptions.length must be at least 6 m");
+  // One stream per (seed, index); redraw until start and goal are clear (the
+  // attempt number is part of the stream, so the result stays deterministic).
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    std::seed_seq sequence{seed, static_cast<std::uint64_t>(index), static_cast<std::uint64_t>(family),
+                           static_cast<std::uint64_t>(attempt)};
+    std::mt19937_64 rng(sequence);
+    scenario::Scenario s = empty_volume(family, seed, index, options);
+    switch (family) {
+      case ScenarioFamily::kSquares:
+        add_squares(s, rng, options);
+        break;
+      case ScenarioFamily::kGap:
+        add_gap_wall(s, rng, options);
+        break;
+      case ScenarioFamily::kClutter:
+        add_clutter(s, rng, options);
+        break;
+    }
+    scenario::validate_scenario(s);
+    const scenario::World world(s);
+    if (rest_is_clear(world, s.start.payload, options.clearance) &&
+        rest_is_clear(world, s.goal.payload, options.clearance)) {
+      return s;
+    }
+  }
+  throw std::runtime_error("generate_scenario: no clear start and goal after 1000 attempts");
+}
+
+}  // namespace autotrans::planner

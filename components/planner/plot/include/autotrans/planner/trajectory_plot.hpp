@@ -1,0 +1,36 @@
+// Pictures of a planned trajectory: a top view (x right, y up) and a side view
+// (x right, z up) side by side in one PNG, drawn with OpenCV.
+//
+// Obstacles: a pixel of the top view is dark when the vertical segment through its
+// centre (inside the bounds) meets a solid, a pixel of the side view when the
+// horizontal segment along y does; so both views are exact projections of the
+// scenario's solids. Paths: the payload coloured by speed (blue slow .. red at
+// v_max), the quadrotor in grey, and at a few instants the whole body: payload and
+// quadrotor spheres and the cable. World frame ENU, metres.
+#pragma once
+
+#include <string>
+
+#include "autotrans/planner/trajectory.hpp"
+#include "autotrans/scenario/world.hpp"
+
+namespace autotrans::planner {
+
+struct PlotOptions {
+  double pixels_per_metre = 40.0;  // scale of both views (shrunk to fit max_width)
+  int max_width = 2400;            // px, of the whole picture
+  int body_snapshots = 6;          // instants at which the whole body is drawn
+  double v_max = 3.0;              // m/s, red end of the speed colours
+  double cable_length = scenario::DefaultVehicle::cable_length;
+  double payload_radius = scenario::DefaultVehicle::payload_radius;
+  double quadrotor_radius = scenario::DefaultVehicle::quadrotor_radius;
+  double gravity = scenario::DefaultVehicle::gravity;
+};
+
+// Writes the PNG (to a temporary file renamed into place); throws std::runtime_error
+// naming the path when it cannot be written. An empty trajectory draws the scene,
+// start and goal only.
+void plot_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
+                     const std::string& png_path, const PlotOptions& options = {});
+
+}  // namespace autotrans::planner
