@@ -680,7 +680,8 @@ TEST(Geb079, LoadsAndAgreesWithBruteForceScan) {
     ASSERT_NEAR(world.signed_distance(p), expected, 1e-12) << p.transpose();
     if (expected < 0.0) ++inside;
 
-    const Vector3d d = Vector3d(n(rng), n(rng), n(rng)).normalized();
+    // Half the rays horizontal (d_z = 0, like a level depth camera's centre row).
+    const Vector3d d = Vector3d(n(rng), n(rng), i % 2 == 0 ? 0.0 : n(rng)).normalized();
     const auto leaf = ref_first_hit(cubes, p, d, kInf);
     const double first = -ref_box_sd(p, s.bounds.min, s.bounds.max) <= 0.0
                              ? 0.0

@@ -10,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include "geometry.hpp"
 
@@ -389,6 +390,37 @@ TEST(WorldConstruction, InvalidScenarioThrows) {
   } catch (const ScenarioError& e) {
     EXPECT_EQ(e.key(), "obstacles[8].sphere.radius");
   }
+}
+
+TEST(WorldConcurrency, ParallelQueriesEqualSequentialOnes) {
+  const World world(scene());
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> ux(-4.9, 14.9), uy(-4.9, 4.9), uz(0.1, 3.9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  constexpr int kQueries = 2000;
+  std::vector<Vector3d> points, directions;
+  for (int i = 0; i < kQueries; ++i) {
+    points.emplace_back(ux(rng), uy(rng), uz(rng));
+    directions.push_back(Vector3d(n(rng), n(rng), n(rng)).normalized());
+  }
+  const auto run = [&](std::vector<double>& out) {
+    out.clear();
+    for (int i = 0; i < kQueries; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      out.push_back(world.signed_distance(points[k]));
+      out.push_back(world.segment_clearance(points[k], points[k] + directions[k]));
+      out.push_back(world.raycast(points[k], directions[k], 50.0).value_or(-1.0));
+    }
+  };
+  std::vector<double> sequential;
+  run(sequential);
+  std::vector<std::vector<double>> results(4);
+  std::vector<std::thread> threads;
+  const World copy = world;  // copies share the geometry
+  for (auto& result : results) threads.emplace_back([&run, &result]() { run(result); });
+  for (auto& thread : threads) thread.join();
+  for (const auto& result : results) ASSERT_EQ(result, sequential);
+  EXPECT_EQ(copy.raycast(points[0], directions[0], 50.0).value_or(-1.0), sequential[2]);
 }
 
 // ---- BVH against a linear scan ----
