@@ -64,8 +64,12 @@ void DepthCamera::capture(const scenario::World& world, const Eigen::Vector3d& q
   const Eigen::Matrix3d to_world = frame.sensor_attitude.toRotationMatrix();
   frame.points_xyz.clear();
   frame.points_xyz.reserve(rays_.size() * 3);
-  for (const Eigen::Vector3d& ray : rays_) {
-    const auto hit = world.raycast(frame.sensor_position, to_world * ray, params_.max_range);
+  world_rays_.resize(rays_.size());
+  for (std::size_t k = 0; k < rays_.size(); ++k) world_rays_[k] = to_world * rays_[k];
+  world.raycast_image(frame.sensor_position, world_rays_, params_.width, params_.max_range, depths_);
+  for (std::size_t k = 0; k < rays_.size(); ++k) {
+    const Eigen::Vector3d& ray = rays_[k];
+    const std::optional<double> hit = depths_[k] < 0.0 ? std::nullopt : std::optional<double>(depths_[k]);
     if (!hit || *hit < params_.min_range) continue;
     const double range = *hit + params_.noise_coefficient * (*hit) * (*hit) * normal_(random_);
     if (range < params_.min_range || range > params_.max_range) continue;

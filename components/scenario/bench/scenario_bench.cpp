@@ -13,6 +13,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <time.h>
 #include <vector>
 
 #include "autotrans/scenario/world.hpp"
@@ -21,7 +22,20 @@ namespace {
 
 using autotrans::scenario::World;
 using Eigen::Vector3d;
-using Clock = std::chrono::steady_clock;
+// Costs are CPU time of this thread, so that other processes on a shared machine
+// do not inflate them (cache effects of a busy machine still can, a little).
+struct Clock {
+  using duration = std::chrono::nanoseconds;
+  using rep = duration::rep;
+  using period = duration::period;
+  using time_point = std::chrono::time_point<Clock>;
+  static constexpr bool is_steady = true;
+  static time_point now() {
+    timespec now{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+    return time_point(duration(static_cast<rep>(now.tv_sec) * 1000000000 + now.tv_nsec));
+  }
+};
 
 constexpr int kWidth = 160, kHeight = 120;
 constexpr double kRange = 8.0;
@@ -78,6 +92,7 @@ struct FrameStats {
 FrameStats time_frames(const World& world, const std::vector<Pose>& poses) {
   const std::vector<Vector3d> rays = camera_rays();
   std::vector<double> depth(rays.size());
+  std::vector<Vector3d> turned(rays.size());
   std::vector<double> times;
   double hits = 0.0, depth_sum = 0.0;
   for (const Pose& pose : poses) {
@@ -85,9 +100,9 @@ FrameStats time_frames(const World& world, const std::vector<Pose>& poses) {
     const auto start = Clock::now();
     for (std::size_t k = 0; k < rays.size(); ++k) {
       const Vector3d& r = rays[k];
-      const Vector3d d(c * r.x() - s * r.y(), s * r.x() + c * r.y(), r.z());
-      depth[k] = world.raycast(pose.position, d, kRange).value_or(-1.0);
+      turned[k] = Vector3d(c * r.x() - s * r.y(), s * r.x() + c * r.y(), r.z());
     }
+    world.raycast_image(pose.position, turned, kWidth, kRange, depth);
     times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     for (const double value : depth) {
       if (value >= 0.0) {
@@ -183,7 +198,7 @@ int main(int argc, char** argv) {
     }
   }
   std::mt19937_64 rng(79);
-  std::printf("depth frame %dx%d rays, fov 87x58 deg, range %.0f m, median over %d frames\n", kWidth,
+  std::printf("depth frame %dx%d rays, fov 87x58 deg, range %.0f m, median over %d frames (thread CPU time)\n", kWidth,
               kHeight, kRange, frames);
 
   {

@@ -248,11 +248,7 @@ struct World::Impl {
     if (!(max_range >= 0.0)) return std::nullopt;
     if (bounds_signed_distance(o) <= 0.0) return 0.0;
     // From inside the bounds the ray leaves them through the nearest exit face.
-    double exit = kInfinity;
-    for (int i = 0; i < 3; ++i) {
-      if (d[i] > 0.0) exit = std::min(exit, (scenario.bounds.max[i] - o[i]) / d[i]);
-      if (d[i] < 0.0) exit = std::min(exit, (scenario.bounds.min[i] - o[i]) / d[i]);
-    }
+    const double exit = bounds_exit(o, d);
     bool hit = exit <= max_range;
     double best = std::min(exit, max_range);
     // Slab test per node: t = (plane - o) / d = plane * inv - o * inv, one fused
@@ -291,6 +287,95 @@ struct World::Impl {
     }
     if (!hit) return std::nullopt;
     return best;
+  }
+
+  // The rays of an image, tile by tile: for each tile of kTile x kTile rays the
+  // solids that can meet any ray of it are those whose bounding sphere meets the
+  // tile's bounding cone (axis c, half-angle alpha: the widest angle between c and a
+  // ray of the tile) within max_range. Each ray then tests only those candidates,
+  // nearest bounding sphere first, and stops once the next one starts beyond its best
+  // hit. Same answers as raycast() ray by ray (the exact interval tests are shared).
+  void raycast_image(const Vector3d& o, const std::vector<Vector3d>& directions, int width, double max_range,
+                     std::vector<double>& depth) const {
+    constexpr int kTile = 8;
+    depth.assign(directions.size(), -1.0);
+    if (!(max_range >= 0.0) || width <= 0) return;
+    if (bounds_signed_distance(o) <= 0.0) {
+      std::fill(depth.begin(), depth.end(), 0.0);
+      return;
+    }
+    const int height = static_cast<int>(directions.size()) / width;
+    struct Candidate {
+      std::uint32_t solid;
+      double near;  // distance from o to the solid's bounding sphere (0 if inside it)
+    };
+    std::vector<Candidate> candidates;
+    candidates.reserve(solids.size());
+    for (int row0 = 0; row0 < height; row0 += kTile) {
+      for (int col0 = 0; col0 < width; col0 += kTile) {
+        const int row1 = std::min(row0 + kTile, height), col1 = std::min(col0 + kTile, width);
+        Vector3d axis = Vector3d::Zero();
+        for (int r = row0; r < row1; ++r)
+          for (int c = col0; c < col1; ++c) axis += directions[static_cast<std::size_t>(r * width + c)];
+        axis.normalize();
+        double cos_alpha = 1.0;
+        for (int r = row0; r < row1; ++r)
+          for (int c = col0; c < col1; ++c)
+            cos_alpha = std::min(cos_alpha, axis.dot(directions[static_cast<std::size_t>(r * width + c)]));
+        const double alpha = std::acos(std::clamp(cos_alpha, -1.0, 1.0));
+        candidates.clear();
+        for (std::uint32_t i = 0; i < solids.size(); ++i) {
+          const Aabb box = solids[i].box();
+          const Vector3d centre = 0.5 * (box.lo + box.hi) - o;
+          const double radius = 0.5 * (box.hi - box.lo).norm(), distance = centre.norm();
+          if (distance - radius > max_range) continue;
+          if (distance > radius) {
+            // Angle from the axis to the centre, less the sphere's angular radius.
+            const double angle = std::acos(std::clamp(axis.dot(centre) / distance, -1.0, 1.0));
+            if (angle - std::asin(radius / distance) > alpha) continue;
+          }
+          candidates.push_back({i, std::max(distance - radius, 0.0)});
+        }
+        std::sort(candidates.begin(), candidates.end(),
+                  [](const Candidate& a, const Candidate& b) { return a.near < b.near; });
+        for (int r = row0; r < row1; ++r) {
+          for (int c = col0; c < col1; ++c) {
+            const std::size_t k = static_cast<std::size_t>(r * width + c);
+            const Vector3d& d = directions[k];
+            const double exit = bounds_exit(o, d);
+            bool hit = exit <= max_range;
+            double best = std::min(exit, max_range);
+            for (const Candidate& candidate : candidates) {
+              if (candidate.near > best) break;
+              double t_in = 0.0, t_out = 0.0, t = 0.0;
+              if (solid_ray_interval(solids[candidate.solid], o, d, t_in, t_out) &&
+                  geometry::first_hit(t_in, t_out, t) && t <= best) {
+                best = t;
+                hit = true;
+              }
+            }
+            for (const VoxelGrid& grid : grids) {
+              double t = 0.0;
+              if (grid.raycast(o, d, best, t) && t <= best) {
+                best = t;
+                hit = true;
+              }
+            }
+            if (hit) depth[k] = best;
+          }
+        }
+      }
+    }
+  }
+
+  // Parameter at which o + t d (o inside the bounds) leaves them.
+  double bounds_exit(const Vector3d& o, const Vector3d& d) const {
+    double exit = kInfinity;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 0.0) exit = std::min(exit, (scenario.bounds.max[i] - o[i]) / d[i]);
+      if (d[i] < 0.0) exit = std::min(exit, (scenario.bounds.min[i] - o[i]) / d[i]);
+    }
+    return exit;
   }
 
   std::string describe(const Nearest& nearest) const {
@@ -412,6 +497,11 @@ double World::segment_clearance(const Vector3d& a, const Vector3d& b) const {
 std::optional<double> World::raycast(const Vector3d& origin, const Vector3d& unit_direction,
                                      double max_range) const {
   return impl_->raycast(origin, unit_direction, max_range);
+}
+
+void World::raycast_image(const Vector3d& origin, const std::vector<Vector3d>& unit_directions, int width,
+                          double max_range, std::vector<double>& depth) const {
+  impl_->raycast_image(origin, unit_directions, width, max_range, depth);
 }
 
 std::optional<Contact> World::sphere_contact(const Vector3d& center, double radius) const {

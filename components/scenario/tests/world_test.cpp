@@ -548,5 +548,54 @@ TEST(WorldBvh, EqualsLinearScanOn200RandomObstacles) {
   EXPECT_GT(obstacle_rays, 100);
 }
 
+// The tiled image raycast answers exactly what raycast() answers ray by ray: from
+// many poses, over a frame wide enough to hold partial tiles (37 x 23 rays), in the
+// scene with every kind of solid and among 200 random obstacles.
+TEST(WorldRaycastImage, EqualsRayByRayRaycast) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr int kWidth = 37, kHeight = 23;
+  Scenario crowded;
+  crowded.name = "crowded";
+  crowded.bounds = {{0.0, 0.0, 0.0}, {20.0, 20.0, 6.0}};
+  crowded.start.payload = {0.5, 0.5, 0.5};
+  crowded.goal.payload = {19.5, 19.5, 5.5};
+  for (int i = 0; i < 200; ++i) {
+    const Vector3d c(20 * unit(rng), 20 * unit(rng), 6 * unit(rng));
+    if (i % 3 == 0) crowded.obstacles.push_back(Sphere{c, 0.1 + 0.5 * unit(rng)});
+    if (i % 3 == 1) crowded.obstacles.push_back(TurnedBox{c, Vector3d(0.2, 0.8, 1.5), 360 * unit(rng)});
+    if (i % 3 == 2) crowded.obstacles.push_back(Cylinder{Vector2d(c.x(), c.y()), 0.2, 0.0, 3.0});
+  }
+  int compared = 0, hits = 0;
+  for (const Scenario& s : {scene(), crowded}) {
+    const World world(s);
+    const Vector3d lo = s.bounds.min, extent = s.bounds.max - s.bounds.min;
+    std::vector<Vector3d> rays(kWidth * kHeight);
+    std::vector<double> depth;
+    for (int pose = 0; pose < 40; ++pose) {
+      const Vector3d origin = lo + extent.cwiseProduct(Vector3d(unit(rng), unit(rng), unit(rng)));
+      const double yaw = 2 * std::numbers::pi * unit(rng), pitch = unit(rng) - 0.5;
+      for (int v = 0; v < kHeight; ++v) {
+        for (int u = 0; u < kWidth; ++u) {
+          const double a = yaw + 1.4 * (u - kWidth / 2.0) / kWidth, e = pitch + 1.0 * (v - kHeight / 2.0) / kHeight;
+          rays[static_cast<std::size_t>(v * kWidth + u)] =
+              Vector3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e));
+        }
+      }
+      const double range = 2.0 + 8.0 * unit(rng);
+      world.raycast_image(origin, rays, kWidth, range, depth);
+      ASSERT_EQ(depth.size(), rays.size());
+      for (std::size_t k = 0; k < rays.size(); ++k) {
+        const double expected = world.raycast(origin, rays[k], range).value_or(-1.0);
+        ASSERT_EQ(depth[k], expected) << s.name << " pose " << pose << " ray " << k;
+        ++compared;
+        hits += expected > 0.0;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 40 * kWidth * kHeight);
+  EXPECT_GT(hits, compared / 3);
+}
+
 }  // namespace
 }  // namespace autotrans::scenario

@@ -50,6 +50,8 @@ class DepthCamera {
  private:
   DepthCameraParams params_;
   std::vector<Eigen::Vector3d> rays_;
+  std::vector<Eigen::Vector3d> world_rays_;  // per frame, kept to avoid reallocation
+  std::vector<double> depths_;
   Eigen::Quaterniond mount_;  // sensor to body
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};

@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "autotrans/scenario/scenario.hpp"
 
@@ -59,6 +60,13 @@ class World {
   // bounds, so nullopt only means "beyond max_range".
   std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_direction,
                                 double max_range) const;
+
+  // The rays of an image from one origin: unit_directions row by row, `width` per
+  // row. depth[k] is what raycast(origin, unit_directions[k], max_range) returns,
+  // -1 for nullopt. Faster for many coherent rays (a depth frame): tiles of rays
+  // share a culled list of candidate solids. Resizes depth (allocates only then).
+  void raycast_image(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3d>& unit_directions, int width,
+                     double max_range, std::vector<double>& depth) const;
 
   // Contact of a sphere (centre, radius) with the deepest-reaching solid, if its
   // clearance signed_distance(centre) - radius is below 0.
