@@ -46,7 +46,8 @@ struct BubbleSpec {
 };
 
 struct IpoptProblem {
-  BoundaryState head, tail;          // fixed p, v, a, j at the start and the end
+  BoundaryState head = BoundaryState::Zero();  // fixed p, v, a, j at the start
+  BoundaryState tail = BoundaryState::Zero();  // and at the end
   Eigen::Matrix3Xd initial_points;   // 3 x (M-1) [m], initial guess of q
   Eigen::VectorXd initial_durations; // M [s], initial guess of T (> 0)
   SystemParams system;
@@ -71,7 +72,9 @@ struct IpoptOptions {
 };
 
 struct IpoptResult {
-  bool success = false;          // status Solve_Succeeded or Solved_To_Acceptable_Level
+  // Status Solve_Succeeded or Solved_To_Acceptable_Level (the latter allows Ipopt's
+  // acceptable_* tolerances: check max_violation).
+  bool success = false;
   std::string status;            // Ipopt's ApplicationReturnStatus as text
   Eigen::Matrix3Xd points;       // 3 x (M-1) [m], final iterate
   Eigen::VectorXd durations;     // M [s], final iterate
