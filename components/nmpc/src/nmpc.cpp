@@ -141,6 +141,14 @@ Input Nmpc::feedback(const State& current) {
   qp_.initial_state = state_difference(current, states_[0]);
   qp_result_ = qp_solver_.solve(qp_, qp_solution_);
   last_step_norm_ = 0;
+  // A failed or non-finite QP leaves the iterate as it was (the previous plan, shifted).
+  bool finite = !qp_result_.factorization_failed;
+  for (int k = 0; k < horizon() && finite; ++k)
+    finite = qp_solution_.inputs[k].allFinite() && qp_solution_.states[k + 1].allFinite();
+  if (!finite) {
+    states_[0] = current;
+    return inputs_[0];
+  }
   for (int k = 0; k < horizon(); ++k) {
     inputs_[k] += qp_solution_.inputs[k];
     last_step_norm_ = std::max(last_step_norm_, qp_solution_.inputs[k].cwiseAbs().maxCoeff());

@@ -79,7 +79,7 @@ void RiccatiQpSolver::compute_residuals(const QpProblem& problem, const QpSoluti
   work_[n].state_residual += problem.terminal_gradient - s.costates[n - 1];
 }
 
-void RiccatiQpSolver::factorize(const QpProblem& problem, const QpSolution& s) {
+bool RiccatiQpSolver::factorize(const QpProblem& problem, const QpSolution& s) {
   // Backward Riccati recursion on the matrices (independent of the right-hand side):
   //   R_e = R~ + B'PB, S_e = S + B'PA, K = -R_e^-1 S_e,
   //   P_k = Q + A'PA + S_e' K,  P_N = Q_N.
@@ -98,6 +98,7 @@ void RiccatiQpSolver::factorize(const QpProblem& problem, const QpSolution& s) {
     reduced.diagonal() += s.lower_multipliers[k].cwiseQuotient(w.lower_slack).cwiseProduct(w.lower_mask) +
                           s.upper_multipliers[k].cwiseQuotient(w.upper_slack).cwiseProduct(w.upper_mask);
     w.input_factor.compute(reduced);
+    if (w.input_factor.info() != Eigen::Success) return false;
     if (k == 0) break;  // x_0 is fixed: no gain or cost-to-go needed at stage 0
     w.cross_term = st.cross_hessian;
     w.cross_term.noalias() += pb.transpose() * st.dynamics_state;
@@ -109,6 +110,7 @@ void RiccatiQpSolver::factorize(const QpProblem& problem, const QpSolution& s) {
     next.noalias() += w.cross_term.transpose() * w.feedback_gain;
     next = 0.5 * (next + next.transpose()).eval();
   }
+  return true;
 }
 
 void RiccatiQpSolver::solve_newton(const QpProblem& problem, const QpSolution& s, double sigma_mu, bool corrector) {
@@ -266,7 +268,10 @@ QpResult RiccatiQpSolver::solve(const QpProblem& problem, QpSolution& s) {
       break;
     }
     if (iteration == settings_.max_iterations) break;
-    factorize(problem, s);
+    if (!factorize(problem, s)) {
+      result.factorization_failed = true;
+      break;
+    }
     if (bounded == 0) {  // a pure equality-constrained QP: one Newton step is exact
       solve_newton(problem, s, 0.0, false);
       apply_step(1.0);

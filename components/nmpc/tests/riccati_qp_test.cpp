@@ -283,3 +283,13 @@ TEST(RiccatiQp, RejectsMismatchedHorizonAndBadSettings) {
   bad.tolerance = 0;
   EXPECT_THROW(RiccatiQpSolver(3, bad), std::invalid_argument);
 }
+
+TEST(RiccatiQp, ReportsAnIndefiniteInputHessian) {
+  QpProblem p = random_problem(3, 5, 1.0);
+  p.stages[1].input_hessian = -10 * QpInputMatrix::Identity();
+  RiccatiQpSolver solver(3);
+  QpSolution s(3);
+  const QpResult result = solver.solve(p, s);
+  EXPECT_TRUE(result.factorization_failed);
+  EXPECT_FALSE(result.converged);
+}

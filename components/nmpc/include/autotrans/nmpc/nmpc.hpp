@@ -71,6 +71,7 @@ class Nmpc {
 
   void prepare();
   // Returns u_0 = [thrust (N), body rates (rad/s)]; within the bounds up to the QP tolerance.
+  // If the QP fails (see last_qp_result()), the iterate is kept and its u_0 returned.
   Input feedback(const State& current);
   // Moves the iterate by elapsed seconds, 0 < elapsed <= step.
   void shift(double elapsed);

@@ -77,6 +77,7 @@ struct QpResult {
   int iterations = 0;
   double residual = 0;         // max-norm of stationarity, dynamics and bound residuals
   double complementarity = 0;  // mean lambda . s over bounded components
+  bool factorization_failed = false;  // R_k + B_k' P B_k was not positive definite (solution invalid)
 };
 
 class RiccatiQpSolver {
@@ -92,7 +93,7 @@ class RiccatiQpSolver {
  private:
   struct StageWork;
   void compute_residuals(const QpProblem& problem, const QpSolution& s);
-  void factorize(const QpProblem& problem, const QpSolution& s);
+  bool factorize(const QpProblem& problem, const QpSolution& s);  // false: R_e not positive definite
   // Newton direction for the complementarity target sigma_mu (plus the affine-step
   // second-order term when corrector is set), into the step_* members.
   void solve_newton(const QpProblem& problem, const QpSolution& s, double sigma_mu, bool corrector);
