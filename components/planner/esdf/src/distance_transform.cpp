@@ -17,15 +17,29 @@ void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorks
   double* apex_height = workspace.apex_height.data();
   double* numerator = workspace.boundary_numerator.data();
   double* denominator = workspace.boundary_denominator.data();
-  int top = -1;          // index of the last parabola on the envelope
-  int rooted = 0;        // samples below the cap
-  float largest = 0.0f;  // of the rooted samples
+  // Sequences left as they are: nothing below the cap, or every sample below the cap
+  // and <= 1 (then d = f: any other parabola is at least 1 higher at p).
+  int rooted = 0;
+  float largest = 0.0f;
   for (int q = 0; q < n; ++q) {
     const float f = values[static_cast<std::size_t>(q) * stride];
-    if (!(f < cap)) continue;
-    ++rooted;
+    rooted += f < cap;
     largest = std::max(largest, f);
-    const double height_q = static_cast<double>(f) + static_cast<double>(q) * q;
+  }
+  if (rooted == 0 || (rooted == n && largest <= 1.0f)) return;
+
+  // A zero inside a run of zeros roots no parabola: outside the run the run's nearer
+  // end is lower, inside it the result is 0 = f, which the fill leaves in place.
+  int top = -1;  // index of the last parabola on the envelope
+  float before = -1.0f, f = values[0];  // f(q - 1) (-1: none), f(q)
+  for (int q = 0; q < n; ++q) {
+    const float after = q + 1 < n ? values[static_cast<std::size_t>(q + 1) * stride] : -1.0f;
+    const float f_q = f;
+    const bool interior_zero = f_q == 0.0f && before == 0.0f && after == 0.0f;
+    before = f_q;
+    f = after;
+    if (interior_zero || !(f_q < cap)) continue;
+    const double height_q = static_cast<double>(f_q) + static_cast<double>(q) * q;
     // Parabolas (p - r)^2 + f(r) and (p - q)^2 + f(q), r < q, meet at
     //   p = ((f(q) + q^2) - (f(r) + r^2)) / (2 (q - r)).
     // Pop r while that meeting point is at or before where r took over: r is then
@@ -46,24 +60,24 @@ void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorks
     numerator[top] = meet_numerator;
     denominator[top] = meet_denominator;
   }
-  // Nothing rooted, or every sample rooted with a value <= 1: then d = f (any other
-  // parabola is at least 1 higher at p), so leave the samples.
-  if (top < 0 || (rooted == n && largest <= 1.0f)) return;
   // Parabola k is lowest for integer p in [first_k, first_{k+1}), first_k = ceil(boundary_k).
   int first = 0;
   for (int k = 0; k <= top; ++k) {
     int end = n;
     if (k < top) {
-      double next = std::ceil(numerator[k + 1] / denominator[k + 1]);
-      // Exact ceiling of the fraction (the division may round across an integer).
+      // ceil(boundary) by truncation (no libm call), then made exact for the fraction.
+      const double boundary = numerator[k + 1] / denominator[k + 1];
+      const double clamped = std::clamp(boundary, -1.0, static_cast<double>(n));
+      double next = static_cast<double>(static_cast<long long>(clamped));
+      if (next < clamped) next += 1.0;
       if ((next - 1.0) * denominator[k + 1] >= numerator[k + 1]) next -= 1.0;
       if (next * denominator[k + 1] < numerator[k + 1]) next += 1.0;
       end = static_cast<int>(std::clamp(next, 0.0, static_cast<double>(n)));
     }
     for (int p = first; p < end; ++p) {
-      // (p - a)^2 + f(a) = p (p - 2 a) + (f(a) + a^2).
-      values[static_cast<std::size_t>(p) * stride] =
-          static_cast<float>(static_cast<double>(p) * (p - 2 * apex[k]) + apex_height[k]);
+      float& value = values[static_cast<std::size_t>(p) * stride];
+      // (p - a)^2 + f(a) = p (p - 2 a) + (f(a) + a^2); a zero stays (d <= f).
+      if (value != 0.0f) value = static_cast<float>(static_cast<double>(p) * (p - 2 * apex[k]) + apex_height[k]);
     }
     first = std::max(first, end);
   }
@@ -76,23 +90,29 @@ void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sit
   const std::size_t stride_z = stride_y * static_cast<std::size_t>(ny);
   out.resize(stride_z * static_cast<std::size_t>(nz));
 
-  // Along x the input is binary, so two scans give the distance to the nearest site
-  // of the row directly (Rosenfeld & Pfaltz); it is squared for the parabola passes.
-  for (std::size_t row = 0; row < stride_z * static_cast<std::size_t>(nz); row += stride_y) {
-    const std::uint8_t* flag = flags.data() + row;
-    float* distance = out.data() + row;
-    int last_site = -1;
-    for (int i = 0; i < nx; ++i) {
-      if ((flag[i] != 0) == sites_nonzero) last_site = i;
-      distance[i] = last_site < 0 ? kNoSite : static_cast<float>(i - last_site);
+  // Along z the input is binary, so two scans give the distance to the nearest site
+  // of each column directly (Rosenfeld & Pfaltz), plane by plane so that the inner
+  // loops run over contiguous memory; it is squared for the parabola passes. (z first:
+  // floors and ceilings are thin along z, so the later passes skip most of them.)
+  const std::size_t plane = stride_z;
+  std::vector<int> last_site(plane, -1);
+  for (int k = 0; k < nz; ++k) {
+    const std::uint8_t* flag = flags.data() + plane * static_cast<std::size_t>(k);
+    float* distance = out.data() + plane * static_cast<std::size_t>(k);
+    for (std::size_t n = 0; n < plane; ++n) {
+      if ((flag[n] != 0) == sites_nonzero) last_site[n] = k;
+      distance[n] = last_site[n] < 0 ? kNoSite : static_cast<float>(k - last_site[n]);
     }
-    if (last_site < 0) continue;  // no site in the row: all kNoSite
-    int next_site = -1;
-    for (int i = nx - 1; i >= 0; --i) {
-      if ((flag[i] != 0) == sites_nonzero) next_site = i;
-      const float ahead = next_site < 0 ? kNoSite : static_cast<float>(next_site - i);
-      const float nearest = std::min(distance[i], ahead);
-      distance[i] = nearest * nearest;
+  }
+  std::fill(last_site.begin(), last_site.end(), -1);  // now: the next site above
+  for (int k = nz - 1; k >= 0; --k) {
+    const std::uint8_t* flag = flags.data() + plane * static_cast<std::size_t>(k);
+    float* distance = out.data() + plane * static_cast<std::size_t>(k);
+    for (std::size_t n = 0; n < plane; ++n) {
+      if ((flag[n] != 0) == sites_nonzero) last_site[n] = k;
+      const float above = last_site[n] < 0 ? kNoSite : static_cast<float>(last_site[n] - k);
+      const float nearest = std::min(distance[n], above);
+      distance[n] = nearest * nearest;
     }
   }
 
@@ -103,11 +123,8 @@ void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sit
                           stride_y, workspace, cap);
     }
   }
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      squared_distance_1d(out.data() + stride_y * static_cast<std::size_t>(j) + static_cast<std::size_t>(i), nz,
-                          stride_z, workspace, cap);
-    }
+  for (std::size_t row = 0; row < out.size(); row += stride_y) {
+    squared_distance_1d(out.data() + row, nx, 1, workspace, cap);
   }
 }
 
