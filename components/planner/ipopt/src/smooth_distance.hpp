@@ -10,7 +10,8 @@
 //   w_1  = (-3u^3 + 4u^2 + u)/2,  w_2 = (u^3 - u^2)/2,
 // which reproduces the values at the voxel centres, has the central difference
 // (v_1 - v_-1)/(2h) as its slope at each centre (shared by both neighbouring cells, so the
-// interpolant is C1) and is exact for quadratics; stencil indices beyond the grid are
+// interpolant is C1) and reproduces quadratics away from the grid's edge (Keys' cubic
+// convolution, a = -1/2); stencil indices beyond the grid are
 // clamped to its edge. It agrees with Esdf::distance at the voxel centres; between them
 // the two differ by a small fraction of the resolution (the solve test bounds the gap
 // at the solution's bubble centres).
