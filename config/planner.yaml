@@ -10,6 +10,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   velocity_resolution: 0.5    # velocity hash cell, m/s
   primitive_duration: 0.25    # constant-acceleration primitive, s
   input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
+  fallback_input_samples_per_axis: 5  # a second search with this many after "no path" (0: none)
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
   heuristic_weight: 3.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes
   max_expansions: 50000       # nodes popped before "no path found"

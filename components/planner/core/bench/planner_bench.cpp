@@ -8,9 +8,11 @@
 // axis-aligned boxes with footprint edges 0.4..1.0 m and tops 1.5..3 m, centres uniform
 // in [2, 8] x [-3, 3] (seed S + k). Reports the median and 95th percentile of
 // time_ms.total (front end + back end + the independent checks), of front end + back end
-// alone, and of time_ms.map (ESDF build, not part of the plan time), plus the success rate
+// alone, the thread CPU time of plan() (what the wall times would be on an idle machine),
+// and of time_ms.map (ESDF build, not part of the plan time), plus the success rate
 // (status ok, i.e. the independent check accepted the trajectory).
 #include <algorithm>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -46,6 +48,14 @@ scenario::Scenario random_boxes(unsigned seed, int boxes) {
   return s;
 }
 
+// CPU time of the calling thread, ms: unlike wall time it does not grow when a loaded
+// machine preempts the benchmark.
+double thread_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e3 * double(now.tv_sec) + 1e-6 * double(now.tv_nsec);
+}
+
 double percentile(std::vector<double> values, double fraction) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -76,13 +86,15 @@ int main(int argc, char** argv) {
     }
   }
   const PlannerParams params = PlannerParams::from_file(config, overrides);
-  std::vector<double> total, planning, map;
+  std::vector<double> total, planning, map, cpu;
   int successes = 0;
   long iterations = 0;
   for (int k = 0; k < scenes; ++k) {
     const scenario::World world(random_boxes(seed + static_cast<unsigned>(k), boxes));
     Planner planner(world, params);
+    const double cpu_start = thread_cpu_ms();
     const PlanOutcome outcome = planner.plan();
+    cpu.push_back(thread_cpu_ms() - cpu_start);
     const auto stat = [&](const char* key) {
       const auto it = outcome.file.stats.find(key);
       return it == outcome.file.stats.end() ? 0.0 : it->second;
@@ -111,6 +123,8 @@ int main(int argc, char** argv) {
               successes, scenes);
   std::printf("  time_ms.total           median %.2f  p95 %.2f  (front end + back end + checks)\n",
               percentile(total, 0.5), percentile(total, 0.95));
+  std::printf("  plan() thread CPU time  median %.2f  p95 %.2f  (same work, without preemption)\n",
+              percentile(cpu, 0.5), percentile(cpu, 0.95));
   std::printf("  front end + back end    median %.2f  p95 %.2f\n", percentile(planning, 0.5),
               percentile(planning, 0.95));
   std::printf("  time_ms.map (ESDF)      median %.2f  p95 %.2f  (not plan time)\n",

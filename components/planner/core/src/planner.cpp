@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 namespace autotrans::planner {
 namespace {
@@ -105,8 +106,16 @@ PlanOutcome Planner::plan(Backend backend) {
   search.payload_radius = Vehicle::payload_radius;
   search.quadrotor_radius = Vehicle::quadrotor_radius;
   KinodynamicAstar astar(search);
-  const KinodynamicAstarResult path =
+  KinodynamicAstarResult path =
       astar.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
+  if (path.status == SearchStatus::kNoPathFound && params_.fallback_input_samples_per_axis > 0) {
+    // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
+    search.input_samples_per_axis = params_.fallback_input_samples_per_axis;
+    KinodynamicAstar fine(search);
+    const int coarse_expansions = path.expansions;
+    path = fine.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
+    path.expansions += coarse_expansions;
+  }
   file.stats["time_ms.frontend"] = milliseconds_since(start);
   file.stats["expansions"] = path.expansions;
   if (path.status == SearchStatus::kStartInCollision) {
@@ -151,7 +160,12 @@ PlanOutcome Planner::plan(Backend backend) {
   OptimizationResult result;
   for (;; ++attempt) {
     TrajectoryOptimizer optimizer(optimizer_params, field);
-    result = optimizer.optimize(seed);
+    try {
+      result = optimizer.optimize(seed);
+    } catch (const std::exception& error) {  // e.g. a singular MINCO system at extreme times
+      file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
+      return fail(std::string("optimiser did not reach feasibility: ") + error.what());
+    }
     iterations += result.iterations;
     evaluations += result.evaluations;
     const Clock::time_point check_start = Clock::now();

@@ -48,6 +48,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   a.safety_margin = p.number("search.safety_margin");
   a.check_spacing = p.number("search.check_spacing");
   a.cable_bubble_radius = p.number("cost.cable_bubble_radius");
+  out.fallback_input_samples_per_axis = integer(p, "search.fallback_input_samples_per_axis");
   if (!(a.check_spacing < 2.0 * a.safety_margin)) {
     throw runtime::ConfigError(p.origin("search.check_spacing"), 0, "search.check_spacing",
                                "must be below 2 * search.safety_margin");
@@ -103,6 +104,8 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("search.input_samples_per_axis", 3, 2, 15, "A* acceleration samples per axis")
       .number("search.lambda_T", 10.0, 0.0, kBig, "A* time weight, m^2/s^4")
       .number("search.heuristic_weight", 3.0, 1.0, 100.0, "A* heuristic inflation, 1")
+      .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
+               "input samples per axis of a second search after no path (0: none)")
       .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
       .integer("search.shot_interval", 3, 1, 1000, "expansions between analytic shots")
       .integer("search.shot_retries", 3, 0, 100, "slower shots tried after a limit violation")
@@ -160,6 +163,8 @@ void PlannerParams::validate() const {
   esdf.validate();
   require(std::isfinite(target_piece_duration) && target_piece_duration > 0.0,
           "target_piece_duration", "finite and > 0");
+  require(fallback_input_samples_per_axis == 0 || fallback_input_samples_per_axis >= 2,
+          "fallback_input_samples_per_axis", "0 or >= 2");
   require(min_pieces >= 1 && max_pieces >= min_pieces, "min_pieces", ">= 1 and <= max_pieces");
   require(limit_fraction > 0.0 && limit_fraction <= 1.0, "limit_fraction", "in (0, 1]");
   require(retries >= 0, "retries", ">= 0");

@@ -52,12 +52,19 @@ TEST(Planner, ConformanceScenariosPlanAndPassTheCheck) {
   EXPECT_GE(scenarios, 2);
 }
 
-scenario::Scenario wall_with_gap() {
+// An empty room [-1, x_max] x [-y_half, y_half] x [0, 3] m from start to goal.
+scenario::Scenario room(const std::string& name, double x_max, double y_half,
+                        const Eigen::Vector3d& start, const Eigen::Vector3d& goal) {
   scenario::Scenario s;
-  s.name = "wall-with-gap";
-  s.bounds = {Eigen::Vector3d(-1.0, -3.0, 0.0), Eigen::Vector3d(8.0, 3.0, 3.0)};
-  s.start.payload = Eigen::Vector3d(0.0, 1.0, 1.0);
-  s.goal.payload = Eigen::Vector3d(7.0, -1.0, 1.2);
+  s.name = name;
+  s.bounds = {Eigen::Vector3d(-1.0, -y_half, 0.0), Eigen::Vector3d(x_max, y_half, 3.0)};
+  s.start.payload = start;
+  s.goal.payload = goal;
+  return s;
+}
+
+scenario::Scenario wall_with_gap() {
+  scenario::Scenario s = room("wall-with-gap", 8.0, 3.0, {0.0, 1.0, 1.0}, {7.0, -1.0, 1.2});
   // A floor-to-ceiling wall at x = 3.8..4.2 with a 0.9 m wide vertical gap at y = -0.2..0.7.
   s.obstacles.push_back(scenario::AxisAlignedBox{{3.8, -3.0, 0.0}, {4.2, -0.2, 3.0}});
   s.obstacles.push_back(scenario::AxisAlignedBox{{3.8, 0.7, 0.0}, {4.2, 3.0, 3.0}});
@@ -65,6 +72,18 @@ scenario::Scenario wall_with_gap() {
 }
 
 TEST(Planner, GeneratedWallWithGapPlansAndPassesTheCheck) { expect_success(wall_with_gap()); }
+
+// A thin plate across the room with a 1.05 m high horizontal slot: the hanging system
+// (0.97 m from payload bottom to quadrotor top) plus both 0.1 m safety margins does not fit
+// upright, so the coarse search finds nothing and the fallback search with the raised
+// a_max (10 m/s^2) is needed.
+TEST(Planner, LowHorizontalSlotWithRaisedAccelerationLimitPlansAndPassesTheCheck) {
+  scenario::Scenario s = room("low-slot", 9.0, 2.0, {0.0, 0.0, 1.2}, {8.0, 0.0, 1.2});
+  s.limits.a_max = 10.0;
+  s.obstacles.push_back(scenario::AxisAlignedBox{{3.95, -2.0, 0.0}, {4.05, 2.0, 0.8}});
+  s.obstacles.push_back(scenario::AxisAlignedBox{{3.95, -2.0, 1.85}, {4.05, 2.0, 3.0}});
+  expect_success(s);
+}
 
 void expect_failure(const scenario::Scenario& problem, const std::string& reason_prefix,
                     Backend backend = Backend::kLbfgs) {
@@ -96,3 +115,4 @@ TEST(Planner, IpoptBackendIsNotBuiltYet) {
 
 }  // namespace
 }  // namespace autotrans::planner
+

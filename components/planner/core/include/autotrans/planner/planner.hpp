@@ -46,7 +46,12 @@ struct PlannerParams {
   // the radii are overwritten by the Planner from the vehicle and scenario.
   TrajectoryOptimizerParams optimizer;
   EsdfParams esdf;
-  double target_piece_duration = 0.5;  // s, MINCO piece count = ceil(path duration / this)
+  // When the search finds no path, it runs once more with this many input samples per
+  // axis (0: no second search).
+  int fallback_input_samples_per_axis = 5;
+  // MINCO piece count: ceil(path duration / target_piece_duration), clamped to
+  // [min_pieces, max_pieces].
+  double target_piece_duration = 1.0;  // s
   int min_pieces = 2;                  // clamp of that count
   int max_pieces = 40;
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
