@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "autotrans/planner/planner.hpp"
 
@@ -107,6 +108,34 @@ TEST(Planner, StartInCollisionFailsWithItsReason) {
   // A shelf 0.4 m above the start payload: the cable and the quadrotor pass through it.
   s.obstacles.push_back(scenario::AxisAlignedBox{{-0.5, 0.5, 1.4}, {0.5, 1.5, 1.5}});
   expect_failure(s, "start in collision: the cable touches obstacle 2 (box)");
+}
+
+// Penalty weights far too small for feasibility: without retries the plan fails with the
+// checker's first failure; with retries (weights x 10 each time) it succeeds.
+std::vector<std::string> weak_penalties(int retries) {
+  std::vector<std::string> overrides{"retries.count=" + std::to_string(retries)};
+  for (const char* term : {"collision", "thrust", "tilt", "speed", "acceleration", "cable_taut"}) {
+    overrides.push_back(std::string("cost.") + term + ".weight=1.0");
+  }
+  return overrides;
+}
+
+TEST(Planner, WeakPenaltiesFailWithoutRetriesAndSucceedWithThem) {
+  const scenario::World world(wall_with_gap());
+  Planner once(world, PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(0)));
+  const PlanOutcome failed = once.plan();
+  EXPECT_EQ(failed.exit_code, 3);
+  EXPECT_EQ(failed.file.reason.rfind("optimiser did not reach feasibility: ", 0), 0u)
+      << failed.file.reason;
+  EXPECT_FALSE(failed.check.valid);
+  ASSERT_FALSE(failed.check.failures.empty());
+  EXPECT_NE(failed.file.reason.find(failed.check.failures.front()), std::string::npos);
+
+  Planner retrying(world, PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(5)));
+  const PlanOutcome outcome = retrying.plan();
+  EXPECT_EQ(outcome.exit_code, 0) << failures(outcome);
+  EXPECT_TRUE(outcome.check.valid);
+  EXPECT_GE(outcome.file.stats.at("retries"), 1.0);
 }
 
 TEST(Planner, IpoptBackendIsNotBuiltYet) {
