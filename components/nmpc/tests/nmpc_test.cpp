@@ -167,7 +167,8 @@ TEST(Nmpc, KnownExternalForceRemovesTheSteadyStateError) {
 
 TEST(Nmpc, IteratedRtiConvergesToAFeasibleOptimum) {
   // Same state and reference every iteration: RTI becomes Gauss-Newton SQP on one OCP.
-  const NmpcParams params;
+  NmpcParams params;
+  params.qp.tolerance = 1e-10;
   const PayloadModel model(params.model);
   Nmpc nmpc(params);
   const std::vector<ReferencePoint> reference(static_cast<size_t>(params.horizon + 1),

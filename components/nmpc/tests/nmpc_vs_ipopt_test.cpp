@@ -257,6 +257,7 @@ class OcpNlp : public Ipopt::TNLP {
 TEST(NmpcVsIpopt, IteratedRtiMatchesTheConvergedOcpSolution) {
   NmpcParams params;
   params.rate_max = 2.0;  // tight enough that rate bounds are active in the optimum
+  params.qp.tolerance = 1e-10;  // converge each QP fully: this compares optima, not one RTI step
   const PayloadModel model(params.model);
   const Eigen::Vector3d target(0, 0, 1);
   const std::vector<ReferencePoint> reference(static_cast<size_t>(params.horizon + 1),

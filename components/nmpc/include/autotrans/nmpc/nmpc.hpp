@@ -44,7 +44,9 @@ struct NmpcParams {
   double thrust_max = 40.0;                           // N
   double rate_max = 6.0;                              // rad/s, |omega_i| <= rate_max per body axis
   ModelParams model;
-  QpSettings qp = {30, 1e-8, 1.0};                    // per-RTI QP: iteration cap and tolerance
+  // Per-RTI QP: iteration cap, tolerance (residuals in N, rad/s and error-state units; 1e-6 is far
+  // below what one RTI step resolves), initial complementarity.
+  QpSettings qp = {30, 1e-6, 1.0};
   // Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
