@@ -14,6 +14,8 @@ int doctor_command(std::vector<std::string> args);
 int bench_command(std::vector<std::string> args);
 int sim_command(std::vector<std::string> args);
 int check_command(std::vector<std::string> args);
+int plan_command(std::vector<std::string> args);
+int bench_planning(std::vector<std::string> args);
 
 // Path of the running executable's directory (participants are looked up there).
 std::string executable_dir();

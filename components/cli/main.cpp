@@ -23,6 +23,9 @@ constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
   bench dds [--samples N]                           VehicleState round trip vs Cyclone's ddsperf
   sim --scenario FILE --duration T [--rotors hover|RPM|FILE.csv] [--set key=value] [--log out.csv]
                                                     the simulator headless (no other participant)
+  plan --scenario FILE --out traj.json [--backend lbfgs|ipopt] [--set key=value] [--png out.png]
+                                                    plan the payload trajectory of a scenario
+  bench planning [--families ...] [--scenarios DIR] planning success and time (the paper's Table I)
   check --scenario FILE --trajectory FILE [--png out.png]
                                                     independent validity check of a trajectory
 
@@ -55,6 +58,7 @@ int main(int argc, char** argv) {
     if (command == "bench") return autotrans::cli::bench_command(args);
     if (command == "sim") return autotrans::cli::sim_command(args);
     if (command == "check") return autotrans::cli::check_command(args);
+    if (command == "plan") return autotrans::cli::plan_command(args);
   } catch (const autotrans::runtime::ConfigError& error) {
     std::fprintf(stderr, "autotrans %s: %s\n", command.c_str(), error.what());
     return 2;

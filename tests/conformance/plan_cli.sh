@@ -64,7 +64,7 @@ status=0
 "$AUTOTRANS" plan --scenario "$WORK/blocked.yaml" --out "$WORK/blocked.json" > "$WORK/blocked.txt" 2>&1 || status=$?
 cat "$WORK/blocked.txt"
 check "a goal inside an obstacle is a failed plan (exit 3, got $status)" test $status -eq 3
-check "its reason says the goal is in an obstacle" grep -qi "goal" "$WORK/blocked.json"
+check "its reason says the goal is in an obstacle" grep -q "\"reason\": \"goal in an obstacle" "$WORK/blocked.json"
 check "the failed plan's file says failed" grep -q '"status": "failed"' "$WORK/blocked.json"
 
 bad() {  # bad "description" expected-text args...
