@@ -6,8 +6,7 @@ add_library(autotrans_trajectory_optimizer STATIC
   src/trajectory_optimizer.cpp)
 target_include_directories(autotrans_trajectory_optimizer PUBLIC include)
 target_link_libraries(autotrans_trajectory_optimizer PUBLIC
-  autotrans_flatness autotrans_minco autotrans_optim autotrans_trajectory
-  PRIVATE autotrans_frontend)
+  autotrans_flatness autotrans_minco autotrans_optim autotrans_trajectory autotrans_frontend)
 target_compile_options(autotrans_trajectory_optimizer PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(trajectory_optimizer_unit_tests

@@ -47,7 +47,7 @@ TrajectoryCost::TrajectoryCost(const TrajectoryCostParams& params, const Clearan
   const WholeBodyBubbles layout(params.system.cable_length, params.payload_radius,
                                 params.quadrotor_radius, params.cable_bubble_radius);
   for (const WholeBodyBubbles::Bubble& bubble : layout.bubbles()) {
-    bubbles_.push_back({bubble.distance_from_payload, bubble.radius + params.safety_margin});
+    bubbles_.push_back({bubble, bubble.radius + params.safety_margin});
   }
 }
 
@@ -157,7 +157,7 @@ double TrajectoryCost::sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d*
   Eigen::Vector3d field_gradient;
   collision = 0.0;
   for (const Bubble& bubble : bubbles_) {
-    const Eigen::Vector3d centre = z[0] - bubble.distance_from_payload * rho;
+    const Eigen::Vector3d centre = WholeBodyBubbles::centre(bubble.shape, z[0], rho);
     const double clearance = field_.distance(centre, field_gradient);
     const SmoothedL1 phi =
         smoothed_l1(bubble.required_clearance - clearance, params_.collision.smoothing);
@@ -165,7 +165,7 @@ double TrajectoryCost::sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d*
     collision += params_.collision.weight * phi.value;
     const Eigen::Vector3d by_centre = (-params_.collision.weight * phi.derivative) * field_gradient;
     grad[0] += by_centre;
-    by_cable_fraction += (bubble.distance_from_payload * inverse_length) * by_centre;
+    by_cable_fraction += (bubble.shape.distance_from_payload * inverse_length) * by_centre;
   }
   if (by_cable_fraction.squaredNorm() > 0.0) {
     grad[2].noalias() += map.cable_point_jacobian(z[2], 1.0) * by_cable_fraction;

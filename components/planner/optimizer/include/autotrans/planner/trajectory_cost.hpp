@@ -42,6 +42,7 @@
 #include "autotrans/planner/flatness.hpp"
 #include "autotrans/planner/minco.hpp"
 #include "autotrans/planner/penalties.hpp"
+#include "autotrans/planner/whole_body_bubbles.hpp"
 
 namespace autotrans::planner {
 
@@ -125,8 +126,8 @@ class TrajectoryCost {
   void accumulate_penalties();
 
   struct Bubble {
-    double distance_from_payload;  // m along the cable
-    double required_clearance;     // radius + safety margin, m
+    WholeBodyBubbles::Bubble shape;  // distance along the cable from the payload, radius (m)
+    double required_clearance;       // radius + safety margin, m
   };
 
   TrajectoryCostParams params_;
