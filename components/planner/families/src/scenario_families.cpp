@@ -47,7 +47,7 @@ void add_squares(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOption
 
 void add_gap_wall(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
   constexpr double kThickness = 0.15;
-  std::uniform_real_distribution<double> slot_height(0.55, 0.80), slot_width(1.4, 2.2), slot_y(-1.5, 1.5),
+  std::uniform_real_distribution<double> slot_height(0.70, 0.90), slot_width(1.4, 2.2), slot_y(-1.5, 1.5),
       slot_bottom(0.6, 1.6);
   const double wall_x = 0.5 * options.length, h = slot_height(rng), w = slot_width(rng), yc = slot_y(rng);
   const double z0 = slot_bottom(rng), z1 = z0 + h;
