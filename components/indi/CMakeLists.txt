@@ -20,3 +20,24 @@ autotrans_unit_test(indi_unit_tests
 add_executable(indi_bench bench/indi_bench.cpp)
 target_link_libraries(indi_bench PRIVATE autotrans_indi)
 target_compile_options(indi_bench PRIVATE ${AUTOTRANS_WARNINGS})
+
+# The per-sample updates of INDI and the estimator allocate nothing: their sources
+# (and the L-BFGS they call) built again with Eigen's allocation guard and
+# assertions on. Defined here because indi/ is configured after estimator/ and optim/.
+if(AUTOTRANS_BUILD_TESTS AND TARGET autotrans_estimator AND TARGET autotrans_optim)
+  set(guarded_sources "")
+  foreach(library autotrans_indi autotrans_estimator autotrans_optim)
+    get_target_property(library_dir ${library} SOURCE_DIR)
+    get_target_property(library_sources ${library} SOURCES)
+    foreach(source ${library_sources})
+      list(APPEND guarded_sources ${library_dir}/${source})
+    endforeach()
+  endforeach()
+  autotrans_unit_test(control_alloc_tests SOURCES tests/alloc_test.cpp ${guarded_sources} LIBS Eigen3::Eigen)
+  target_include_directories(control_alloc_tests PRIVATE
+    $<TARGET_PROPERTY:autotrans_indi,INTERFACE_INCLUDE_DIRECTORIES>
+    $<TARGET_PROPERTY:autotrans_estimator,INTERFACE_INCLUDE_DIRECTORIES>
+    $<TARGET_PROPERTY:autotrans_optim,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_definitions(control_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(control_alloc_tests PRIVATE -UNDEBUG)
+endif()

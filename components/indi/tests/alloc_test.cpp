@@ -1,0 +1,69 @@
+// No heap allocation in the per-sample updates: IndiController::update and
+// ExternalForceEstimator::update. This file and the sources of autotrans_indi,
+// autotrans_estimator and autotrans_optim are compiled with EIGEN_RUNTIME_NO_MALLOC
+// and assertions on, so any Eigen allocation while malloc is forbidden aborts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "autotrans/estimator/external_force_estimator.hpp"
+#include "autotrans/indi/indi_controller.hpp"
+
+namespace {
+
+autotrans::indi::PropellerParams propeller() {
+  const double rpm = 2 * M_PI / 60;  // config/vehicle.yaml
+  return {8.98132e-9 / (rpm * rpm), 1.3e-10 / (rpm * rpm), 0.26, M_PI / 4, 2e-5, 0.0333, 1200 * rpm, 45000 * rpm};
+}
+
+}  // namespace
+
+TEST(Allocation, GuardIsLive) {
+  EXPECT_DEATH(
+      {
+        Eigen::internal::set_is_malloc_allowed(false);
+        Eigen::VectorXd v(100);
+        v.setZero();
+      },
+      "");
+}
+
+TEST(Allocation, IndiUpdateAllocatesNothing) {
+  autotrans::indi::IndiParams params;
+  params.loop.inertia = Eigen::Vector3d(2.64e-3, 2.64e-3, 4.96e-3).asDiagonal();
+  params.loop.propeller = propeller();
+  autotrans::indi::IndiController controller(params);
+  autotrans::indi::RateCommand command;
+  command.collective_thrust = 14.06;
+  double sum = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 1000; ++k) {
+    command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);  // saturates yaw
+    sum += controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0), Eigen::Vector4d::Constant(2070.0))
+               .allocation.rotor_speeds.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_GT(sum, 1000 * 4 * propeller().min_speed);
+}
+
+TEST(Allocation, EstimatorUpdateAllocatesNothing) {
+  autotrans::estimator::ExternalForceEstimatorParams params;
+  params.window.quad_mass = 1.150;
+  params.window.payload_mass = 0.283;
+  params.propeller = propeller();
+  autotrans::estimator::ExternalForceEstimator estimator(params);
+  autotrans::estimator::ForceSample sample;
+  int iterations = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 300; ++k) {
+    const double weight = 1.433 * 9.81 + (k >= 100 ? 0.49 : 0.0);
+    sample.rotor_speeds.setConstant(std::sqrt(weight / (4 * params.propeller.thrust_coefficient)));
+    sample.quad_acceleration = Eigen::Vector3d(0.2 * std::sin(0.1 * k), 0.0, 0.0);  // f_Q x follows m_Q a_Q x
+    estimator.update(sample);
+    iterations += estimator.last_result().iterations;
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_GT(iterations, 300);  // the solver really ran
+  EXPECT_NEAR(estimator.estimate().quad.z() + estimator.estimate().payload.z(), -0.49, 1e-3);
+}
