@@ -1,0 +1,28 @@
+# autotrans-planner: the planner as a DDS participant (goal, state, map in; trajectory
+# and planner status out), its DDS-free parts as a library: planning from a moving start,
+# whole-body clearance of a trajectory in an ESDF, goal checks, OctoMap blobs to an
+# occupancy grid, the participant's parameters.
+find_package(octomap REQUIRED)
+
+add_library(autotrans_planner_participant STATIC src/replan.cpp src/octomap_map.cpp src/participant_params.cpp)
+target_include_directories(autotrans_planner_participant PUBLIC include)
+target_include_directories(autotrans_planner_participant SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(autotrans_planner_participant PUBLIC autotrans_planner_core ${OCTOMAP_LIBRARIES})
+target_compile_options(autotrans_planner_participant PRIVATE ${AUTOTRANS_WARNINGS})
+
+add_executable(autotrans-planner src/main.cpp src/trajectory_message.cpp)
+target_link_libraries(autotrans-planner PRIVATE autotrans_planner_participant autotrans_runtime)
+target_compile_options(autotrans-planner PRIVATE ${AUTOTRANS_WARNINGS})
+
+# Conformance helper (tests/conformance/planner_participant.sh): a raw NaN goal.
+add_executable(planner_nan_goal tests/nan_goal_publisher.cpp)
+target_link_libraries(planner_nan_goal PRIVATE autotrans_runtime)
+target_compile_options(planner_nan_goal PRIVATE ${AUTOTRANS_WARNINGS})
+
+autotrans_unit_test(planner_participant_unit_tests
+  SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp
+          tests/trajectory_message_test.cpp src/trajectory_message.cpp
+  LIBS autotrans_planner_participant autotrans_runtime)
+if(TARGET planner_participant_unit_tests)
+  target_include_directories(planner_participant_unit_tests PRIVATE src)
+endif()

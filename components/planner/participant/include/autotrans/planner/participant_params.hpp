@@ -1,0 +1,43 @@
+#pragma once
+// Parameters of the autotrans-planner participant (config/planner_participant.yaml):
+// when it replans and from where. The planning itself is set by config/planner.yaml
+// (PlannerParams). Units: metres, seconds.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace autotrans::runtime {
+class ParamSchema;
+}
+
+namespace autotrans::planner {
+
+struct ParticipantParams {
+  // m, > 0: replan when |payload - reference position| exceeds this.
+  double drift_threshold = 0.5;
+  // s, > 0: period of the participant's work (goal, map and drift checks).
+  double replan_period = 0.1;
+  // s, >= 0: the new trajectory starts this long after the replan begins (the
+  // planning time the controller keeps following the old one).
+  double look_ahead = 0.3;
+  // m: replan when the remaining trajectory's worst whole-body surface clearance in
+  // the latest map drops below this (0: only when a body touches a solid).
+  double collision_clearance = 0.0;
+  // m: a goal whose hanging system has less surface clearance than this is rejected
+  // as inside an obstacle.
+  double goal_clearance = 0.1;
+  // Without --scenario (map from the mapper): the region the planner may use, m.
+  Eigen::Vector3d bounds_min{-10.0, -10.0, 0.0};
+  Eigen::Vector3d bounds_max{10.0, 10.0, 5.0};
+
+  // Throws std::invalid_argument naming the field ("ParticipantParams.look_ahead").
+  void validate() const;
+
+  static runtime::ParamSchema schema();
+  // Reads the YAML file, then "key=value" overrides; throws runtime::ConfigError
+  // (file, line, key) for unknown keys, wrong types and out-of-range values.
+  static ParticipantParams from_file(const std::string& yaml_path, const std::vector<std::string>& overrides);
+};
+
+}  // namespace autotrans::planner

@@ -1,0 +1,66 @@
+#pragma once
+// Planning from a moving start, for replanning while a trajectory is being flown: the
+// same pipeline as the Planner facade (kinodynamic A* seed, MINCO L-BFGS optimiser,
+// retries at higher penalty weights), but the MINCO head is a given state (payload
+// position, velocity, acceleration and jerk at the switch time), so the new trajectory
+// continues the old one in x_L and its first three derivatives; the tail is the goal at
+// rest. The distance field is any ESDF (scenario or mapper map). World frame ENU, SI.
+//
+// Validity of a result: (1) every whole-body bubble (payload, cable, quadrotor) keeps a
+// surface clearance >= 0 in the ESDF at samples every `clearance_step`, and (2) the
+// independent check (check_trajectory) against `world` passes, except for its "does not
+// start at rest" line when the head is moving (the check knows only starts at rest;
+// `world`'s scenario start is set to the head position, so the position part of that
+// line is 0). `world` holds the exact solids in scenario mode, only the bounds in map
+// mode (collisions then come from (1) alone).
+#include <optional>
+#include <string>
+
+#include "autotrans/planner/esdf.hpp"
+#include "autotrans/planner/planner.hpp"
+#include "autotrans/planner/trajectory.hpp"
+#include "autotrans/scenario/world.hpp"
+
+namespace autotrans::planner {
+
+struct ReplanRequest {
+  BoundaryState head = BoundaryState::Zero();  // columns x_L, v_L, a_L, j_L at t = 0 (m, m/s, ...)
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // payload at rest, m
+  double yaw = 0.0;                                // rad, constant yaw of the result
+};
+
+struct ReplanResult {
+  TrajectoryFile file;         // status "ok"/"failed", reason, trajectory, stats as the facade's
+  double min_clearance = 0.0;  // m, worst whole-body surface clearance in the ESDF (ok results)
+  bool ok() const { return file.status == "ok"; }
+};
+
+// world: its scenario gives bounds, limits and name; its obstacles the exact check.
+ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World& world, const Esdf& esdf,
+                             const PlannerParams& params);
+
+// Worst whole-body surface clearance (m; min over bubbles of ESDF distance - radius) of
+// the payload trajectory over [from_time, duration] sampled every step seconds (and at
+// the end). The cable direction follows from a_L (eq. (5)); a slack sample (a_L.z <= -g)
+// takes the hanging direction. +infinity when from_time is past the end.
+double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& esdf, double from_time,
+                             double step = 0.01);
+
+// The hanging system (cable straight down) at `payload` in the ESDF: worst surface
+// clearance of its bubbles, m.
+double hanging_clearance(const Esdf& esdf, const Eigen::Vector3d& payload);
+
+// x_L and its first three derivatives at time t of the trajectory (clamped): a head.
+BoundaryState state_at(const PayloadTrajectory& trajectory, double t);
+
+}  // namespace autotrans::planner
+
+namespace autotrans::planner {
+
+// Why a goal (payload at rest) cannot be planned to, in words a user can act on, or
+// nullopt: a coordinate not finite, the payload sphere not inside the bounds, or the
+// hanging system's surface clearance in the ESDF below min_clearance (m).
+std::optional<std::string> goal_rejection(const Eigen::Vector3d& goal, const scenario::Bounds& bounds,
+                                          const Esdf& esdf, double min_clearance);
+
+}  // namespace autotrans::planner

@@ -1,0 +1,288 @@
+// autotrans-planner: the AutoTrans planner on the bus. Reads `<vehicle>/goal`,
+// `<vehicle>/state` and `<vehicle>/map` (OctoMap blobs from the mapper; with --scenario
+// FILE the scenario's known solids instead) and publishes `<vehicle>/trajectory` and
+// `<vehicle>/planner_status` (docs/contract.md).
+//
+// Every replan_period (config/planner_participant.yaml) it: applies a new map version
+// and rebuilds the ESDF; takes a new goal (rejected with a status, keeping the current
+// trajectory, when outside the bounds or inside an obstacle; non-finite goals never
+// arrive: the runtime drops and counts them, the status reports the count); and replans
+//  - on a new goal or when the remaining trajectory touches a solid of the new map: from
+//    the current reference at now + look_ahead (x_L, v_L, a_L, j_L of the trajectory
+//    being flown there: the controller sees no jump), or from the measured payload
+//    position and velocity when nothing is being flown yet;
+//  - when the payload is more than drift_threshold from the reference: from the measured
+//    payload position and velocity (with the reference's acceleration and jerk), since a
+//    plan from the reference would keep the drift.
+// A failed plan keeps the current trajectory and says why in the status.
+//
+//   autotrans-planner [--scenario FILE] [--set KEY=VALUE ...] [runtime flags]
+// KEY is a config/planner.yaml key, or participant.KEY for config/planner_participant.yaml.
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <optional>
+
+#include "autotrans/planner/octomap_map.hpp"
+#include "autotrans/planner/participant_params.hpp"
+#include "autotrans/planner/replan.hpp"
+#include "autotrans/runtime/node.hpp"
+#include "autotrans/scenario/scenario.hpp"
+#include "trajectory_message.hpp"
+
+using namespace autotrans;
+using planner::BoundaryState;
+using runtime::ConfigError;
+using runtime::QosProfile;
+
+namespace {
+
+struct Options {
+  std::string scenario;
+  std::vector<std::string> planner_sets, participant_sets;
+};
+
+// Takes --scenario FILE and --set KEY=VALUE out of args; the rest is for the runtime.
+Options parse(std::vector<std::string>& args) {
+  Options options;
+  std::vector<std::string> rest;
+  for (auto it = args.begin(); it != args.end(); ++it) {
+    if (*it != "--scenario" && *it != "--set") {
+      rest.push_back(*it);
+      continue;
+    }
+    if (std::next(it) == args.end()) throw ConfigError("", 0, *it, "needs a value");
+    const std::string flag = *it, value = *++it;
+    if (flag == "--scenario")
+      options.scenario = value;
+    else if (value.rfind("participant.", 0) == 0)
+      options.participant_sets.push_back(value.substr(12));
+    else
+      options.planner_sets.push_back(value);
+  }
+  args = std::move(rest);
+  return options;
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+Eigen::Vector3d vec(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// The participant's state between periods; runs on the spin thread only.
+class PlannerParticipant {
+ public:
+  PlannerParticipant(runtime::Node& node, const Options& options, planner::PlannerParams planner_params,
+                     planner::ParticipantParams params)
+      : node_(node), planner_params_(std::move(planner_params)), params_(params) {
+    if (!options.scenario.empty()) {
+      try {
+        world_ = std::make_unique<scenario::World>(scenario::load_scenario(options.scenario));
+      } catch (const scenario::ScenarioError& error) {
+        throw ConfigError(error.file(), error.line(), error.key(), error.what());
+      }
+      const auto start = std::chrono::steady_clock::now();
+      const scenario::Bounds& b = world_->scenario().bounds;
+      esdf_ = std::make_unique<planner::Esdf>(*world_, b.min, b.max, planner_params_.esdf);
+      map_ms_ = ms_since(start);
+    } else {
+      scenario::Scenario region;
+      region.name = "map";
+      region.bounds = {params_.bounds_min, params_.bounds_max};
+      region.start.payload = region.goal.payload = 0.5 * (params_.bounds_min + params_.bounds_max);
+      world_ = std::make_unique<scenario::World>(region);
+      maps_ = node.subscribe<msg::MapUpdate>(node.ns("map"), QosProfile::Latched);
+    }
+    goals_ = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
+    states_ = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+    trajectory_pub_ = node.publisher<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
+    status_pub_ = node.publisher<msg::PlannerStatus>(node.ns("planner_status"), QosProfile::Latched);
+  }
+
+  void step() {
+    const int64_t now = node_.now_ns();
+    const bool map_changed = update_map();
+    if (!esdf_) return report(msg::PLANNER_IDLE, "waiting for a map on " + node_.ns("map"));
+    count_rejected_goals();
+    std::optional<std::string> why;
+    if (auto goal = goals_->latest(); goal && is_new(*goal)) {
+      handled_goal_ = {goal->header().stamp_ns(), goal->header().seq()};
+      const Eigen::Vector3d target = vec(goal->payload_position());
+      if (auto rejection = planner::goal_rejection(target, world_->scenario().bounds, *esdf_, params_.goal_clearance)) {
+        ++goals_rejected_;
+        return report(msg::PLANNER_GOAL_REJECTED, *rejection, goal->header().seq());
+      }
+      goal_ = *goal;
+      why = "new goal";
+    }
+    if (!goal_) return;
+    const auto state = states_->latest();
+    const double t_now = current_ ? seconds_between(current_start_ns_, now) : 0.0;
+    if (!why && current_ && map_changed &&
+        planner::min_surface_clearance(*current_, *esdf_, t_now) < params_.collision_clearance)
+      why = "the map shows the trajectory in collision";
+    bool from_measurement = !current_;
+    if (!why && current_ && state &&
+        (vec(state->payload_position()) - current_->position(t_now)).norm() > params_.drift_threshold) {
+      why = "the payload drifted from the trajectory";
+      from_measurement = true;
+    }
+    if (!why) return;
+    if (!state && !current_) return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
+    replan(*why, now, from_measurement, state);
+  }
+
+ private:
+  static double seconds_between(int64_t from_ns, int64_t to_ns) { return 1e-9 * static_cast<double>(to_ns - from_ns); }
+
+  bool is_new(const msg::Goal& goal) const {
+    return !handled_goal_ || handled_goal_->first != goal.header().stamp_ns() ||
+           handled_goal_->second != goal.header().seq();
+  }
+
+  // Applies a newer map version; rebuilds the ESDF. True when the field changed.
+  bool update_map() {
+    if (!maps_) return false;
+    const auto update = maps_->latest();
+    if (!update || (!octomap_.empty() && update->version() == octomap_.version())) return false;
+    if (update->version() == refused_version_) return false;
+    const auto start = std::chrono::steady_clock::now();
+    if (auto error = octomap_.apply(update->octomap_binary(), update->full(), update->version(), update->base_version())) {
+      refused_version_ = update->version();
+      spdlog::warn("{}", *error);
+      return false;
+    }
+    octomap_.rasterize(params_.bounds_min, params_.bounds_max, planner_params_.esdf.resolution, grid_);
+    esdf_ = std::make_unique<planner::Esdf>(grid_, planner_params_.esdf);
+    map_ms_ = ms_since(start);
+    return true;
+  }
+
+  void count_rejected_goals() {
+    const uint64_t dropped = goals_->rejected();
+    if (dropped == dropped_goals_seen_) return;
+    dropped_goals_seen_ = dropped;
+    report(msg::PLANNER_GOAL_REJECTED,
+           "goal rejected: " + std::to_string(dropped) +
+               " goal sample(s) with a non-finite or invalid field dropped so far; publish finite coordinates");
+  }
+
+  void replan(const std::string& why, int64_t now, bool from_measurement,
+              const std::optional<msg::VehicleState>& state) {
+    report(msg::PLANNER_PLANNING, "planning: " + why, goal_->header().seq());
+    planner::ReplanRequest request;
+    request.goal = vec(goal_->payload_position());
+    request.yaw = goal_->yaw();
+    int64_t switch_ns = now;
+    if (current_) {
+      switch_ns = now + static_cast<int64_t>(params_.look_ahead * 1e9);
+      request.head = planner::state_at(*current_, seconds_between(current_start_ns_, switch_ns));
+    }
+    if (from_measurement && state) {  // position and velocity measured, the rest from the reference (or 0)
+      request.head.col(0) = vec(state->payload_position());
+      request.head.col(1) = vec(state->payload_velocity());
+    }
+    planner::ReplanResult result;
+    try {
+      result = planner::plan_from_state(request, *world_, *esdf_, planner_params_);
+    } catch (const std::exception& error) {  // e.g. a head outside the bounds of the check's scenario
+      result.file.status = "failed";
+      result.file.reason = std::string("cannot plan from the current state: ") + error.what();
+    }
+    const auto stat = [&](const char* key) {
+      const auto it = result.file.stats.find(key);
+      return it == result.file.stats.end() ? 0.0 : it->second;
+    };
+    timings_ = {stat("time_ms.total"), stat("time_ms.frontend"), stat("time_ms.backend")};
+    if (!result.ok()) {
+      ++plans_failed_;
+      return report(msg::PLANNER_FAILED,
+                    "planning failed (" + why + "): " + result.file.reason +
+                        (current_ ? "; keeping the current trajectory" : "; no trajectory published"),
+                    goal_->header().seq());
+    }
+    auto sample = planner::to_message(result.file, switch_ns);
+    if (!trajectory_pub_->publish(sample)) {
+      return report(msg::PLANNER_FAILED, "the trajectory could not be published", goal_->header().seq());
+    }
+    current_ = result.file.trajectory;
+    current_start_ns_ = switch_ns;
+    ++plans_published_;
+    if (node_.now_ns() > switch_ns)
+      spdlog::warn("planning took longer than look_ahead ({} s): the trajectory starts in the past", params_.look_ahead);
+    report(msg::PLANNER_TRACKING, "tracking (" + why + ")", goal_->header().seq());
+  }
+
+  void report(msg::PlannerState state, const std::string& reason, uint64_t goal_seq = 0) {
+    if (state == last_state_ && reason == last_reason_) return;  // latched topic: on change only
+    last_state_ = state;
+    last_reason_ = reason;
+    msg::PlannerStatus status;
+    status.state(state);
+    status.reason(reason);
+    status.goal_seq(goal_seq);
+    status.time_total_ms(timings_[0]);
+    status.time_frontend_ms(timings_[1]);
+    status.time_backend_ms(timings_[2]);
+    status.time_map_ms(map_ms_);
+    status_pub_->publish(status);
+    node_.set_state(msg::PARTICIPANT_RUNNING, reason + " | trajectories " + std::to_string(plans_published_) +
+                                                  ", failed plans " + std::to_string(plans_failed_) +
+                                                  ", goals rejected " + std::to_string(goals_rejected_) +
+                                                  ", non-finite goals dropped " + std::to_string(dropped_goals_seen_));
+    (state == msg::PLANNER_FAILED || state == msg::PLANNER_GOAL_REJECTED ? spdlog::warn("{}", reason)
+                                                                            : spdlog::info("{}", reason));
+  }
+
+  runtime::Node& node_;
+  planner::PlannerParams planner_params_;
+  planner::ParticipantParams params_;
+  std::unique_ptr<scenario::World> world_;
+  std::unique_ptr<planner::Esdf> esdf_;
+  planner::OctomapMap octomap_;
+  planner::OccupancyGrid grid_;
+  uint64_t refused_version_ = ~uint64_t{0};
+  double map_ms_ = 0.0;
+  std::shared_ptr<runtime::Subscription<msg::MapUpdate>> maps_;
+  std::shared_ptr<runtime::Subscription<msg::Goal>> goals_;
+  std::shared_ptr<runtime::Subscription<msg::VehicleState>> states_;
+  std::shared_ptr<runtime::Publisher<msg::Trajectory>> trajectory_pub_;
+  std::shared_ptr<runtime::Publisher<msg::PlannerStatus>> status_pub_;
+  std::optional<std::pair<int64_t, uint64_t>> handled_goal_;  // (stamp, seq) of the last goal looked at
+  std::optional<msg::Goal> goal_;                            // the accepted goal
+  std::optional<planner::PayloadTrajectory> current_;        // what was published last
+  int64_t current_start_ns_ = 0;
+  uint64_t dropped_goals_seen_ = 0, goals_rejected_ = 0, plans_published_ = 0, plans_failed_ = 0;
+  std::array<double, 3> timings_{};
+  std::optional<msg::PlannerState> last_state_;
+  std::string last_reason_;
+};
+
+int run(std::vector<std::string> args) {
+  const Options options = parse(args);
+  auto node_options = runtime::node_options_from_args("planner", args);
+  if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
+  const auto planner_params =
+      planner::PlannerParams::from_file(runtime::config_dir() + "/planner.yaml", options.planner_sets);
+  const auto params = planner::ParticipantParams::from_file(runtime::config_dir() + "/planner_participant.yaml",
+                                                            options.participant_sets);
+  runtime::Node node(node_options);
+  PlannerParticipant participant(node, options, planner_params, params);
+  node.set_state(msg::PARTICIPANT_RUNNING, "waiting for a goal");
+  node.every(std::chrono::nanoseconds(static_cast<int64_t>(params.replan_period * 1e9)), [&] { participant.step(); });
+  node.spin();
+  return 0;
+}
+
+}  // namespace
+
+// Exit codes: 0 stopped by a signal, 2 configuration error, 1 any other error.
+int main(int argc, char** argv) {
+  try {
+    return run({argv + 1, argv + argc});
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "autotrans-planner: %s\n", error.what());
+    return dynamic_cast<const ConfigError*>(&error) ? 2 : 1;
+  }
+}

@@ -1,0 +1,111 @@
+#include "autotrans/planner/octomap_map.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace autotrans::planner {
+namespace {
+
+// Index range [first, last] of the voxel centres origin + (i + 1/2) h inside [lo, hi]
+// along one axis, or the voxel containing the middle when no centre is inside.
+void covered_range(double lo, double hi, double origin, double h, int& first, int& last) {
+  first = static_cast<int>(std::ceil((lo - origin) / h - 0.5));
+  last = static_cast<int>(std::floor((hi - origin) / h - 0.5));
+  if (first > last) first = last = static_cast<int>(std::floor((0.5 * (lo + hi) - origin) / h));
+}
+
+std::unique_ptr<octomap::OcTree> read_tree(const std::vector<std::uint8_t>& blob) {
+  std::istringstream in(std::string(blob.begin(), blob.end()), std::ios::binary);
+  auto tree = std::make_unique<octomap::OcTree>(0.1);
+  if (!tree->readBinary(in)) return nullptr;
+  return tree;
+}
+
+}  // namespace
+
+OctomapMap::OctomapMap() = default;
+OctomapMap::~OctomapMap() = default;
+
+std::size_t OctomapMap::occupied_leaves() const {
+  std::size_t count = 0;
+  if (!tree_) return 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+    if (tree_->isNodeOccupied(*it)) ++count;
+  return count;
+}
+
+std::optional<std::string> OctomapMap::apply(const std::vector<std::uint8_t>& blob, bool full, std::uint64_t version,
+                                             std::uint64_t base_version) {
+  std::unique_ptr<octomap::OcTree> update = read_tree(blob);
+  if (!update) return std::string("map version ") + std::to_string(version) + ": the OctoMap binary cannot be read";
+  if (full) {
+    tree_ = std::move(update);
+    version_ = version;
+    return std::nullopt;
+  }
+  if (!tree_ || base_version != version_)
+    return "incremental map version " + std::to_string(version) + " applies to version " +
+           std::to_string(base_version) + ", the planner holds " + (tree_ ? std::to_string(version_) : "none");
+  if (std::abs(update->getResolution() - tree_->getResolution()) > 1e-9)
+    return "incremental map version " + std::to_string(version) + " has another resolution than its base";
+  // Each changed leaf replaces the base's value on every finest voxel it covers.
+  const double h = tree_->getResolution();
+  for (auto it = update->begin_leafs(), end = update->end_leafs(); it != end; ++it) {
+    const bool occupied = update->isNodeOccupied(*it);
+    const int cells = static_cast<int>(std::lround(it.getSize() / h));
+    const octomap::point3d corner = it.getCoordinate() - octomap::point3d(1, 1, 1) * static_cast<float>(it.getSize() / 2);
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells; ++j)
+        for (int k = 0; k < cells; ++k) {
+          const octomap::point3d centre = corner + octomap::point3d(static_cast<float>((i + 0.5) * h),
+                                                                    static_cast<float>((j + 0.5) * h),
+                                                                    static_cast<float>((k + 0.5) * h));
+          tree_->setNodeValue(centre, occupied ? tree_->getClampingThresMaxLog() : tree_->getClampingThresMinLog(),
+                            true);
+        }
+  }
+  tree_->updateInnerOccupancy();
+  version_ = version;
+  return std::nullopt;
+}
+
+void OctomapMap::rasterize(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double resolution,
+                           OccupancyGrid& grid) const {
+  const Eigen::Vector3d origin = ((lo.array() / resolution).floor() - 1.0).matrix() * resolution;
+  const Eigen::Vector3i size = (((hi - origin).array() / resolution).ceil() + 1.0).cast<int>().matrix();
+  grid.reset(origin, resolution, size);
+  for (int k = 0; k < size.z(); ++k)
+    for (int j = 0; j < size.y(); ++j)
+      for (int i = 0; i < size.x(); ++i) {
+        const Eigen::Vector3d c = grid.voxel_center(i, j, k);
+        if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) grid.occupied[grid.index(i, j, k)] = 1;
+      }
+  if (!tree_) return;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const octomap::point3d p = it.getCoordinate();
+    const Eigen::Vector3d centre(p.x(), p.y(), p.z());
+    const double half = 0.5 * it.getSize();
+    int first[3], last[3];
+    for (int a = 0; a < 3; ++a) {
+      covered_range(centre[a] - half, centre[a] + half, origin[a], resolution, first[a], last[a]);
+      first[a] = std::max(first[a], 0);
+      last[a] = std::min(last[a], size[a] - 1);
+    }
+    for (int k = first[2]; k <= last[2]; ++k)
+      for (int j = first[1]; j <= last[1]; ++j)
+        for (int i = first[0]; i <= last[0]; ++i) grid.occupied[grid.index(i, j, k)] = 1;
+  }
+}
+
+std::vector<std::uint8_t> octomap_blob(const octomap::OcTree& tree) {
+  std::ostringstream out(std::ios::binary);
+  tree.writeBinaryConst(out);
+  const std::string bytes = out.str();
+  return {bytes.begin(), bytes.end()};
+}
+
+}  // namespace autotrans::planner

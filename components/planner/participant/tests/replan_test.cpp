@@ -1,0 +1,93 @@
+// Planning from a moving start, trajectory clearance in an ESDF, goal rejection.
+#include <gtest/gtest.h>
+
+#include "autotrans/planner/replan.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+scenario::Scenario room(std::vector<scenario::Obstacle> obstacles = {}) {
+  scenario::Scenario s;
+  s.name = "room";
+  s.bounds = {Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(5, 5, 4)};
+  s.start.payload = Eigen::Vector3d(0, 0, 1);
+  s.goal.payload = Eigen::Vector3d(2, 0, 1);
+  s.obstacles = std::move(obstacles);
+  return s;
+}
+
+scenario::Obstacle box(Eigen::Vector3d lo, Eigen::Vector3d hi) { return scenario::AxisAlignedBox{lo, hi}; }
+
+TEST(PlanFromState, ContinuesTheHeadStateAndEndsAtTheGoalAtRest) {
+  const scenario::World world(room({box({1.0, 1.0, 0.0}, {1.5, 2.0, 4.0})}));
+  const PlannerParams params;
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
+  ReplanRequest request;
+  request.head.col(0) << 0.0, 0.0, 1.0;
+  request.head.col(1) << 0.6, 0.2, 0.0;
+  request.head.col(2) << 0.3, -0.2, 0.1;
+  request.head.col(3) << 0.5, 0.0, 0.2;
+  request.goal << 2.5, 0.5, 1.2;
+  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  ASSERT_TRUE(result.ok()) << result.file.reason;
+  const BoundaryState start = state_at(result.file.trajectory, 0.0);
+  for (int order = 0; order < 4; ++order)
+    EXPECT_LT((start.col(order) - request.head.col(order)).norm(), 1e-6) << "derivative " << order;
+  const double end = result.file.trajectory.duration();
+  EXPECT_LT((result.file.trajectory.position(end) - request.goal).norm(), 0.05);
+  EXPECT_LT(result.file.trajectory.derivative(end, 1).norm(), 0.05);
+  EXPECT_GE(result.min_clearance, 0.0);
+  EXPECT_EQ(result.file.trajectory.degree(), 7);
+}
+
+TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {
+  // A wall across the whole room between start and goal.
+  const scenario::World world(room({box({1.0, -5.0, 0.0}, {1.2, 5.0, 4.0})}));
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml",
+                                                        {"search.max_expansions=2000"});
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
+  ReplanRequest request;
+  request.head.col(0) << 0.0, 0.0, 1.0;
+  request.goal << 2.5, 0.0, 1.0;
+  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  EXPECT_FALSE(result.ok());
+  EXPECT_NE(result.file.reason.find("no path from the current state"), std::string::npos) << result.file.reason;
+}
+
+// x_L(t) = (t, 0, 1) for t in [0, 2] as one degree-5 piece.
+PayloadTrajectory straight_line() {
+  PolynomialPiece piece;
+  piece.duration = 2.0;
+  piece.coefficients = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 6);
+  piece.coefficients(0, 1) = 1.0;
+  piece.coefficients(2, 0) = 1.0;
+  return PayloadTrajectory({piece});
+}
+
+TEST(MinSurfaceClearance, SeesAWallAcrossThePathAndNothingAfterIt) {
+  const scenario::World world(room({box({1.0, -5.0, 0.0}, {1.2, 5.0, 4.0})}));
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, EsdfParams{});
+  const PayloadTrajectory line = straight_line();
+  EXPECT_LT(min_surface_clearance(line, esdf, 0.0), -0.1);  // the payload passes through it
+  // From t = 1.9 (x = 1.9) the quadrotor sphere (r 0.18) is 0.52 m from the wall's face at 1.2.
+  EXPECT_NEAR(min_surface_clearance(line, esdf, 1.9), 0.52, 0.21);  // ESDF bound 2.1 h
+  EXPECT_TRUE(std::isinf(min_surface_clearance(line, esdf, 2.5)));
+}
+
+TEST(GoalRejection, NamesObstacleAndBoundsAndAcceptsAFreeGoal) {
+  const scenario::World world(room({box({1.0, 1.0, 0.0}, {2.0, 2.0, 4.0})}));
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, EsdfParams{});
+  const scenario::Bounds& bounds = world.scenario().bounds;
+  const auto inside = goal_rejection({1.5, 1.5, 1.0}, bounds, esdf, 0.1);
+  ASSERT_TRUE(inside);
+  EXPECT_NE(inside->find("inside an obstacle"), std::string::npos) << *inside;
+  const auto outside = goal_rejection({6.0, 0.0, 1.0}, bounds, esdf, 0.1);
+  ASSERT_TRUE(outside);
+  EXPECT_NE(outside->find("outside the bounds"), std::string::npos) << *outside;
+  EXPECT_FALSE(goal_rejection({-2.0, -2.0, 1.0}, bounds, esdf, 0.1));
+  // 0.12 m payload radius: a goal 0.1 m above the floor is outside.
+  EXPECT_TRUE(goal_rejection({-2.0, -2.0, 0.1}, bounds, esdf, 0.1));
+}
+
+}  // namespace
+}  // namespace autotrans::planner

@@ -1,0 +1,41 @@
+// TrajectoryFile <-> msg::Trajectory, field for field.
+#include <gtest/gtest.h>
+
+#include "trajectory_message.hpp"
+
+namespace autotrans::planner {
+namespace {
+
+TEST(TrajectoryMessage, RoundTripIsExact) {
+  std::vector<PolynomialPiece> pieces(2);
+  for (int i = 0; i < 2; ++i) {
+    pieces[i].duration = 0.5 + i;
+    pieces[i].coefficients = Eigen::Matrix<double, 3, Eigen::Dynamic>::Random(3, 8);
+  }
+  TrajectoryFile file;
+  file.scenario = "room";
+  file.backend = "lbfgs";
+  file.trajectory = PayloadTrajectory(pieces);
+  file.yaw.value = 0.25;
+  file.stats = {{"time_ms.total", 12.5}, {"time_ms.frontend", 2.5}, {"iterations", 42}, {"cost", 3.75}};
+  const msg::Trajectory sample = to_message(file, 123456789);
+  EXPECT_EQ(sample.start_time_ns(), 123456789);
+  EXPECT_EQ(sample.status(), msg::PLAN_OK);
+  ASSERT_EQ(sample.pieces().size(), 2u);
+  EXPECT_EQ(sample.pieces()[1].degree(), 7);
+  ASSERT_EQ(sample.pieces()[1].coeffs().size(), 24u);
+  EXPECT_EQ(sample.pieces()[1].coeffs()[8 + 3], pieces[1].coefficients(1, 3));  // axis y, t^3
+  EXPECT_EQ(sample.time_total_ms(), 12.5);
+  EXPECT_EQ(sample.time_backend_ms(), 0.0);
+  EXPECT_EQ(sample.iterations(), 42u);
+  EXPECT_EQ(sample.yaw_value(), 0.25);
+  const PayloadTrajectory back = from_message(sample);
+  ASSERT_EQ(back.pieces().size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.pieces()[i].duration, pieces[i].duration);
+    EXPECT_EQ(back.pieces()[i].coefficients, pieces[i].coefficients);
+  }
+}
+
+}  // namespace
+}  // namespace autotrans::planner

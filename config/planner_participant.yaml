@@ -1,0 +1,11 @@
+# The autotrans-planner participant (schema: components/planner/participant/src/
+# participant_params.cpp). The planning itself is set by config/planner.yaml; this file
+# says when the participant replans and from where. Unknown keys are errors.
+drift_threshold: 0.5        # replan when the payload is this far from the reference, m
+replan_period: 0.1          # period of the goal, map and drift checks, s
+look_ahead: 0.3             # the new trajectory starts this long after a replan begins, s
+collision_clearance: 0.0    # replan when the remaining trajectory's surface clearance in the map drops below, m
+goal_clearance: 0.1         # reject a goal whose hanging system has less surface clearance, m
+bounds:                     # planning region when the map comes from the mapper (no --scenario), m
+  min: {x: -10.0, y: -10.0, z: 0.0}
+  max: {x: 10.0, y: 10.0, z: 5.0}

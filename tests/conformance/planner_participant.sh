@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# autotrans-planner with a known map (--scenario): a state and a goal give a trajectory
+# that starts at the payload and ends at the goal; a new goal mid-flight gives one that
+# continues the reference; a goal inside an obstacle and a NaN goal are rejected (status,
+# counters) without a new trajectory; SIGTERM ends the planner cleanly.
+source "$(dirname "$0")/lib.sh"
+SCENARIO="$(dirname "$0")/scenarios/low_ceiling.yaml"  # ceiling box [-1,1]^2 x [2.3,2.5]
+
+"$AUTOTRANS" topic echo uav0/trajectory > "$WORK/trajectory.yaml" 2> "$WORK/echo_trajectory.err" &
+echo_trajectory=$!
+"$AUTOTRANS" topic echo uav0/planner_status > "$WORK/status.yaml" 2> /dev/null &
+echo_status=$!
+"$AUTOTRANS" topic echo health > "$WORK/health.yaml" 2> /dev/null &
+echo_health=$!
+# Drift replans off: the published state stands still while the reference moves.
+"$BIN/autotrans-planner" --scenario "$SCENARIO" --set participant.drift_threshold=1000 \
+  > "$WORK/planner.log" 2>&1 &
+planner=$!
+sleep 1.5
+"$AUTOTRANS" topic pub state '{quad_position: {x: 0.25, y: -0.5, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: 0.25, y: -0.5, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub=$!
+sleep 0.5
+check "goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: 4.0, y: 3.5, z: 1.2}, yaw: 0.0}'
+check "a trajectory arrives" wait_for_text "$WORK/trajectory.yaml" 'status: PLAN_OK' 60
+
+# Numbers: first piece at the state's payload position, last piece's end at the goal.
+cat > "$WORK/check_trajectory.py" <<'PY'
+import sys, yaml
+docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d]
+want_count, start, goal = int(sys.argv[2]), [float(v) for v in sys.argv[3:6]], [float(v) for v in sys.argv[6:9]]
+if len(docs) != want_count:
+    sys.exit(f"{len(docs)} trajectories, expected {want_count}")
+t = docs[0]
+pieces = t["pieces"]
+def axis(piece, k, tau):
+    n = piece["degree"] + 1
+    return sum(c * tau ** j for j, c in enumerate(piece["coeffs"][k * n:(k + 1) * n]))
+first = [axis(pieces[0], k, 0.0) for k in range(3)]
+last = [axis(pieces[-1], k, pieces[-1]["duration"]) for k in range(3)]
+start_error = max(abs(a - b) for a, b in zip(first, start))
+goal_error = sum((a - b) ** 2 for a, b in zip(last, goal)) ** 0.5
+print(f"pieces {len(pieces)}, start error {start_error:.3g} m, goal error {goal_error:.3g} m, "
+      f"start_time_ns {t['start_time_ns']}")
+ok = start_error <= 1e-6 and goal_error <= 0.05 and t["start_time_ns"] > 0 and t["status"] == "PLAN_OK"
+sys.exit(0 if ok else 1)
+PY
+check "first piece starts at the payload (1e-6 m), last ends at the goal (0.05 m)" \
+  python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 1 0.25 -0.5 1.0 4.0 3.5 1.2
+check "status says tracking" wait_for_text "$WORK/status.yaml" 'state: PLANNER_TRACKING' 5
+
+# A new goal while the first trajectory is flown: the second starts from the reference
+# at its start time, continuous in position, velocity, acceleration and jerk.
+check "second goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: -1.5, y: 1.5, z: 1.0}, yaw: 0.0}'
+samples_at_least() {  # samples_at_least FILE N SECONDS: FILE holds N YAML documents
+  local end=$((SECONDS + $3))
+  while [ $SECONDS -lt $end ]; do
+    [ "$(grep -c '^---' "$1" 2>/dev/null || true)" -ge "$2" ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
+check "a second trajectory arrives" samples_at_least "$WORK/trajectory.yaml" 2 30
+cat > "$WORK/check_switch.py" <<'PY'
+import math, sys, yaml
+docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d]
+if len(docs) != 2:
+    sys.exit(f"{len(docs)} trajectories, expected 2")
+def derivative(trajectory, t, order):
+    pieces = trajectory["pieces"]
+    for i, piece in enumerate(pieces):
+        if t <= piece["duration"] or i == len(pieces) - 1:
+            tau = min(max(t, 0.0), piece["duration"])
+            break
+        t -= piece["duration"]
+    n = piece["degree"] + 1
+    out = []
+    for k in range(3):
+        c = piece["coeffs"][k * n:(k + 1) * n]
+        out.append(sum(c[j] * math.perm(j, order) * tau ** (j - order) for j in range(order, n)))
+    return out
+first, second = docs
+switch = (second["start_time_ns"] - first["start_time_ns"]) * 1e-9
+duration = sum(p["duration"] for p in first["pieces"])
+jumps = [max(abs(a - b) for a, b in zip(derivative(first, switch, r), derivative(second, 0.0, r))) for r in range(4)]
+speed = math.hypot(*derivative(first, switch, 1))
+end = derivative(second, 1e9, 0)
+goal_error = math.dist(end, [-1.5, 1.5, 1.0])
+print(f"switch at {switch:.3f} s of {duration:.3f} s, reference speed there {speed:.3f} m/s, jumps in p v a j "
+      f"{', '.join(f'{j:.2g}' for j in jumps)}, second ends {goal_error:.3g} m from its goal")
+sys.exit(0 if all(j <= 1e-6 for j in jumps) and speed > 0.1 and goal_error <= 0.05 else 1)
+PY
+check "the replanned trajectory continues the reference (p v a j within 1e-6) and ends at the new goal" \
+  python3 "$WORK/check_switch.py" "$WORK/trajectory.yaml"
+
+# A goal inside the ceiling box: rejected with the reason, no new trajectory.
+check "obstacle goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: 0.0, y: 0.0, z: 2.4}, yaw: 0.0}'
+check "status rejects the goal inside the obstacle" \
+  wait_for_text "$WORK/status.yaml" 'reason: "goal rejected: \(0.000, 0.000, 2.400\) is inside an obstacle' 10
+check "the rejection has state GOAL_REJECTED" grep -q 'state: PLANNER_GOAL_REJECTED' "$WORK/status.yaml"
+
+# A NaN goal straight through Fast DDS: dropped by the runtime, counted, reported.
+check "NaN goal written" "$BIN/planner_nan_goal" uav0
+check "status reports the dropped non-finite goal" \
+  wait_for_text "$WORK/status.yaml" 'reason: "goal rejected: 1 goal sample\(s\) with a non-finite' 10
+cat > "$WORK/check_health.py" <<'PY'
+import sys, yaml
+docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d and "planner" in str(d.get("participant", ""))]
+rejected = max((d["samples_rejected"] for d in docs), default=-1)
+print(f"planner heartbeats {len(docs)}, max samples_rejected {rejected}")
+sys.exit(0 if rejected == 1 else 1)
+PY
+sleep 1.5  # one heartbeat period
+check "the planner's heartbeat counts 1 rejected sample" python3 "$WORK/check_health.py" "$WORK/health.yaml"
+sleep 1
+check "still exactly two trajectories (rejections keep the current one)" \
+  python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 2 0.25 -0.5 1.0 4.0 3.5 1.2
+
+# SIGTERM: exit 0, and once every participant is gone nothing is left in /dev/shm.
+kill -TERM $planner
+status=0; wait $planner || status=$?
+check "SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
+kill -INT $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
+wait $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
+check "nothing left in /dev/shm" test -z "$(dds_shm_files)"
+if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log"; cat "$WORK/status.yaml"; fi
+finish
