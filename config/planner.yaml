@@ -47,3 +47,11 @@ retries:                      # after the independent check rejects the optimise
   weight_factor: 10.0         # every penalty weight times this per restart (and samples_per_piece doubled)
 check:
   sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)
+ipopt:                        # the offline-checking backend (--backend ipopt): same problem, explicit constraints
+  max_iterations: 500         # Ipopt iteration cap
+  tolerance: 1.0e-6           # Ipopt's tol
+  max_cpu_seconds: 120.0      # Ipopt's max_cpu_time, s
+  print_level: 0              # Ipopt's print_level (0: silent; 5: its usual log)
+  acceptable_tolerance: 1.0e-2        # stop "acceptable" after acceptable_iterations iterates below this error ...
+  acceptable_iterations: 10
+  acceptable_objective_change: 1.0e-6 # ... whose relative objective change is below this

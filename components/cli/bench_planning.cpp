@@ -46,8 +46,8 @@ constexpr const char* kUsage = R"(usage: autotrans bench planning [options]
 
 struct Run {
   std::string group, scenario;
-  bool ok = false, valid = false;
-  double time_ms = 0, cost = 0;
+  bool ok = false, valid = false, converged = true;
+  double time_ms = 0, cost = 0;  // cost: energy + time, what both backends minimise
   std::string reason;
 };
 
@@ -76,7 +76,9 @@ Run plan_one(const std::string& group, const scenario::Scenario& problem, const 
   run.ok = outcome.file.status == "ok";
   run.valid = run.ok && outcome.check.valid;
   run.time_ms = stat_of(outcome, "time_ms.total");
-  run.cost = stat_of(outcome, "cost");
+  run.cost = stat_of(outcome, "objective");
+  const auto converged = outcome.file.stats.find("converged");
+  run.converged = converged == outcome.file.stats.end() || converged->second > 0.5;
   run.reason = run.ok ? (outcome.check.valid ? "" : "check: " + outcome.check.failures.front()) : outcome.file.reason;
   if (!out_dir.empty()) {
     const char* suffix = backend == planner::Backend::kIpopt ? ".ipopt.json" : ".json";
@@ -89,7 +91,7 @@ struct GroupSummary {
   std::string group;
   int count = 0, valid = 0;
   double median_ms = 0, p95_ms = 0;
-  int ipopt_count = 0, ipopt_valid = 0;
+  int ipopt_count = 0, ipopt_valid = 0, ipopt_converged = 0;
   double ipopt_median_ms = 0, lbfgs_subset_median_ms = 0, cost_ratio_median = 0;
 };
 
@@ -112,6 +114,7 @@ GroupSummary summarise(const std::string& group, const std::vector<Run>& lbfgs, 
     if (run.group != group) continue;
     ++summary.ipopt_count;
     summary.ipopt_valid += run.valid;
+    summary.ipopt_converged += run.valid && run.converged;
     ipopt_times.push_back(run.time_ms);
     const Run* partner = by_name[run.scenario];
     if (partner) subset_times.push_back(partner->time_ms);
@@ -126,14 +129,15 @@ GroupSummary summarise(const std::string& group, const std::vector<Run>& lbfgs, 
 std::string table(const std::vector<GroupSummary>& summaries) {
   std::ostringstream out;
   char line[512];
-  out << "| scenarios | n | success | median ms | p95 ms | Ipopt n | Ipopt success | Ipopt median ms | "
-         "Ipopt / L-BFGS time (same scenarios) | L-BFGS / Ipopt cost (median) |\n";
+  out << "| scenarios | n | success | median ms | p95 ms | Ipopt n | Ipopt valid (converged) | Ipopt median ms | "
+         "Ipopt / L-BFGS time (same scenarios) | L-BFGS / Ipopt energy+time (median) |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const GroupSummary& s : summaries) {
     const double speedup = s.lbfgs_subset_median_ms > 0 ? s.ipopt_median_ms / s.lbfgs_subset_median_ms : 0.0;
-    std::snprintf(line, sizeof line, "| %s | %d | %.1f %% | %.2f | %.2f | %d | %d / %d | %.0f | %.0fx | %.3f |\n",
+    std::snprintf(line, sizeof line, "| %s | %d | %.1f %% | %.2f | %.2f | %d | %d (%d) | %.0f | %.0fx | %.3f |\n",
                   s.group.c_str(), s.count, s.count ? 100.0 * s.valid / s.count : 0.0, s.median_ms, s.p95_ms,
-                  s.ipopt_count, s.ipopt_valid, s.ipopt_count, s.ipopt_median_ms, speedup, s.cost_ratio_median);
+                  s.ipopt_count, s.ipopt_valid, s.ipopt_converged, s.ipopt_median_ms, speedup,
+                  s.cost_ratio_median);
     out << line;
   }
   return out.str();
@@ -263,11 +267,11 @@ int bench_planning(std::vector<std::string> args) {
   std::printf("\n%s", markdown.c_str());
   if (!out_dir.empty()) {
     std::ofstream csv(out_dir + "/results.csv");
-    csv << "group,scenario,backend,valid,time_ms,cost,reason\n";
+    csv << "group,scenario,backend,valid,converged,time_ms,objective,reason\n";
     for (const auto* runs : {&lbfgs, &ipopt}) {
       for (const Run& run : *runs) {
         csv << run.group << "," << run.scenario << "," << (runs == &lbfgs ? "lbfgs" : "ipopt") << "," << run.valid
-            << "," << run.time_ms << "," << run.cost << ",\"" << run.reason << "\"\n";
+            << "," << run.converged << "," << run.time_ms << "," << run.cost << ",\"" << run.reason << "\"\n";
       }
     }
     std::ofstream(out_dir + "/results.md") << markdown;

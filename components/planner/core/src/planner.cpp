@@ -1,5 +1,7 @@
 #include "autotrans/planner/planner.hpp"
 
+#include "autotrans/planner/ipopt_backend.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -47,6 +49,58 @@ void scale_penalties(TrajectoryCostParams& cost, double factor) {
   }
 }
 
+
+// The offline-checking backend: the same seed, limits, bubbles and energy + time
+// cost as the real-time one, with the limits as explicit constraints at the sample
+// points (Ipopt). Fills the trajectory, check and stats; returns why it failed.
+std::optional<std::string> solve_offline(const scenario::World& world, const Esdf& esdf, const IpoptOptions& options,
+                                         const OptimizationSeed& seed, const TrajectoryCostParams& cost,
+                                         const CheckLimits& check_limits, PlanOutcome& outcome) {
+  IpoptProblem problem;
+  problem.head = seed.head;
+  problem.tail = seed.tail;
+  problem.initial_points = seed.points;
+  problem.initial_durations = seed.durations;
+  problem.system = cost.system;
+  problem.limits = cost.limits;
+  const WholeBodyBubbles bubbles(cost.system.cable_length, cost.payload_radius, cost.quadrotor_radius,
+                                 cost.cable_bubble_radius);
+  for (const WholeBodyBubbles::Bubble& bubble : bubbles.bubbles()) {
+    problem.bubbles.push_back({bubble.distance_from_payload / cost.system.cable_length, bubble.radius});
+  }
+  problem.safety_margin = cost.safety_margin;
+  // Ipopt minimises energy + time_weight T; ours is energy_weight energy + time_weight T.
+  const double energy_weight = std::max(cost.energy_weight, 1e-12);
+  problem.time_weight = cost.time_weight / energy_weight;
+  problem.samples_per_piece = cost.samples_per_piece;
+  problem.esdf = &esdf;
+  const IpoptResult result = solve_with_ipopt(problem, options);
+
+  Minco minco;
+  minco.set_conditions(seed.head, seed.tail, static_cast<int>(result.durations.size()));
+  minco.set_parameters(result.points, result.durations);
+  TrajectoryFile& file = outcome.file;
+  file.trajectory = to_payload_trajectory(minco);
+  const Clock::time_point check_start = Clock::now();
+  outcome.check = check_trajectory(world, file.trajectory, check_limits);
+  file.stats["time_ms.check"] = milliseconds_since(check_start);
+  file.stats["iterations"] = result.iterations;
+  file.stats["cost"] = result.cost * energy_weight;
+  file.stats["objective"] = result.cost * energy_weight;
+  file.stats["max_violation"] = result.max_violation;
+  // An iterate Ipopt stopped at by its iteration or time cap is still a feasible
+  // point of the same problem (an upper bound on its local optimum) when it meets
+  // every constraint; it is reported as such (stats converged = 0), not hidden.
+  const bool capped = result.status == "Maximum_Iterations_Exceeded" || result.status == "Maximum_CpuTime_Exceeded";
+  file.stats["converged"] = result.success ? 1.0 : 0.0;
+  if (!result.success && !(capped && result.max_violation <= 1e-6)) return "ipopt did not converge: " + result.status;
+  if (!outcome.check.valid) {
+    return "ipopt solution fails the check: " +
+           (outcome.check.failures.empty() ? std::string("check failed") : outcome.check.failures.front());
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 const char* to_string(Backend backend) {
@@ -85,7 +139,6 @@ PlanOutcome Planner::plan(Backend backend) {
     return outcome;
   };
 
-  if (backend == Backend::kIpopt) return fail("ipopt backend not built");
   if (auto contact = hanging_contact(world_, problem.start.payload)) {
     return fail("start in collision: " + *contact);
   }
@@ -145,6 +198,17 @@ PlanOutcome Planner::plan(Backend backend) {
 
   CheckLimits check_limits = CheckLimits::for_scenario(problem);
   check_limits.sample_step = params_.check_sample_step;
+  if (backend == Backend::kIpopt) {
+    file.stats["pieces"] = pieces;
+    const std::optional<std::string> failure =
+        solve_offline(world_, *esdf_, params_.ipopt, seed, cost, check_limits, outcome);
+    file.stats["time_ms.backend"] = milliseconds_since(backend_start) - file.stats["time_ms.check"];
+    if (failure) return fail(*failure);
+    file.status = "ok";
+    file.stats["time_ms.total"] = milliseconds_since(start);
+    outcome.exit_code = 0;
+    return outcome;
+  }
   const ClearanceFieldRef<Esdf> field(*esdf_);
   double check_ms = 0.0;
   int iterations = 0, evaluations = 0, attempt = 0;
@@ -168,6 +232,8 @@ PlanOutcome Planner::plan(Backend backend) {
   file.stats["iterations"] = iterations;
   file.stats["evaluations"] = evaluations;
   file.stats["cost"] = result.cost;
+  // Energy + time alone: what both backends minimise (the Ipopt one has no penalties).
+  file.stats["objective"] = result.breakdown.energy + result.breakdown.time;
   file.stats["pieces"] = pieces;
   file.stats["retries"] = attempt;
   if (!outcome.check.valid) {

@@ -85,6 +85,14 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   out.retries = integer(p, "retries.count");
   out.retry_weight_factor = p.number("retries.weight_factor");
   out.check_sample_step = p.number("check.sample_step");
+
+  out.ipopt.max_iterations = integer(p, "ipopt.max_iterations");
+  out.ipopt.tolerance = p.number("ipopt.tolerance");
+  out.ipopt.max_cpu_seconds = p.number("ipopt.max_cpu_seconds");
+  out.ipopt.print_level = integer(p, "ipopt.print_level");
+  out.ipopt.acceptable_tolerance = p.number("ipopt.acceptable_tolerance");
+  out.ipopt.acceptable_iterations = integer(p, "ipopt.acceptable_iterations");
+  out.ipopt.acceptable_objective_change = p.number("ipopt.acceptable_objective_change");
 }
 
 void require(bool ok, const std::string& field, const std::string& rule) {
@@ -134,7 +142,15 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("lbfgs.max_line_search", 64, 1, 1000, "cost evaluations per line search")
       .integer("retries.count", 2, 0, 20, "optimiser restarts after a failed check")
       .number("retries.weight_factor", 10.0, 1.000001, 1e6, "penalty weight factor per retry")
-      .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s");
+      .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s")
+      .integer("ipopt.max_iterations", 500, 1, 100000, "Ipopt backend: iteration cap")
+      .number("ipopt.tolerance", 1e-6, 1e-12, 1.0, "Ipopt backend: convergence tolerance (tol)")
+      .number("ipopt.max_cpu_seconds", 120.0, 0.1, 1e6, "Ipopt backend: CPU time cap, s")
+      .integer("ipopt.print_level", 0, 0, 12, "Ipopt backend: Ipopt's print_level (0 silent)")
+      .number("ipopt.acceptable_tolerance", 1e-2, 1e-12, 1e6, "Ipopt backend: acceptable_tol")
+      .integer("ipopt.acceptable_iterations", 10, 0, 100000, "Ipopt backend: acceptable_iter")
+      .number("ipopt.acceptable_objective_change", 1e-6, 1e-16, 1e20,
+              "Ipopt backend: acceptable_obj_change_tol (relative)");
   return s;
 }
 

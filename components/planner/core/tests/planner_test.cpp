@@ -90,8 +90,33 @@ TEST(Planner, StartInCollisionFailsWithItsReason) {
   expect_failure(s, "start in collision: the cable touches obstacle 2 (box)");
 }
 
-TEST(Planner, IpoptBackendIsNotBuiltYet) {
-  expect_failure(wall_with_gap(), "ipopt backend not built", Backend::kIpopt);
+// The offline backend solves the same problem from the same seed: its result
+// passes the independent check, and the real-time cost (energy + time) is within
+// a few percent of Ipopt's local optimum, never far below it (Ipopt's is a
+// constrained optimum of the same objective; L-BFGS approaches it from penalties).
+TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
+  scenario::Scenario s;
+  s.name = "ipopt-agreement";
+  s.bounds = {{-1.0, -2.0, 0.0}, {5.0, 2.0, 3.0}};
+  s.start.payload = {0.0, 0.0, 1.0};
+  s.goal.payload = {4.0, 0.5, 1.2};
+  s.obstacles.push_back(scenario::Sphere{{2.0, 0.1, 1.1}, 0.35});
+  const scenario::World world(s);
+  PlannerParams params = config();
+  params.ipopt.max_iterations = 150;  // keeps the test short; a capped iterate must still be feasible
+  Planner planner(world, params);
+  const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
+  const PlanOutcome ipopt = planner.plan(Backend::kIpopt);
+  ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
+  ASSERT_EQ(ipopt.exit_code, 0) << ipopt.file.reason;
+  EXPECT_EQ(ipopt.file.backend, "ipopt");
+  EXPECT_TRUE(ipopt.check.valid) << failures(ipopt);
+  EXPECT_LT(ipopt.file.stats.at("max_violation"), 1e-6);
+  EXPECT_EQ(ipopt.file.stats.count("converged"), 1u);
+  const double ratio = lbfgs.file.stats.at("objective") / ipopt.file.stats.at("objective");
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.1);
+  EXPECT_LT((ipopt.file.trajectory.position(ipopt.file.trajectory.duration()) - s.goal.payload).norm(), 1e-6);
 }
 
 }  // namespace

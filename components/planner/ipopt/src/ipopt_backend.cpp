@@ -51,6 +51,9 @@ void set_options(Ipopt::IpoptApplication& app, const IpoptOptions& options, int 
   list.SetIntegerValue("max_iter", options.max_iterations);
   list.SetNumericValue("tol", options.tolerance);
   list.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
+  list.SetNumericValue("acceptable_tol", options.acceptable_tolerance);
+  list.SetIntegerValue("acceptable_iter", options.acceptable_iterations);
+  list.SetNumericValue("acceptable_obj_change_tol", options.acceptable_objective_change);
   list.SetStringValue("hessian_approximation", "limited-memory");
   // scalar2 (initial Hessian y.y / s.y) and a history of up to n pairs: with the default
   // scalar1 and 6 pairs the strongly curved durations (J ~ T^-7) made Ipopt stall.
@@ -97,6 +100,10 @@ void IpoptOptions::validate() const {
   require(std::isfinite(max_cpu_seconds) && max_cpu_seconds > 0.0,
           "IpoptOptions.max_cpu_seconds", "finite and > 0");
   require(print_level >= 0 && print_level <= 12, "IpoptOptions.print_level", "in 0..12");
+  require(std::isfinite(acceptable_tolerance) && acceptable_tolerance > 0.0, "IpoptOptions.acceptable_tolerance",
+          "finite and > 0");
+  require(acceptable_iterations >= 0, "IpoptOptions.acceptable_iterations", ">= 0");
+  require(acceptable_objective_change > 0.0, "IpoptOptions.acceptable_objective_change", "> 0");
 }
 
 IpoptResult solve_with_ipopt(const IpoptProblem& problem, const IpoptOptions& options) {

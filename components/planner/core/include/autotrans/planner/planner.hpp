@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "autotrans/planner/esdf.hpp"
+#include "autotrans/planner/ipopt_backend.hpp"
 #include "autotrans/planner/kinodynamic_astar.hpp"
 #include "autotrans/planner/trajectory.hpp"
 #include "autotrans/planner/trajectory_check.hpp"
@@ -53,6 +54,7 @@ struct PlannerParams {
   int retries = 2;                     // >= 0, optimiser restarts after a failed check
   double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
   double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
+  IpoptOptions ipopt;                  // the offline-checking backend (Backend::kIpopt)
 
   PlannerParams();  // defaults = config/planner.yaml
   // Throws std::invalid_argument naming the field ("PlannerParams.retries").

@@ -66,6 +66,13 @@ struct IpoptOptions {
   double tolerance = 1e-6;       // Ipopt tol (scaled NLP error), > 0
   double max_cpu_seconds = 120;  // Ipopt max_cpu_time [s], > 0
   int print_level = 0;           // Ipopt print_level 0..12; 0 also suppresses the banner
+  // Ipopt stops "at an acceptable level" after acceptable_iterations consecutive
+  // iterates whose error is below acceptable_tolerance and whose relative objective
+  // change is below acceptable_objective_change (the L-BFGS Hessian makes the last
+  // digits of tol slow to reach in the flat directions of the duration split).
+  double acceptable_tolerance = 1e-6;         // Ipopt acceptable_tol, > 0
+  int acceptable_iterations = 15;             // Ipopt acceptable_iter, >= 0
+  double acceptable_objective_change = 1e20;  // Ipopt acceptable_obj_change_tol, > 0
   // Throws std::invalid_argument naming the field ("IpoptOptions.tolerance", ...).
   void validate() const;
 };
