@@ -9,12 +9,20 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <time.h>
 
 #include "autotrans/sim/simulator.hpp"
 
 using namespace autotrans::sim;
 
 namespace {
+
+// CPU time of this thread, s: "on one core" even when the machine is shared.
+double thread_seconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -40,7 +48,7 @@ int main(int argc, char** argv) {
   const SimParams params = sim_from(sim_params);
   const auto steps = static_cast<long>(seconds / params.step);
 
-  std::vector<double> physics_factor, simulator_factor;
+  std::vector<double> physics_factor, simulator_factor, physics_wall, simulator_wall;
   double checksum = 0;
   for (int r = 0; r < repeats; ++r) {
     {
@@ -48,12 +56,14 @@ int main(int argc, char** argv) {
       physics.reset_hanging({0, 0, 1}, 0, Eigen::Vector4d::Zero());
       const Eigen::Vector4d hover = physics.hover_rotor_speeds();
       const auto start = std::chrono::steady_clock::now();
+      const double cpu_start = thread_seconds();
       for (long k = 0; k < steps; ++k) {
         const double swing = 10 * std::sin(0.01 * static_cast<double>(k));
         physics.step(params.step, hover + Eigen::Vector4d(swing, -swing, 0, 0), Eigen::Vector3d(4.5, 0, 0));
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      physics_factor.push_back(seconds / wall);
+      physics_factor.push_back(seconds / (thread_seconds() - cpu_start));
+      physics_wall.push_back(seconds / wall);
       checksum += physics.state().payload_position.sum();
     }
     {
@@ -61,22 +71,25 @@ int main(int argc, char** argv) {
       simulator.reset({0, 0, 1}, 0);
       const Eigen::Vector4d hover = simulator.rotor_command();
       const auto start = std::chrono::steady_clock::now();
+      const double cpu_start = thread_seconds();
       for (long k = 0; k < steps; ++k) {
         const double swing = 10 * std::sin(0.01 * static_cast<double>(k));
         simulator.set_rotor_command(hover + Eigen::Vector4d(swing, -swing, 0, 0));
         simulator.step();
       }
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      simulator_factor.push_back(seconds / wall);
+      simulator_factor.push_back(seconds / (thread_seconds() - cpu_start));
+      simulator_wall.push_back(seconds / wall);
       checksum += simulator.physics().state().payload_position.sum();
     }
   }
   const double physics_median = median(physics_factor), simulator_median = median(simulator_factor);
   std::printf("simulated %.0f s at %.0f Hz, %d repeats (checksum %.6g)\n", seconds, 1.0 / params.step, repeats, checksum);
-  std::printf("physics alone     : %8.0fx real time (median), %.2f us per step\n", physics_median,
-              1e6 * params.step / physics_median);
-  std::printf("simulator + sensors: %8.0fx real time (median), %.2f us per step\n", simulator_median,
-              1e6 * params.step / simulator_median);
+  std::printf("(thread CPU time; wall-clock factor in brackets)\n");
+  std::printf("physics alone      : %8.0fx real time (median), %.2f us per step  [wall %.0fx]\n", physics_median,
+              1e6 * params.step / physics_median, median(physics_wall));
+  std::printf("simulator + sensors: %8.0fx real time (median), %.2f us per step  [wall %.0fx]\n", simulator_median,
+              1e6 * params.step / simulator_median, median(simulator_wall));
   std::printf("target 200x: physics alone at %.1fx the target\n", physics_median / 200.0);
   return 0;
 }

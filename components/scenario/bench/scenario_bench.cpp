@@ -86,33 +86,41 @@ std::vector<Pose> free_poses(const World& world, const Vector3d& lo, const Vecto
 }
 
 struct FrameStats {
-  double median_ms, p90_ms, hit_fraction, mean_depth;
+  double median_ms, p90_ms, baseline_median_ms, hit_fraction, mean_depth;
+  long mismatches;  // rays where the image raycast and the ray-by-ray one differ (must be 0)
 };
 
 FrameStats time_frames(const World& world, const std::vector<Pose>& poses) {
   const std::vector<Vector3d> rays = camera_rays();
-  std::vector<double> depth(rays.size());
+  std::vector<double> depth(rays.size()), single(rays.size());
   std::vector<Vector3d> turned(rays.size());
-  std::vector<double> times;
+  std::vector<double> times, baseline_times;
   double hits = 0.0, depth_sum = 0.0;
+  long mismatches = 0;
   for (const Pose& pose : poses) {
     const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    const auto start = Clock::now();
     for (std::size_t k = 0; k < rays.size(); ++k) {
       const Vector3d& r = rays[k];
       turned[k] = Vector3d(c * r.x() - s * r.y(), s * r.x() + c * r.y(), r.z());
     }
+    auto start = Clock::now();
     world.raycast_image(pose.position, turned, kWidth, kRange, depth);
     times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-    for (const double value : depth) {
-      if (value >= 0.0) {
+    // Baseline, side by side: the same rays one by one through the BVH.
+    start = Clock::now();
+    for (std::size_t k = 0; k < rays.size(); ++k) single[k] = world.raycast(pose.position, turned[k], kRange).value_or(-1.0);
+    baseline_times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      mismatches += depth[k] != single[k];
+      if (depth[k] >= 0.0) {
         hits += 1.0;
-        depth_sum += value;
+        depth_sum += depth[k];
       }
     }
   }
   const double rays_total = static_cast<double>(rays.size() * poses.size());
-  return {median(times), percentile(times, 0.9), hits / rays_total, depth_sum / std::max(hits, 1.0)};
+  return {median(times), percentile(times, 0.9), median(baseline_times), hits / rays_total,
+          depth_sum / std::max(hits, 1.0), mismatches};
 }
 
 // Median cost per query in microseconds, over batches of 1000 queries.
@@ -207,9 +215,11 @@ int main(int argc, char** argv) {
     const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     const Vector3d lo(-1.0, -5.0, 0.0), hi(20.0, 5.0, 3.5);
     const FrameStats stats = time_frames(world, free_poses(world, lo, hi, frames, rng));
-    std::printf("clutter    40 obstacles, build %.2f ms: frame median %.3f ms (p90 %.3f), "
-                "%.0f%% rays hit within range, mean depth %.2f m\n",
-                build_ms, stats.median_ms, stats.p90_ms, 100.0 * stats.hit_fraction, stats.mean_depth);
+    std::printf("clutter    40 obstacles, build %.2f ms: frame median %.3f ms (p90 %.3f); ray by ray %.3f ms "
+                "(%.1fx); %.0f%% rays hit within range, mean depth %.2f m, %ld mismatches\n",
+                build_ms, stats.median_ms, stats.p90_ms, stats.baseline_median_ms,
+                stats.baseline_median_ms / stats.median_ms, 100.0 * stats.hit_fraction, stats.mean_depth,
+                stats.mismatches);
     report_queries("clutter", world, lo, hi, rng);
   }
 
@@ -230,10 +240,11 @@ int main(int argc, char** argv) {
     const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     const Vector3d lo(-8.0, -7.5, 0.5), hi(31.0, 7.4, 1.8);
     const FrameStats stats = time_frames(world, free_poses(world, lo, hi, frames, rng));
-    std::printf("geb079     %zu leaves, load+build %.0f ms: frame median %.3f ms (p90 %.3f), "
-                "%.0f%% rays hit within range, mean depth %.2f m\n",
-                world.octomap_leaf_count(), build_ms, stats.median_ms, stats.p90_ms,
-                100.0 * stats.hit_fraction, stats.mean_depth);
+    std::printf("geb079     %zu leaves, load+build %.0f ms: frame median %.3f ms (p90 %.3f); ray by ray %.3f ms "
+                "(%.1fx); %.0f%% rays hit within range, mean depth %.2f m, %ld mismatches\n",
+                world.octomap_leaf_count(), build_ms, stats.median_ms, stats.p90_ms, stats.baseline_median_ms,
+                stats.baseline_median_ms / stats.median_ms, 100.0 * stats.hit_fraction, stats.mean_depth,
+                stats.mismatches);
     report_queries("geb079", world, lo, hi, rng);
   }
   return 0;
