@@ -20,3 +20,6 @@ endif()
 add_executable(estimator_bench bench/estimator_bench.cpp)
 target_link_libraries(estimator_bench PRIVATE autotrans_estimator)
 target_compile_options(estimator_bench PRIVATE ${AUTOTRANS_WARNINGS})
+
+# autotrans-estimator: the DDS participant (glue only).
+add_subdirectory(participant)

@@ -41,3 +41,6 @@ if(AUTOTRANS_BUILD_TESTS AND TARGET autotrans_estimator AND TARGET autotrans_opt
   target_compile_definitions(control_alloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_compile_options(control_alloc_tests PRIVATE -UNDEBUG)
 endif()
+
+# autotrans-indi: the DDS participant (glue only).
+add_subdirectory(participant)

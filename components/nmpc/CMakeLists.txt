@@ -32,3 +32,6 @@ if(TARGET nmpc_ipopt_tests)
   target_include_directories(nmpc_ipopt_tests SYSTEM PRIVATE ${IPOPT_INCLUDE_DIRS})
   target_compile_options(nmpc_ipopt_tests PRIVATE ${IPOPT_CFLAGS_OTHER})
 endif()
+
+# autotrans-nmpc: the DDS participant (glue only).
+add_subdirectory(participant)

@@ -1,0 +1,110 @@
+// autotrans-indi: the angular-rate loop on the bus (glue only; the controllers are
+// autotrans_indi). mode: indi runs IndiController (INDI, section V.C), mode: plain
+// the nominal-model RateController of the ablation.
+//
+// Reads <vehicle>/imu (gyro, body frame), <vehicle>/rotor_speeds and
+// <vehicle>/rate_thrust_command; publishes <vehicle>/motor_command every 1/rate_hz
+// seconds of the node's clock (the IMU rate) once a command has arrived. A
+// non-finite rotor command is counted and not published (the INDI filters are
+// reset on the next measurements).
+//
+//   autotrans-indi [--config FILE] [--set key=value ...] [runtime flags]
+#include <cmath>
+#include <cstdio>
+
+#include "autotrans/control_reference/participant_config.hpp"
+#include "autotrans/indi/indi_controller.hpp"
+#include "autotrans/indi/rate_controller.hpp"
+#include "autotrans/runtime/node.hpp"
+
+using namespace autotrans;
+using runtime::ConfigError;
+using runtime::QosProfile;
+
+namespace {
+
+runtime::ParamSchema indi_schema() {
+  const indi::RateLoopParams loop;
+  runtime::ParamSchema s;
+  s.text("mode", "indi", {"indi", "plain"}, "indi: INDI; plain: nominal-model rate controller (ablation)");
+  s.number("rate_hz", 500, 10, 10000, "update rate, Hz (the IMU rate; also the filters' sample rate)");
+  s.number("rate_gain.x", loop.rate_gain.x(), 1e-3, 1e4, "K_omega roll, 1/s");
+  s.number("rate_gain.y", loop.rate_gain.y(), 1e-3, 1e4, "K_omega pitch, 1/s");
+  s.number("rate_gain.z", loop.rate_gain.z(), 1e-3, 1e4, "K_omega yaw, 1/s");
+  s.number("filter.cutoff_hz", 10.0, 0.1, 1000, "Butterworth cut-off of gyro and rotor speeds, Hz (indi)");
+  return s;
+}
+
+Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+int run(std::vector<std::string> args) {
+  runtime::Params params = control_reference::load_participant_params(
+      indi_schema(), runtime::config_dir() + "/indi.yaml", args);
+  auto node_options = runtime::node_options_from_args("indi", args);
+  if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
+  const sim::VehicleParams vehicle = control_reference::load_vehicle(runtime::config_dir());
+  indi::IndiParams p;
+  p.loop.inertia = vehicle.inertia;
+  p.loop.propeller = control_reference::propeller_of(vehicle);
+  p.loop.rate_gain = Eigen::Vector3d(params.number("rate_gain.x"), params.number("rate_gain.y"),
+                                     params.number("rate_gain.z"));
+  p.filter = indi::ButterworthParams{params.number("filter.cutoff_hz"), params.number("rate_hz")};
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError("", 0, "indi parameters", error.what());
+  }
+  const bool use_indi = params.text("mode") == "indi";
+  const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
+  indi::IndiController indi_loop(p);
+  const indi::RateController plain_loop(p.loop);
+
+  runtime::Node node(node_options);
+  auto imu = node.subscribe<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
+  auto rotors = node.subscribe<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
+  auto commands = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto motor_pub = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+
+  uint64_t skipped = 0, published = 0;
+  bool reset_needed = true;
+  node.every(period, [&] {
+    const auto gyro_sample = imu->latest();
+    const auto speeds_sample = rotors->latest();
+    const auto command_sample = commands->latest();
+    if (!gyro_sample || !speeds_sample || !command_sample) return;
+    const Eigen::Vector3d gyro = eigen(gyro_sample->angular_velocity());
+    const auto& n = speeds_sample->rotor_speeds();
+    const Eigen::Vector4d speeds(n[0], n[1], n[2], n[3]);
+    indi::RateCommand command;
+    command.collective_thrust = command_sample->collective_thrust();
+    command.body_rates = eigen(command_sample->body_rates());
+    command.angular_acceleration = eigen(command_sample->angular_acceleration());
+    if (use_indi && reset_needed) {
+      indi_loop.reset(gyro, speeds);
+      reset_needed = false;
+    }
+    const Eigen::Vector4d out = use_indi ? indi_loop.update(command, gyro, speeds).allocation.rotor_speeds
+                                         : plain_loop.update(command, gyro).allocation.rotor_speeds;
+    if (!out.allFinite()) {
+      ++skipped;
+      reset_needed = true;
+      spdlog::error("non-finite rotor command skipped ({} so far)", skipped);
+      return;
+    }
+    msg::MotorCommand motor;
+    motor.header().stamp_ns(node.now_ns());
+    motor.header().frame_id("body");
+    motor.rotor_speeds({out(0), out(1), out(2), out(3)});
+    if (motor_pub->publish(motor)) ++published;
+  });
+  node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
+  node.spin();
+  std::printf("indi (%s): %llu motor commands published, %llu non-finite skipped, %llu samples rejected\n",
+              use_indi ? "indi" : "plain", static_cast<unsigned long long>(published),
+              static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(node.counters().rejected.load()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return control_reference::participant_main("autotrans-indi", argc, argv, run); }

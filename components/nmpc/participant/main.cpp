@@ -1,0 +1,221 @@
+// autotrans-nmpc: the NMPC on the bus (glue only; the controller is autotrans_nmpc,
+// the references come from autotrans_control_reference).
+//
+// Reads <vehicle>/state, <vehicle>/trajectory and <vehicle>/external_forces;
+// publishes <vehicle>/rate_thrust_command every 1/rate_hz seconds of the node's
+// clock (or tracks `trajectory_file` from `trajectory_start_s`). Until a trajectory arrives it holds the hover reference at the payload
+// position of the first state it sees. Each period: feedback on the latest state,
+// publish u_0 (thrust, body rates, and the feed-forward angular acceleration
+// (u_1 - u_0) / step of the predicted rates), shift the iterate by one period,
+// reference for the next period, prepare. A non-finite command is counted and not
+// published.
+//
+//   autotrans-nmpc [--config FILE] [--set key=value ...] [runtime flags]
+#include <cmath>
+#include <cstdio>
+
+#include "autotrans/control_reference/participant_config.hpp"
+#include "autotrans/control_reference/reference_sampler.hpp"
+#include "autotrans/nmpc/nmpc.hpp"
+#include "autotrans/runtime/message_helpers.hpp"
+#include "autotrans/runtime/node.hpp"
+#include "trajectory_message.hpp"
+
+using namespace autotrans;
+using runtime::ConfigError;
+using runtime::QosProfile;
+
+namespace {
+
+runtime::ParamSchema nmpc_schema() {
+  const nmpc::NmpcParams d;
+  const nmpc::ErrorState q = nmpc::default_state_weight();
+  const nmpc::Input h = nmpc::default_input_weight();
+  runtime::ParamSchema s;
+  s.number("rate_hz", 100, 1, 1000, "control rate, Hz");
+  s.integer("horizon", d.horizon, 1, 200, "shooting intervals N");
+  s.number("step_s", d.step, 1e-3, 1.0, "length of one interval, s");
+  s.number("weight.quad_position", q(0), 0, 1e6, "Q of x_Q, 1/m^2");
+  s.number("weight.payload_position", q(3), 0, 1e6, "Q of x_L, 1/m^2");
+  s.number("weight.quad_velocity", q(6), 0, 1e6, "Q of v_Q, s^2/m^2");
+  s.number("weight.payload_velocity", q(9), 0, 1e6, "Q of v_L, s^2/m^2");
+  s.number("weight.cable_direction", q(12), 0, 1e6, "Q of rho");
+  s.number("weight.cable_rate", q(15), 0, 1e6, "Q of rho_dot, s^2");
+  s.number("weight.attitude", q(18), 0, 1e6, "Q of the attitude error, 1/rad^2");
+  s.number("weight.thrust", h(0), 1e-9, 1e6, "H of the thrust, 1/N^2");
+  s.number("weight.body_rates", h(1), 1e-9, 1e6, "H of the body rates, s^2/rad^2");
+  s.number("state_decay", d.state_decay, 0, 100, "b_x (eq. (23))");
+  s.number("input_decay", d.input_decay, 0, 100, "b_u (eq. (23))");
+  s.number("terminal_factor", d.terminal_factor, 0, 1e6, "Q_e = terminal_factor exp(-b_x) Q");
+  s.number("thrust_min", d.thrust_min, 0, 1000, "N");
+  s.number("thrust_max", d.thrust_max, 0, 1000, "N");
+  s.number("rate_max", d.rate_max, 0.01, 100, "rad/s per body axis");
+  s.integer("qp.max_iterations", d.qp.max_iterations, 1, 1000, "interior-point iterations per RTI");
+  s.number("qp.tolerance", d.qp.tolerance, 1e-14, 1, "QP residual tolerance");
+  s.text("trajectory_file", "", {}, "autotrans-trajectory/1 file to track without a planner (empty: none)");
+  s.number("trajectory_start_s", 0, 0, 1e9, "clock time at which trajectory_file's t = 0, s");
+  s.boolean("use_external_forces", true, "feed external_forces to the model (false: the ablation without force)");
+  return s;
+}
+
+nmpc::NmpcParams nmpc_params(const runtime::Params& p, const nmpc::ModelParams& model) {
+  nmpc::NmpcParams n;
+  n.horizon = static_cast<int>(p.integer("horizon"));
+  n.step = p.number("step_s");
+  const char* blocks[] = {"quad_position", "payload_position", "quad_velocity", "payload_velocity",
+                          "cable_direction", "cable_rate", "attitude"};
+  for (int b = 0; b < 7; ++b) n.state_weight.segment<3>(3 * b).setConstant(p.number(std::string("weight.") + blocks[b]));
+  n.input_weight << p.number("weight.thrust"), Eigen::Vector3d::Constant(p.number("weight.body_rates"));
+  n.state_decay = p.number("state_decay");
+  n.input_decay = p.number("input_decay");
+  n.terminal_factor = p.number("terminal_factor");
+  n.thrust_min = p.number("thrust_min");
+  n.thrust_max = p.number("thrust_max");
+  n.rate_max = p.number("rate_max");
+  n.qp.max_iterations = static_cast<int>(p.integer("qp.max_iterations"));
+  n.qp.tolerance = p.number("qp.tolerance");
+  n.model = model;
+  return n;
+}
+
+Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+nmpc::State state_of(const msg::VehicleState& m) {
+  using namespace nmpc::index;
+  nmpc::State x;
+  x.segment<3>(kQuadPosition) = eigen(m.quad_position());
+  x.segment<3>(kPayloadPosition) = eigen(m.payload_position());
+  x.segment<3>(kQuadVelocity) = eigen(m.quad_velocity());
+  x.segment<3>(kPayloadVelocity) = eigen(m.payload_velocity());
+  x.segment<3>(kCableDirection) = eigen(m.cable_direction());
+  x.segment<3>(kCableRate) = eigen(m.cable_direction_rate());
+  const auto& q = m.quad_attitude();
+  x.segment<4>(kAttitude) = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()).normalized();
+  return x;
+}
+
+int run(std::vector<std::string> args) {
+  runtime::Params params = control_reference::load_participant_params(
+      nmpc_schema(), runtime::config_dir() + "/nmpc.yaml", args);
+  auto node_options = runtime::node_options_from_args("nmpc", args);
+  if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
+  const nmpc::ModelParams model = control_reference::model_of(control_reference::load_vehicle(runtime::config_dir()));
+  const nmpc::NmpcParams controller_params = nmpc_params(params, model);
+  try {
+    controller_params.validate();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError("", 0, "nmpc parameters", error.what());
+  }
+  const bool use_forces = params.boolean("use_external_forces");
+  const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
+  const double period_s = static_cast<double>(period.count()) * 1e-9;
+  if (period_s > controller_params.step) throw ConfigError("", 0, "rate_hz", "the period must not exceed step_s");
+
+  nmpc::Nmpc controller(controller_params);
+  planner::PayloadTrajectory trajectory_from_file;
+  double file_yaw = 0;
+  const control_reference::ReferenceSampler sampler(model);
+  std::vector<nmpc::ReferencePoint> nodes(static_cast<size_t>(controller_params.horizon + 1));
+
+  runtime::Node node(node_options);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto trajectory_sub = node.subscribe<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
+  auto forces = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
+  auto command_pub = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+
+  if (const std::string file = params.text("trajectory_file"); !file.empty()) {
+    const planner::TrajectoryFile loaded = planner::read_trajectory_file(file);
+    if (loaded.status != "ok") throw ConfigError(file, 0, "status", "the trajectory file did not succeed: " + loaded.reason);
+    trajectory_from_file = loaded.trajectory;
+    file_yaw = loaded.yaw.value;
+  }
+  bool started = false;
+  Eigen::Vector3d hover_position = Eigen::Vector3d::Zero();
+  double hover_yaw = 0;
+  uint64_t trajectory_seq = 0;
+  // A trajectory on the topic replaces the file's.
+  planner::PayloadTrajectory trajectory = trajectory_from_file;
+  int64_t trajectory_start_ns = std::llround(params.number("trajectory_start_s") * 1e9);
+  double trajectory_yaw = file_yaw;
+  uint64_t skipped = 0, qp_failures = 0, published = 0;
+
+  // Reference of the nodes at clock time t_ns + k step.
+  auto set_reference = [&](int64_t t_ns) {
+    if (trajectory.empty()) {
+      sampler.hover(hover_position, hover_yaw, nodes);
+    } else {
+      sampler.sample(trajectory, trajectory_yaw, static_cast<double>(t_ns - trajectory_start_ns) * 1e-9,
+                     controller_params.step, nodes);
+    }
+    controller.set_reference(nodes);
+  };
+
+  node.every(period, [&] {
+    const auto measured = state->latest();
+    if (!measured) return;
+    const nmpc::State x = state_of(*measured);
+    if (auto t = trajectory_sub->latest(); t && t->header().seq() != trajectory_seq) {
+      trajectory_seq = t->header().seq();
+      try {
+        if (t->status() != msg::PLAN_OK) throw std::invalid_argument("status is not PLAN_OK");
+        trajectory = nmpc_participant::trajectory_of(*t);
+        trajectory_start_ns = t->start_time_ns();
+        trajectory_yaw = t->yaw_value();
+        spdlog::info("tracking a trajectory of {} pieces, {:.2f} s, from t = {:.3f} s", trajectory.pieces().size(),
+                     trajectory.duration(), static_cast<double>(trajectory_start_ns) * 1e-9);
+      } catch (const std::invalid_argument& error) {
+        spdlog::warn("ignoring trajectory {}: {}", trajectory_seq, error.what());
+      }
+    }
+    if (!started) {
+      hover_position = x.segment<3>(nmpc::index::kPayloadPosition);
+      hover_yaw = control_reference::zxy_yaw(Eigen::Quaterniond(x(18), x(19), x(20), x(21)));
+      set_reference(node.now_ns());
+      controller.initialize(x);
+      controller.prepare();
+      started = true;
+      node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
+    }
+    nmpc::ExternalForces external;
+    if (use_forces) {
+      if (auto f = forces->latest()) {
+        external.on_quad = eigen(f->force_quad());
+        external.on_payload = eigen(f->force_payload());
+      }
+    }
+    controller.set_external_forces(external);
+    const nmpc::Input u = controller.feedback(x);
+    if (!controller.last_qp_result().converged) ++qp_failures;
+    const auto& inputs = controller.predicted_inputs();
+    const Eigen::Vector3d angular_acceleration =
+        inputs.size() > 1 ? Eigen::Vector3d((inputs[1].tail<3>() - inputs[0].tail<3>()) / controller_params.step)
+                          : Eigen::Vector3d::Zero();
+    msg::RateThrustCommand command;
+    command.header().stamp_ns(node.now_ns());
+    command.header().frame_id("body");
+    command.collective_thrust(std::max(0.0, u(0)));
+    command.body_rates(runtime::vector3(u(1), u(2), u(3)));
+    command.angular_acceleration(
+        runtime::vector3(angular_acceleration.x(), angular_acceleration.y(), angular_acceleration.z()));
+    if (u.allFinite() && angular_acceleration.allFinite()) {
+      if (command_pub->publish(command)) ++published;
+    } else {
+      ++skipped;
+      spdlog::error("non-finite NMPC output skipped ({} so far); re-initialising on the measured state", skipped);
+      controller.initialize(x);
+    }
+    controller.shift(period_s);
+    set_reference(node.now_ns() + period.count());
+    controller.prepare();
+  });
+  node.spin();
+  std::printf("nmpc: %llu commands published, %llu non-finite skipped, %llu QPs not converged, %llu samples rejected\n",
+              static_cast<unsigned long long>(published), static_cast<unsigned long long>(skipped),
+              static_cast<unsigned long long>(qp_failures),
+              static_cast<unsigned long long>(node.counters().rejected.load()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return control_reference::participant_main("autotrans-nmpc", argc, argv, run); }
