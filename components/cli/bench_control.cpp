@@ -147,8 +147,9 @@ class Process {
 };
 
 struct Sample {
-  double t;
-  Eigen::Vector3d quad, payload, quad_ref, payload_ref;
+  double t = 0;
+  Eigen::Vector3d quad = Eigen::Vector3d::Zero(), payload = Eigen::Vector3d::Zero();
+  Eigen::Vector3d quad_ref = Eigen::Vector3d::Zero(), payload_ref = Eigen::Vector3d::Zero();
 };
 
 struct RunResult {
@@ -407,7 +408,9 @@ int bench_control(std::vector<std::string> args) {
   md << "\n";
   std::printf("\n");
   for (const auto& condition : conditions) {
-    md << "| " << condition.v_max << " | " << condition.a_max << " | " << condition.label << " |";
+    char speeds[64];
+    std::snprintf(speeds, sizeof speeds, "| %.1f | %.1f | ", condition.v_max, condition.a_max);
+    md << speeds << condition.label << " |";
     std::printf("%-5.1f %-5.1f %-13s |", condition.v_max, condition.a_max, condition.label.c_str());
     for (bool quad : {true, false})
       for (const auto& k : all_controllers()) {
