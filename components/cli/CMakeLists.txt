@@ -10,12 +10,14 @@ add_executable(autotrans
   check_command.cpp
   plan_command.cpp
   bench_planning.cpp
+  bench_control.cpp
   planner_io.cpp
   options.cpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_include_directories(autotrans SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim autotrans_trajectory_check
                       autotrans_trajectory_plot autotrans_planner_core autotrans_scenario_families
+                      autotrans_control_reference autotrans_control_config
                       opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
 

@@ -16,6 +16,7 @@ int sim_command(std::vector<std::string> args);
 int check_command(std::vector<std::string> args);
 int plan_command(std::vector<std::string> args);
 int bench_planning(std::vector<std::string> args);
+int bench_control(std::vector<std::string> args);
 
 // Path of the running executable's directory (participants are looked up there).
 std::string executable_dir();

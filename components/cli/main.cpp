@@ -26,6 +26,8 @@ constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
   plan --scenario FILE --out traj.json [--backend lbfgs|ipopt] [--set key=value] [--png out.png]
                                                     plan the payload trajectory of a scenario
   bench planning [--families ...] [--scenarios DIR] planning success and time (the paper's Table I)
+  bench control [--conditions ...] [--controllers ...] [--out DIR]
+                                                    tracking errors through the DDS stack (Table II)
   check --scenario FILE --trajectory FILE [--png out.png]
                                                     independent validity check of a trajectory
 

@@ -271,20 +271,9 @@ struct World::Impl {
       return t_in <= t_out ? t_in : kInfinity;
     };
     solid_tree.best_first(best, node_bound, [&](std::uint32_t i, double& current) {
-      double t_in = 0.0, t_out = 0.0, t = 0.0;
-      if (solid_ray_interval(solids[i], o, d, t_in, t_out) && geometry::first_hit(t_in, t_out, t) &&
-          t <= current) {
-        current = t;
-        hit = true;
-      }
+      hit |= nearer_hit(solids[i], o, d, current);
     });
-    for (const VoxelGrid& grid : grids) {
-      double t = 0.0;
-      if (grid.raycast(o, d, best, t) && t <= best) {
-        best = t;
-        hit = true;
-      }
-    }
+    hit |= nearer_voxel_hit(o, d, best);
     if (!hit) return std::nullopt;
     return best;
   }
@@ -347,25 +336,37 @@ struct World::Impl {
             double best = std::min(exit, max_range);
             for (const Candidate& candidate : candidates) {
               if (candidate.near > best) break;
-              double t_in = 0.0, t_out = 0.0, t = 0.0;
-              if (solid_ray_interval(solids[candidate.solid], o, d, t_in, t_out) &&
-                  geometry::first_hit(t_in, t_out, t) && t <= best) {
-                best = t;
-                hit = true;
-              }
+              hit |= nearer_hit(solids[candidate.solid], o, d, best);
             }
-            for (const VoxelGrid& grid : grids) {
-              double t = 0.0;
-              if (grid.raycast(o, d, best, t) && t <= best) {
-                best = t;
-                hit = true;
-              }
-            }
+            hit |= nearer_voxel_hit(o, d, best);
             if (hit) depth[k] = best;
           }
         }
       }
     }
+  }
+
+  // Whether the ray meets `solid` at some t <= best; if so best becomes that t.
+  static bool nearer_hit(const Solid& solid, const Vector3d& o, const Vector3d& d, double& best) {
+    double t_in = 0.0, t_out = 0.0, t = 0.0;
+    if (!(solid_ray_interval(solid, o, d, t_in, t_out) && geometry::first_hit(t_in, t_out, t) && t <= best)) {
+      return false;
+    }
+    best = t;
+    return true;
+  }
+
+  // The same over the OctoMap leaves (voxel grids with empty-space skipping).
+  bool nearer_voxel_hit(const Vector3d& o, const Vector3d& d, double& best) const {
+    bool hit = false;
+    for (const VoxelGrid& grid : grids) {
+      double t = 0.0;
+      if (grid.raycast(o, d, best, t) && t <= best) {
+        best = t;
+        hit = true;
+      }
+    }
+    return hit;
   }
 
   // Parameter at which o + t d (o inside the bounds) leaves them.

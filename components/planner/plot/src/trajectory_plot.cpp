@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -35,17 +36,21 @@ cv::Scalar speed_colour(double fraction) {
   return cv::Scalar(255 * b, 200 * g, 255 * r);
 }
 
-void draw_obstacles(cv::Mat& image, const scenario::World& world, const View& view) {
+// depth_lo/depth_hi: the band along the view's depth axis that is projected.
+void draw_obstacles(cv::Mat& image, const scenario::World& world, const View& view, double depth_lo,
+                    double depth_hi) {
   const scenario::Bounds& bounds = world.scenario().bounds;
   // A hair inside the bounds, so the bounds themselves do not count as met.
   const double inset = 1e-6;
+  depth_lo = std::max(depth_lo, bounds.min[view.depth_axis] + inset);
+  depth_hi = std::min(depth_hi, bounds.max[view.depth_axis] - inset);
   for (int row = 0; row < view.height; ++row) {
     for (int column = 0; column < view.width; ++column) {
       Vector3d a, b;
       a[view.horizontal_axis] = b[view.horizontal_axis] = view.lo_h + (column + 0.5) / view.scale;
       a[view.vertical_axis] = b[view.vertical_axis] = view.hi_v - (row + 0.5) / view.scale;
-      a[view.depth_axis] = bounds.min[view.depth_axis] + inset;
-      b[view.depth_axis] = bounds.max[view.depth_axis] - inset;
+      a[view.depth_axis] = depth_lo;
+      b[view.depth_axis] = depth_hi;
       if (world.segment_clearance(a, b) <= 0.0) {
         image.at<cv::Vec3b>(row, view.x0 + column) = cv::Vec3b(90, 90, 90);
       }
@@ -103,8 +108,23 @@ void plot_trajectory(const scenario::World& world, const PayloadTrajectory& traj
   const View side{0, 2, 1, bounds.min.x(), bounds.min.z(), bounds.max.x(), bounds.max.z(), scale,
                   width + kGap, width, height_side};
   cv::Mat image(std::max(height_top, height_side), 2 * width + kGap, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Project only the band the body sweeps (so a doorway under a lintel shows as
+  // open from above); the whole volume when there is no trajectory.
+  Vector3d sweep_lo = bounds.min, sweep_hi = bounds.max;
+  if (!trajectory.empty()) {
+    sweep_lo = Vector3d::Constant(std::numeric_limits<double>::infinity());
+    sweep_hi = -sweep_lo;
+    const double radius = std::max(options.payload_radius, options.quadrotor_radius);
+    for (int k = 0; k <= 400; ++k) {
+      const double t = trajectory.duration() * k / 400.0;
+      for (const Vector3d& p : {trajectory.position(t), quadrotor_position(trajectory, t, options)}) {
+        sweep_lo = sweep_lo.cwiseMin(p - Vector3d::Constant(radius));
+        sweep_hi = sweep_hi.cwiseMax(p + Vector3d::Constant(radius));
+      }
+    }
+  }
   for (const View* view : {&top, &side}) {
-    draw_obstacles(image, world, *view);
+    draw_obstacles(image, world, *view, sweep_lo[view->depth_axis], sweep_hi[view->depth_axis]);
     draw_paths(image, trajectory, *view, options);
     const scenario::Scenario& problem = world.scenario();
     cv::drawMarker(image, view->pixel(problem.start.payload), cv::Scalar(0, 160, 0), cv::MARKER_CROSS, 14, 2);

@@ -16,6 +16,8 @@ TEST(TrajectoryPlot, DrawsObstaclesWhereTheyAreAndThePathInSpeedColours) {
   s.start = {Vector3d(1, 1, 1), 0};
   s.goal = {Vector3d(9, 1, 1), 0};
   s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(4, 3, 0), Vector3d(6, 4, 2)});
+  // A beam above the path (z 2.2..2.8; the quadrotor's top is at 1.85).
+  s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(7, 0.5, 2.2), Vector3d(7.5, 1.5, 2.8)});
   const scenario::World world(s);
   // A straight slow line along y = 1, z = 1 (constant speed 0.5 m/s: blue end).
   PolynomialPiece piece;
@@ -40,9 +42,13 @@ TEST(TrajectoryPlot, DrawsObstaclesWhereTheyAreAndThePathInSpeedColours) {
   const cv::Vec3b path_pixel = image.at<cv::Vec3b>(160, 120);
   EXPECT_GT(path_pixel[0], 200);
   EXPECT_LT(path_pixel[2], 100);
-  // Side view: the box spans z 0..2 at x 4..6 -> pixel (420 + 200, (3 - 1) * 40 = 80).
-  EXPECT_EQ(image.at<cv::Vec3b>(100, 420 + 200), cv::Vec3b(90, 90, 90));
-  EXPECT_EQ(image.at<cv::Vec3b>(20, 420 + 200), cv::Vec3b(255, 255, 255));
+  // Only the band the body sweeps is projected: from above z in [0.88, 1.85], so the
+  // beam overhead (x 7..7.5, y 0.5..1.5) is not drawn at (7.25, 1.4) -> pixel (290, 144).
+  EXPECT_EQ(image.at<cv::Vec3b>(144, 290), cv::Vec3b(255, 255, 255));
+  // From the side y in [0.82, 1.18]: the beam is (x 7.25, z 2.5 -> pixel (420 + 290, 20)),
+  // the box at y 3..4 is not (x 5, z 0.5 -> pixel (420 + 200, 100)).
+  EXPECT_EQ(image.at<cv::Vec3b>(20, 420 + 290), cv::Vec3b(90, 90, 90));
+  EXPECT_EQ(image.at<cv::Vec3b>(100, 420 + 200), cv::Vec3b(255, 255, 255));
 }
 
 TEST(TrajectoryPlot, AnUnwritablePathIsAnError) {

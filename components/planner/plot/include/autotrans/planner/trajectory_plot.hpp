@@ -2,9 +2,10 @@
 // (x right, z up) side by side in one PNG, drawn with OpenCV.
 //
 // Obstacles: a pixel of the top view is dark when the vertical segment through its
-// centre (inside the bounds) meets a solid, a pixel of the side view when the
-// horizontal segment along y does; so both views are exact projections of the
-// scenario's solids. Paths: the payload coloured by speed (blue slow .. red at
+// centre meets a solid, a pixel of the side view when the horizontal segment along y
+// does; both segments span the band of heights (top) or of y (side) that the body
+// sweeps along the trajectory (the whole bounds without one). So both views are exact
+// projections of the solids the body could meet: a doorway under a lintel shows open. Paths: the payload coloured by speed (blue slow .. red at
 // v_max), the quadrotor in grey, and at a few instants the whole body: payload and
 // quadrotor spheres and the cable. World frame ENU, metres.
 #pragma once
