@@ -62,10 +62,15 @@ samples_at_least() {  # samples_at_least FILE N SECONDS: FILE holds N YAML docum
 }
 check "a second trajectory arrives" samples_at_least "$WORK/trajectory.yaml" 2 30
 cat > "$WORK/check_switch.py" <<'PY'
+# check_switch.py FILE GX GY GZ [XMIN YMIN ZMIN XMAX YMAX ZMAX]: the last two trajectories
+# of FILE switch continuously, the last ends at G and its payload keeps 0.12 m (its
+# radius) from the box.
 import math, sys, yaml
 docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d]
-if len(docs) != 2:
-    sys.exit(f"{len(docs)} trajectories, expected 2")
+goal = [float(v) for v in sys.argv[2:5]]
+box = [float(v) for v in sys.argv[5:11]]
+if len(docs) < 2:
+    sys.exit(f"{len(docs)} trajectories, expected 2 or more")
 def derivative(trajectory, t, order):
     pieces = trajectory["pieces"]
     for i, piece in enumerate(pieces):
@@ -79,19 +84,26 @@ def derivative(trajectory, t, order):
         c = piece["coeffs"][k * n:(k + 1) * n]
         out.append(sum(c[j] * math.perm(j, order) * tau ** (j - order) for j in range(order, n)))
     return out
-first, second = docs
+first, second = docs[-2], docs[-1]
 switch = (second["start_time_ns"] - first["start_time_ns"]) * 1e-9
 duration = sum(p["duration"] for p in first["pieces"])
 jumps = [max(abs(a - b) for a, b in zip(derivative(first, switch, r), derivative(second, 0.0, r))) for r in range(4)]
 speed = math.hypot(*derivative(first, switch, 1))
-end = derivative(second, 1e9, 0)
-goal_error = math.dist(end, [-1.5, 1.5, 1.0])
+goal_error = math.dist(derivative(second, 1e9, 0), goal)
+clearance = math.inf
+if box:
+    total = sum(p["duration"] for p in second["pieces"])
+    for i in range(int(total / 0.01) + 1):
+        p = derivative(second, i * 0.01, 0)
+        outside = [max(box[k] - p[k], 0.0, p[k] - box[k + 3]) for k in range(3)]
+        clearance = min(clearance, math.hypot(*outside))
 print(f"switch at {switch:.3f} s of {duration:.3f} s, reference speed there {speed:.3f} m/s, jumps in p v a j "
-      f"{', '.join(f'{j:.2g}' for j in jumps)}, second ends {goal_error:.3g} m from its goal")
-sys.exit(0 if all(j <= 1e-6 for j in jumps) and speed > 0.1 and goal_error <= 0.05 else 1)
+      f"{', '.join(f'{j:.2g}' for j in jumps)}, new one ends {goal_error:.3g} m from its goal"
+      + (f", payload centre {clearance:.3f} m from the box" if box else ""))
+sys.exit(0 if all(j <= 1e-6 for j in jumps) and speed > 0.1 and goal_error <= 0.05 and clearance >= 0.12 else 1)
 PY
 check "the replanned trajectory continues the reference (p v a j within 1e-6) and ends at the new goal" \
-  python3 "$WORK/check_switch.py" "$WORK/trajectory.yaml"
+  python3 "$WORK/check_switch.py" "$WORK/trajectory.yaml" -1.5 1.5 1.0
 
 # A goal inside the ceiling box: rejected with the reason, no new trajectory.
 check "obstacle goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: 0.0, y: 0.0, z: 2.4}, yaw: 0.0}'
@@ -116,6 +128,40 @@ sleep 1
 check "still exactly two trajectories (rejections keep the current one)" \
   python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 2 0.25 -0.5 1.0 4.0 3.5 1.2
 
+# Map mode (uav1, no --scenario): the map comes from the mapper. A new map version with a
+# wall across the trajectory being flown makes the planner replan around it.
+planner1_args=(--vehicle uav1 --set participant.drift_threshold=1000)
+for axis in x y; do planner1_args+=(--set participant.bounds.min.$axis=-5 --set participant.bounds.max.$axis=5); done
+"$AUTOTRANS" topic echo trajectory --vehicle uav1 > "$WORK/trajectory1.yaml" 2> /dev/null &
+echo_trajectory1=$!
+"$AUTOTRANS" topic echo planner_status --vehicle uav1 > "$WORK/status1.yaml" 2> /dev/null &
+echo_status1=$!
+"$BIN/autotrans-planner" "${planner1_args[@]}" --set participant.bounds.max.z=4 > "$WORK/planner1.log" 2>&1 &
+planner1=$!
+check "map mode: the planner waits for a map" \
+  wait_for_text "$WORK/status1.yaml" 'reason: "waiting for a map on uav1/map"' 20
+FAR_BOX="-4.5 -4.5 0 -4 -4 1"
+WALL="3.0 -0.8 0 3.4 0.8 2.4"
+check "map version 1 published" "$BIN/planner_map_publisher" 1 $FAR_BOX --vehicle uav1
+"$AUTOTRANS" topic pub state --vehicle uav1 '{quad_position: {x: -3.0, y: 0.0, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: -3.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub1=$!
+sleep 0.5
+check "map mode: goal published" "$AUTOTRANS" topic pub goal --vehicle uav1 '{payload_position: {x: 4.5, y: 0.0, z: 1.0}, yaw: 0.0}'
+check "map mode: a trajectory arrives" wait_for_text "$WORK/trajectory1.yaml" 'status: PLAN_OK' 60
+check "map version 2 with a wall across the trajectory published" \
+  "$BIN/planner_map_publisher" 2 $FAR_BOX $WALL --vehicle uav1
+check "map mode: a replanned trajectory arrives" samples_at_least "$WORK/trajectory1.yaml" 2 30
+check "the status names the map collision as the reason" \
+  wait_for_text "$WORK/status1.yaml" 'reason: "tracking \(the map shows the trajectory in collision\)"' 5
+check "the replanned trajectory continues the reference, ends at the goal, its payload clears the wall" \
+  python3 "$WORK/check_switch.py" "$WORK/trajectory1.yaml" 4.5 0.0 1.0 $WALL
+kill -TERM $planner1
+status=0; wait $planner1 || status=$?
+check "map mode: SIGTERM exits 0 (got $status)" test $status -eq 0
+kill -INT $state_pub1 $echo_trajectory1 $echo_status1 2>/dev/null || true
+wait $state_pub1 $echo_trajectory1 $echo_status1 2>/dev/null || true
+
 # SIGTERM: exit 0, and once every participant is gone nothing is left in /dev/shm.
 kill -TERM $planner
 status=0; wait $planner || status=$?
@@ -123,5 +169,5 @@ check "SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
 kill -INT $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
 wait $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
 check "nothing left in /dev/shm" test -z "$(dds_shm_files)"
-if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log"; cat "$WORK/status.yaml"; fi
+if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log" "$WORK/planner1.log"; cat "$WORK/status.yaml" "$WORK/status1.yaml"; fi
 finish

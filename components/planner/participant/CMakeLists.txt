@@ -14,10 +14,13 @@ add_executable(autotrans-planner src/main.cpp src/trajectory_message.cpp)
 target_link_libraries(autotrans-planner PRIVATE autotrans_planner_participant autotrans_runtime)
 target_compile_options(autotrans-planner PRIVATE ${AUTOTRANS_WARNINGS})
 
-# Conformance helper (tests/conformance/planner_participant.sh): a raw NaN goal.
+# Conformance helpers (tests/conformance/planner_participant.sh): a raw NaN goal, a map.
 add_executable(planner_nan_goal tests/nan_goal_publisher.cpp)
 target_link_libraries(planner_nan_goal PRIVATE autotrans_runtime)
 target_compile_options(planner_nan_goal PRIVATE ${AUTOTRANS_WARNINGS})
+add_executable(planner_map_publisher tests/map_publisher.cpp)
+target_link_libraries(planner_map_publisher PRIVATE autotrans_planner_participant autotrans_runtime)
+target_compile_options(planner_map_publisher PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(planner_participant_unit_tests
   SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp
