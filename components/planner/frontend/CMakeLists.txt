@@ -17,6 +17,7 @@ autotrans_unit_test(frontend_unit_tests
     tests/whole_body_bubbles_test.cpp
     tests/kinodynamic_astar_test.cpp
     tests/kinodynamic_path_test.cpp
+    tests/joint_swing_test.cpp
   LIBS autotrans_frontend)
 # Own executable: it replaces the global operator new to count allocations.
 autotrans_unit_test(frontend_allocation_test
@@ -26,3 +27,8 @@ autotrans_unit_test(frontend_allocation_test
 add_executable(frontend_bench bench/frontend_bench.cpp)
 target_link_libraries(frontend_bench PRIVATE autotrans_frontend)
 target_compile_options(frontend_bench PRIVATE ${AUTOTRANS_WARNINGS})
+
+# The search alone on the generated planning families (ESDF as in the planner).
+add_executable(family_search_bench bench/family_search_bench.cpp)
+target_link_libraries(family_search_bench PRIVATE autotrans_frontend autotrans_esdf autotrans_scenario_families)
+target_compile_options(family_search_bench PRIVATE ${AUTOTRANS_WARNINGS})

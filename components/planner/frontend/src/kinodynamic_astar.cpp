@@ -189,7 +189,12 @@ KinodynamicAstarResult KinodynamicAstar::search(const Eigen::Vector3d& start_pos
       double duration = optimum.duration;
       for (int attempt = 0; duration > 0.0 && attempt <= p.shot_retries; ++attempt) {
         const CubicSegment shot = obvp_cubic_to_rest(position, velocity, goal_position, duration);
-        const SegmentCheck check = check_segment(shot, field);
+        const Eigen::Vector3d& incoming = nodes_[static_cast<std::size_t>(current)].input;
+        SegmentCheck check = check_segment(shot, field);
+        if (check == SegmentCheck::kFeasible && p.check_joint_swing &&
+            !joint_is_clear(position, incoming, shot.acceleration(0.0), field)) {
+          check = SegmentCheck::kCollision;
+        }
         if (check == SegmentCheck::kFeasible) {
           result.status = SearchStatus::kSuccess;
           result.message = "success";
@@ -217,6 +222,8 @@ KinodynamicAstarResult KinodynamicAstar::search(const Eigen::Vector3d& start_pos
         if (other.closed || cost >= other.cost_to_come) continue;
       }
       if (check_segment(primitive, field) != SegmentCheck::kFeasible) continue;
+      const Eigen::Vector3d& incoming = nodes_[static_cast<std::size_t>(current)].input;
+      if (p.check_joint_swing && !joint_is_clear(position, incoming, u, field)) continue;
       const Node child{end_position, end_velocity, u, cost, current, false};
       std::int32_t index = existing;
       if (existing >= 0) {

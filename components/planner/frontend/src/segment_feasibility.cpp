@@ -139,4 +139,38 @@ KinodynamicAstar::SegmentCheck KinodynamicAstar::check_segment(const CubicSegmen
   return SegmentCheck::kFeasible;
 }
 
+bool KinodynamicAstar::joint_is_clear(const Eigen::Vector3d& payload_position,
+                                      const Eigen::Vector3d& input_before,
+                                      const Eigen::Vector3d& input_after,
+                                      const DistanceField& field) const {
+  // The cable swings from rho_a to rho_b about the fixed payload along the great circle
+  //   rho(s) = (sin((1 - s) W) rho_a + sin(s W) rho_b) / sin W,   W = angle(rho_a, rho_b),
+  // (W < pi: both directions point below the horizon, the cable being taut). A bubble at
+  // distance d from the payload moves d dW per angle step dW, so per bubble the angle
+  // advances by max(check_spacing, clearance excess) / d (sphere tracing, as for segments).
+  // Both end directions are checked by the adjacent segments.
+  if (input_before == input_after) return true;
+  const KinodynamicAstarParams& p = params_;
+  const Eigen::Vector3d rho_a = cable_direction(input_before, p.gravity);
+  const Eigen::Vector3d rho_b = cable_direction(input_after, p.gravity);
+  const double angle = std::acos(std::clamp(rho_a.dot(rho_b), -1.0, 1.0));
+  if (angle * bubbles_.cable_length() <= p.check_spacing) return true;
+  const double sin_angle = std::sin(angle);
+  for (const WholeBodyBubbles::Bubble& bubble : bubbles_.bubbles()) {
+    if (bubble.distance_from_payload <= 0.0) continue;  // the payload sphere does not move
+    const double required = bubble.radius + p.safety_margin;
+    double swept = 0.0;
+    while (true) {
+      const Eigen::Vector3d rho =
+          (std::sin(angle - swept) * rho_a + std::sin(swept) * rho_b) / sin_angle;
+      const double excess =
+          field.distance(WholeBodyBubbles::centre(bubble, payload_position, rho)) - required;
+      if (!(excess >= 0.0)) return false;
+      if (swept >= angle) break;
+      swept = std::min(angle, swept + std::max(p.check_spacing, excess) / bubble.distance_from_payload);
+    }
+  }
+  return true;
+}
+
 }  // namespace autotrans::planner

@@ -26,8 +26,10 @@
 // (|d rho/dt| <= |jerk| / |a + g e_z|). Between samples the clearance can drop by at most
 // check_spacing / 2, so a returned path keeps every body surface at least
 // safety_margin - check_spacing / 2 from solids (1-Lipschitz field).
-// Within a primitive rho is constant (u is); at primitive joints rho jumps, which the
-// quasi-static model accepts (both sides are checked); the MINCO optimiser smooths it.
+// Within a primitive rho is constant (u is); at primitive joints (and where a shot starts)
+// rho jumps, which the quasi-static model accepts; with check_joint_swing the cable swept
+// between the two directions about the payload must clear the obstacles too
+// (joint_is_clear). The MINCO optimiser smooths the swing.
 #include <concepts>
 #include <cstdint>
 #include <string>
@@ -71,6 +73,11 @@ struct KinodynamicAstarParams {
   /// m, largest motion of any body point between two collision samples; keep it at most half
   /// the distance field's resolution (e.g. 0.05 m for a 0.1 m ESDF). Must be < 2 safety_margin.
   double check_spacing = 0.05;
+  /// Also require the cable swept about the payload at every primitive joint (and where the
+  /// shot starts), from the incoming to the outgoing input's direction, to clear the
+  /// obstacles (joint_is_clear). Off: the cable may "jump" across a thin wall at a joint
+  /// (measured 0.24-0.25 m into the gap family's wall), a path the optimiser cannot follow.
+  bool check_joint_swing = false;
   Eigen::Vector3d bounds_min{-10.0, -10.0, 0.0};  ///< m, search box for the payload position
   Eigen::Vector3d bounds_max{10.0, 10.0, 5.0};    ///< m
 
@@ -135,6 +142,16 @@ class KinodynamicAstar {
   /// The feasibility check applied to every primitive and shot (see the file comment).
   [[nodiscard]] bool segment_is_feasible(const CubicSegment& segment,
                                          const DistanceField& field) const;
+
+  /// True when the cable, swung about the payload at `payload_position` from the direction
+  /// of input_before to that of input_after (great circle, payload fixed), keeps every
+  /// bubble clear by safety_margin (sampled like segments). The quasi-static model changes
+  /// the cable direction instantly where the input changes; without this test a thin wall
+  /// could be crossed by the quadrotor "jumping" over it at a joint.
+  [[nodiscard]] bool joint_is_clear(const Eigen::Vector3d& payload_position,
+                                    const Eigen::Vector3d& input_before,
+                                    const Eigen::Vector3d& input_after,
+                                    const DistanceField& field) const;
 
  private:
   enum class SegmentCheck { kFeasible, kLimitViolated, kOutOfBounds, kCollision };
