@@ -75,8 +75,14 @@ struct KinodynamicAstarParams {
   double check_spacing = 0.05;
   /// Also require the cable swept about the payload at every primitive joint (and where the
   /// shot starts), from the incoming to the outgoing input's direction, to clear the
-  /// obstacles (joint_is_clear). Off: the cable may "jump" across a thin wall at a joint
-  /// (measured 0.24-0.25 m into the gap family's wall), a path the optimiser cannot follow.
+  /// obstacles (joint_is_clear). Off (default): the cable may "jump" across a thin wall at
+  /// a joint; every path found through the gap family's slot (0.70-0.90 m, below the
+  /// hanging system) does so, sweeping 0.21-0.25 m into the wall. Such a path is still a
+  /// useful seed (the optimiser turns it into a real swing when its collision weight is
+  /// high enough), while with the check on constant-acceleration primitives find no
+  /// crossing at all: no single primitive crosses the slot of gap-1-0 even at 0.02 m
+  /// margin (brute force over start state, input and duration), and the search runs out
+  /// of expansions.
   bool check_joint_swing = false;
   Eigen::Vector3d bounds_min{-10.0, -10.0, 0.0};  ///< m, search box for the payload position
   Eigen::Vector3d bounds_max{10.0, 10.0, 5.0};    ///< m
