@@ -35,5 +35,5 @@ target_compile_options(family_search_bench PRIVATE ${AUTOTRANS_WARNINGS})
 
 # The search on a generated gap scenario (needs the families and the ESDF).
 autotrans_unit_test(frontend_gap_family_test
-  SOURCES tests/gap_family_test.cpp
+  SOURCES tests/gap_family_test.cpp tests/geb079_search_test.cpp
   LIBS autotrans_frontend autotrans_esdf autotrans_scenario_families)

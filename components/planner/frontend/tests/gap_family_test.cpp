@@ -13,47 +13,10 @@
 #include "autotrans/planner/kinodynamic_astar.hpp"
 #include "autotrans/planner/scenario_families.hpp"
 #include "autotrans/scenario/world.hpp"
+#include "world_recheck.hpp"
 
 namespace autotrans::planner {
 namespace {
-
-using Vehicle = scenario::DefaultVehicle;
-
-KinodynamicAstarParams planner_like(const scenario::Scenario& problem) {
-  KinodynamicAstarParams p;  // config/planner.yaml's search section with its fallback grid
-  p.position_resolution = 0.1;
-  p.velocity_resolution = 0.5;
-  p.primitive_duration = 0.25;
-  p.input_samples_per_axis = 5;
-  p.heuristic_weight = 3.0;
-  p.bounds_min = problem.bounds.min;
-  p.bounds_max = problem.bounds.max;
-  p.v_max = 0.95 * problem.limits.v_max_or(Vehicle::v_max);
-  p.a_max = 0.95 * problem.limits.a_max_or(Vehicle::a_max);
-  p.tension_epsilon = Vehicle::taut_margin / 0.95;
-  p.cable_length = Vehicle::cable_length;
-  p.payload_radius = Vehicle::payload_radius;
-  p.quadrotor_radius = Vehicle::quadrotor_radius;
-  return p;
-}
-
-// Smallest exact surface clearance (World distances) of payload sphere, quadrotor sphere and
-// cable over the segments, sampled every 1 mm of payload motion, m.
-double dense_segment_clearance(const KinodynamicPath& path, const scenario::World& world,
-                               const KinodynamicAstarParams& p) {
-  double worst = 1e9;
-  for (const CubicSegment& s : path.segments) {
-    const int n = static_cast<int>(std::ceil(s.duration * p.v_max / 1e-3)) + 1;
-    for (int k = 0; k <= n; ++k) {
-      const double t = s.duration * k / n;
-      const Eigen::Vector3d rho = cable_direction(s.acceleration(t), p.gravity);
-      const Eigen::Vector3d x_l = s.position(t), x_q = x_l - p.cable_length * rho;
-      worst = std::min({worst, world.signed_distance(x_l) - p.payload_radius,
-                        world.signed_distance(x_q) - p.quadrotor_radius, world.segment_clearance(x_l, x_q)});
-    }
-  }
-  return worst;
-}
 
 // Smallest exact clearance of quadrotor sphere and cable while the cable turns about the
 // payload at each joint from the incoming to the outgoing direction (200 steps), m.
@@ -78,7 +41,7 @@ TEST(GapFamily, QuasiStaticPathCrossesTheWallOnlyThroughACableJumpAtAJoint) {
   const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, 0);
   const scenario::World world(problem);
   const Esdf esdf(world, problem.bounds.min, problem.bounds.max, EsdfParams{});
-  const KinodynamicAstarParams p = planner_like(problem);
+  const KinodynamicAstarParams p = test::planner_like_params(problem, 5);  // the fallback grid
   KinodynamicAstar search(p);
   const KinodynamicAstarResult result =
       search.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, esdf);
@@ -87,7 +50,7 @@ TEST(GapFamily, QuasiStaticPathCrossesTheWallOnlyThroughACableJumpAtAJoint) {
   EXPECT_LT((last.position(last.duration) - problem.goal.payload).norm(), 1e-9);
   // Every segment is clear by the margin minus half the sample spacing minus the ESDF error
   // (measured 0.15 m here; the ESDF bound allows 0.21 m, so only contact is asserted).
-  const double segments = dense_segment_clearance(result.path, world, p);
+  const double segments = test::dense_segment_clearance(result.path, world, p);
   const double joints = joint_swing_clearance(result.path, world, p);
   std::printf("gap-1-0: %d expansions, segments clear by %.4f m, joint swing %.4f m\n",
               result.expansions, segments, joints);
