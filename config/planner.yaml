@@ -17,7 +17,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   shot_interval: 3            # expansions between analytic shots to the goal
   shot_retries: 3             # slower shots tried when one breaks only dynamic limits
   shot_slowdown: 1.5          # duration factor of each slower shot
-  safety_margin: 0.1          # clearance demanded beyond each bubble, m
+  safety_margin: 0.05         # clearance demanded beyond each bubble, m (0.1 leaves low slots no seed)
   check_spacing: 0.05         # largest body motion between collision samples, m (< 2 safety_margin)
 pieces:                       # MINCO piece count = ceil(path duration / target_duration), clamped
   target_duration: 1.0        # s
@@ -26,10 +26,10 @@ pieces:                       # MINCO piece count = ceil(path duration / target_
 cost:                         # the optimiser's cost (paper eq. (23))
   samples_per_piece: 12       # K trapezoid intervals per piece (doubled on every retry)
   energy_weight: 1.0          # snap energy weight, 1 (energy in m^2/s^7)
-  time_weight: 500.0          # rho_T, cost per second of duration
+  time_weight: 100.0          # rho_T, cost per second of duration
   safety_margin: 0.1          # clearance demanded beyond each bubble, m
   cable_bubble_radius: 0.05   # largest cable sphere radius (search and optimiser), m
-  collision: {weight: 1.0e4, smoothing: 0.05}     # smoothing width in m
+  collision: {weight: 1.0e6, smoothing: 0.05}     # smoothing width in m
   thrust: {weight: 1.0e4, smoothing: 0.1}         # N
   tilt: {weight: 1.0e4, smoothing: 0.01}          # cosine of the tilt
   speed: {weight: 1.0e4, smoothing: 0.05}         # m/s
@@ -44,7 +44,7 @@ lbfgs:
   max_iterations: 300         # per optimisation (0: unbounded)
   max_line_search: 64         # cost evaluations per line search
 retries:                      # after the independent check rejects the optimised trajectory
-  count: 2                    # restarts from the last result
+  count: 4                    # restarts from the last result
   weight_factor: 10.0         # every penalty weight times this per restart (and samples_per_piece doubled)
 check:
   sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)

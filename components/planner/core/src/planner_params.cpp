@@ -118,7 +118,7 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("search.shot_interval", 3, 1, 1000, "expansions between analytic shots")
       .integer("search.shot_retries", 3, 0, 100, "slower shots tried after a limit violation")
       .number("search.shot_slowdown", 1.5, 1.000001, 100.0, "duration factor per slower shot")
-      .number("search.safety_margin", 0.1, 0.0, 10.0, "A* clearance beyond each bubble, m")
+      .number("search.safety_margin", 0.05, 0.0, 10.0, "A* clearance beyond each bubble, m")
       .number("search.check_spacing", 0.05, 1e-4, 10.0,
               "A* collision sample spacing (body motion), m; < 2 search.safety_margin")
       .number("pieces.target_duration", 1.0, 0.01, 100.0, "MINCO piece duration aimed at, s")
@@ -126,11 +126,11 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
       .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")
       .number("cost.energy_weight", 1.0, 0.0, kBig, "weight of the snap energy, 1")
-      .number("cost.time_weight", 500.0, 0.0, kBig, "rho_T, cost per second of duration")
+      .number("cost.time_weight", 100.0, 0.0, kBig, "rho_T, cost per second of duration")
       .number("cost.safety_margin", 0.1, 0.0, 10.0, "optimiser clearance beyond each bubble, m")
       .number("cost.cable_bubble_radius", 0.05, 1e-3, 10.0,
               "largest cable sphere radius (search and optimiser), m");
-  penalty_schema(s, "cost.collision", 1.0e4, 0.05, "collision", "m");
+  penalty_schema(s, "cost.collision", 1.0e6, 0.05, "collision", "m");
   penalty_schema(s, "cost.thrust", 1.0e4, 0.1, "thrust", "N");
   penalty_schema(s, "cost.tilt", 1.0e4, 0.01, "tilt", "1 (cosine)");
   penalty_schema(s, "cost.speed", 1.0e4, 0.05, "speed", "m/s");
@@ -143,7 +143,7 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("lbfgs.past", 3, 1, 1000, "iterations of the relative decrease test")
       .integer("lbfgs.max_iterations", 300, 0, 1000000, "iteration cap (0: none)")
       .integer("lbfgs.max_line_search", 64, 1, 1000, "cost evaluations per line search")
-      .integer("retries.count", 2, 0, 20, "optimiser restarts after a failed check")
+      .integer("retries.count", 4, 0, 20, "optimiser restarts after a failed check")
       .number("retries.weight_factor", 10.0, 1.000001, 1e6, "penalty weight factor per retry")
       .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s")
       .integer("ipopt.max_iterations", 500, 1, 100000, "Ipopt backend: iteration cap")

@@ -150,9 +150,7 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   s.goal.payload = {4.0, 0.5, 1.2};
   s.obstacles.push_back(scenario::Sphere{{2.0, 0.1, 1.1}, 0.35});
   const scenario::World world(s);
-  PlannerParams params = config();
-  params.ipopt.max_iterations = 150;  // keeps the test short; a capped iterate must still be feasible
-  Planner planner(world, params);
+  Planner planner(world, config());
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome ipopt = planner.plan(Backend::kIpopt);
   ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
@@ -160,7 +158,7 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   EXPECT_EQ(ipopt.file.backend, "ipopt");
   EXPECT_TRUE(ipopt.check.valid) << failures(ipopt);
   EXPECT_LT(ipopt.file.stats.at("max_violation"), 1e-6);
-  EXPECT_EQ(ipopt.file.stats.count("converged"), 1u);
+  EXPECT_EQ(ipopt.file.stats.at("converged"), 1.0);
   const double ratio = lbfgs.file.stats.at("objective") / ipopt.file.stats.at("objective");
   EXPECT_GT(ratio, 0.9);
   EXPECT_LT(ratio, 1.1);
