@@ -2,27 +2,61 @@
 # autotrans-planner with a known map (--scenario): a state and a goal give a trajectory
 # that starts at the payload and ends at the goal; a new goal mid-flight gives one that
 # continues the reference; a goal inside an obstacle and a NaN goal are rejected (status,
-# counters) without a new trajectory; SIGTERM ends the planner cleanly.
+# counters) without a new trajectory; SIGTERM ends the planner cleanly (exit 0, nothing
+# left in /dev/shm).
 source "$(dirname "$0")/lib.sh"
 SCENARIO="$(dirname "$0")/scenarios/low_ceiling.yaml"  # ceiling box [-1,1]^2 x [2.3,2.5]
 
-"$AUTOTRANS" topic echo uav0/trajectory > "$WORK/trajectory.yaml" 2> "$WORK/echo_trajectory.err" &
-echo_trajectory=$!
+# Shutdown with the default transports (shared memory + UDP): SIGTERM ends the planner
+# with exit 0 and its shared-memory files go with it.
+"$BIN/autotrans-planner" --scenario "$SCENARIO" > "$WORK/planner_shm.log" 2>&1 &
+planner=$!
+end=$((SECONDS + 20))
+while [ -z "$(dds_shm_files)" ] && [ $SECONDS -lt $end ]; do sleep 0.1; done
+check "the planner uses shared memory while running" test -n "$(dds_shm_files)"
+sleep 1
+kill -TERM $planner
+status=0; wait $planner || status=$?
+check "SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
+check "SIGTERM: nothing left in /dev/shm" test -z "$(dds_shm_files)"
+
+# The rest runs over UDP only: with many short-lived participants (each `topic pub`),
+# Fast DDS's shared-memory transport here sometimes leaves a pair of participants
+# unmatched for tens of seconds.
+cp -r "${AUTOTRANS_CONFIG_DIR:-$(dirname "$0")/../../config}" "$WORK/config"
+sed -i 's/^transport: default/transport: udp/' "$WORK/config/runtime.yaml"
+export AUTOTRANS_CONFIG_DIR="$WORK/config"
+
+# Trajectories are read by late joiners of the latched topic (each fetch a new reader):
+# fetch_trajectory VEHICLE SEQ FILE appends the latest trajectory to FILE once its
+# header.seq is SEQ (the planner's SEQ-th trajectory), trying for up to 40 s.
+fetch_trajectory() {
+  local end=$((SECONDS + 40))
+  while [ $SECONDS -lt $end ]; do
+    timeout 10 "$AUTOTRANS" topic echo trajectory --vehicle "$1" -n 1 > "$WORK/fetch.yaml" 2> /dev/null || true
+    if grep -q "^  seq: $2\$" "$WORK/fetch.yaml"; then cat "$WORK/fetch.yaml" >> "$3"; return 0; fi
+    sleep 0.2
+  done
+  return 1
+}
 "$AUTOTRANS" topic echo uav0/planner_status > "$WORK/status.yaml" 2> /dev/null &
 echo_status=$!
+sleep 0.3  # participants start one at a time (concurrent starts can pick the same participant id)
 "$AUTOTRANS" topic echo health > "$WORK/health.yaml" 2> /dev/null &
 echo_health=$!
-# Drift replans off: the published state stands still while the reference moves.
+sleep 0.3
+"$AUTOTRANS" topic pub state '{quad_position: {x: -4.0, y: -4.0, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: -4.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub=$!
+sleep 0.3
+# Drift replans off: the published state stands still while the reference moves. Long
+# trajectories (5 s and more) leave time for the mid-flight goal and map changes below.
 "$BIN/autotrans-planner" --scenario "$SCENARIO" --set participant.drift_threshold=1000 \
   > "$WORK/planner.log" 2>&1 &
 planner=$!
 sleep 1.5
-"$AUTOTRANS" topic pub state '{quad_position: {x: 0.25, y: -0.5, z: 1.668}, quad_attitude: {w: 1.0},
-  payload_position: {x: 0.25, y: -0.5, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
-state_pub=$!
-sleep 0.5
 check "goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: 4.0, y: 3.5, z: 1.2}, yaw: 0.0}'
-check "a trajectory arrives" wait_for_text "$WORK/trajectory.yaml" 'status: PLAN_OK' 60
+check "a trajectory arrives" fetch_trajectory uav0 1 "$WORK/trajectory.yaml"
 
 # Numbers: first piece at the state's payload position, last piece's end at the goal.
 cat > "$WORK/check_trajectory.py" <<'PY'
@@ -46,21 +80,13 @@ ok = start_error <= 1e-6 and goal_error <= 0.05 and t["start_time_ns"] > 0 and t
 sys.exit(0 if ok else 1)
 PY
 check "first piece starts at the payload (1e-6 m), last ends at the goal (0.05 m)" \
-  python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 1 0.25 -0.5 1.0 4.0 3.5 1.2
+  python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 1 -4.0 -4.0 1.0 4.0 3.5 1.2
 check "status says tracking" wait_for_text "$WORK/status.yaml" 'state: PLANNER_TRACKING' 5
 
 # A new goal while the first trajectory is flown: the second starts from the reference
 # at its start time, continuous in position, velocity, acceleration and jerk.
 check "second goal published" "$AUTOTRANS" topic pub goal '{payload_position: {x: -1.5, y: 1.5, z: 1.0}, yaw: 0.0}'
-samples_at_least() {  # samples_at_least FILE N SECONDS: FILE holds N YAML documents
-  local end=$((SECONDS + $3))
-  while [ $SECONDS -lt $end ]; do
-    [ "$(grep -c '^---' "$1" 2>/dev/null || true)" -ge "$2" ] && return 0
-    sleep 0.1
-  done
-  return 1
-}
-check "a second trajectory arrives" samples_at_least "$WORK/trajectory.yaml" 2 30
+check "a second trajectory arrives" fetch_trajectory uav0 2 "$WORK/trajectory.yaml"
 cat > "$WORK/check_switch.py" <<'PY'
 # check_switch.py FILE GX GY GZ [XMIN YMIN ZMIN XMAX YMAX ZMAX]: the last two trajectories
 # of FILE switch continuously, the last ends at G and its payload keeps 0.12 m (its
@@ -125,49 +151,45 @@ PY
 sleep 1.5  # one heartbeat period
 check "the planner's heartbeat counts 1 rejected sample" python3 "$WORK/check_health.py" "$WORK/health.yaml"
 sleep 1
-check "still exactly two trajectories (rejections keep the current one)" \
-  python3 "$WORK/check_trajectory.py" "$WORK/trajectory.yaml" 2 0.25 -0.5 1.0 4.0 3.5 1.2
+timeout 10 "$AUTOTRANS" topic echo trajectory -n 1 > "$WORK/latest.yaml" 2> /dev/null || true
+check "the latest trajectory is still the second one (rejections keep it)" grep -q '^  seq: 2$' "$WORK/latest.yaml"
 
 # Map mode (uav1, no --scenario): the map comes from the mapper. A new map version with a
 # wall across the trajectory being flown makes the planner replan around it.
 planner1_args=(--vehicle uav1 --set participant.drift_threshold=1000)
-for axis in x y; do planner1_args+=(--set participant.bounds.min.$axis=-5 --set participant.bounds.max.$axis=5); done
-"$AUTOTRANS" topic echo trajectory --vehicle uav1 > "$WORK/trajectory1.yaml" 2> /dev/null &
-echo_trajectory1=$!
 "$AUTOTRANS" topic echo planner_status --vehicle uav1 > "$WORK/status1.yaml" 2> /dev/null &
 echo_status1=$!
+sleep 0.3
+"$AUTOTRANS" topic pub state --vehicle uav1 '{quad_position: {x: -8.0, y: 0.0, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: -8.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub1=$!
+sleep 0.3
 "$BIN/autotrans-planner" "${planner1_args[@]}" --set participant.bounds.max.z=4 > "$WORK/planner1.log" 2>&1 &
 planner1=$!
 check "map mode: the planner waits for a map" \
   wait_for_text "$WORK/status1.yaml" 'reason: "waiting for a map on uav1/map"' 20
-FAR_BOX="-4.5 -4.5 0 -4 -4 1"
-WALL="3.0 -0.8 0 3.4 0.8 2.4"
+FAR_BOX="-9.5 -9.5 0 -9 -9 1"
+WALL="6.0 -0.8 0 6.4 0.8 2.4"
 check "map version 1 published" "$BIN/planner_map_publisher" 1 $FAR_BOX --vehicle uav1
-"$AUTOTRANS" topic pub state --vehicle uav1 '{quad_position: {x: -3.0, y: 0.0, z: 1.668}, quad_attitude: {w: 1.0},
-  payload_position: {x: -3.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
-state_pub1=$!
-sleep 0.5
-check "map mode: goal published" "$AUTOTRANS" topic pub goal --vehicle uav1 '{payload_position: {x: 4.5, y: 0.0, z: 1.0}, yaw: 0.0}'
-check "map mode: a trajectory arrives" wait_for_text "$WORK/trajectory1.yaml" 'status: PLAN_OK' 60
+check "map mode: goal published" "$AUTOTRANS" topic pub goal --vehicle uav1 '{payload_position: {x: 8.5, y: 0.0, z: 1.0}, yaw: 0.0}'
+check "map mode: a trajectory arrives" fetch_trajectory uav1 1 "$WORK/trajectory1.yaml"
 check "map version 2 with a wall across the trajectory published" \
   "$BIN/planner_map_publisher" 2 $FAR_BOX $WALL --vehicle uav1
-check "map mode: a replanned trajectory arrives" samples_at_least "$WORK/trajectory1.yaml" 2 30
+check "map mode: a replanned trajectory arrives" fetch_trajectory uav1 2 "$WORK/trajectory1.yaml"
 check "the status names the map collision as the reason" \
   wait_for_text "$WORK/status1.yaml" 'reason: "tracking \(the map shows the trajectory in collision\)"' 5
 check "the replanned trajectory continues the reference, ends at the goal, its payload clears the wall" \
-  python3 "$WORK/check_switch.py" "$WORK/trajectory1.yaml" 4.5 0.0 1.0 $WALL
+  python3 "$WORK/check_switch.py" "$WORK/trajectory1.yaml" 8.5 0.0 1.0 $WALL
 kill -TERM $planner1
 status=0; wait $planner1 || status=$?
 check "map mode: SIGTERM exits 0 (got $status)" test $status -eq 0
-kill -INT $state_pub1 $echo_trajectory1 $echo_status1 2>/dev/null || true
-wait $state_pub1 $echo_trajectory1 $echo_status1 2>/dev/null || true
+kill -INT $state_pub1 $echo_status1 2>/dev/null || true
+wait $state_pub1 $echo_status1 2>/dev/null || true
 
-# SIGTERM: exit 0, and once every participant is gone nothing is left in /dev/shm.
 kill -TERM $planner
 status=0; wait $planner || status=$?
-check "SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
-kill -INT $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
-wait $state_pub $echo_trajectory $echo_status $echo_health 2>/dev/null || true
-check "nothing left in /dev/shm" test -z "$(dds_shm_files)"
-if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log" "$WORK/planner1.log"; cat "$WORK/status.yaml" "$WORK/status1.yaml"; fi
+check "UDP: SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
+kill -INT $state_pub $echo_status $echo_health 2>/dev/null || true
+wait $state_pub $echo_status $echo_health 2>/dev/null || true
+if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log" "$WORK/planner1.log"; cat "$WORK/status.yaml" "$WORK/status1.yaml"; head -c 300 "$WORK/trajectory.yaml" "$WORK/trajectory1.yaml"; fi
 finish

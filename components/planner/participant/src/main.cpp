@@ -209,7 +209,7 @@ class PlannerParticipant {
     current_ = result.file.trajectory;
     current_start_ns_ = switch_ns;
     ++plans_published_;
-    if (node_.now_ns() > switch_ns)
+    if (switch_ns > now && node_.now_ns() > switch_ns)
       spdlog::warn("planning took longer than look_ahead ({} s): the trajectory starts in the past", params_.look_ahead);
     report(msg::PLANNER_TRACKING, "tracking (" + why + ")", goal_->header().seq());
   }
