@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -358,7 +359,22 @@ void plot(const std::string& path, const std::vector<std::pair<std::string, cons
 
 }  // namespace
 
+constexpr const char* kControlUsage = R"(usage: autotrans bench control [options]   (run inside tests/isolated.sh or on a quiet domain)
+  --conditions LIST    comma-separated: speed1.5,speed2.5,speed4.0,speed5.9,weight50,weight200,wind4.5,wind9
+                       (default all: the rows of the paper's Table II)
+  --controllers LIST   comma-separated: nmpc,indi,force,force_indi (default all four)
+  --out DIR            results.csv, results.md and weight200.png (default bench_control)
+  --hover S            hover before the figure-eight, s (default 3)
+  --laps N             laps of the figure-eight (default 1)
+  --set [sim.|nmpc.|indi.|estimator.]key=value
+                       override a simulator or controller parameter (no prefix: simulator)
+)";
+
 int bench_control(std::vector<std::string> args) {
+  if (take_flag(args, "-h") || take_flag(args, "--help")) {
+    std::fputs(kControlUsage, stdout);
+    return 0;
+  }
   BenchOptions options;
   const auto conditions = select(all_conditions(), take_option(args, "--conditions"), "--conditions");
   const auto controllers = select(all_controllers(), take_option(args, "--controllers"), "--controllers");
@@ -372,7 +388,7 @@ int bench_control(std::vector<std::string> args) {
     options.sets[who].push_back(assignment);
   }
   reject_leftovers(args, "bench control");
-  std::system(("mkdir -p '" + options.out + "'").c_str());
+  std::filesystem::create_directories(options.out);
   const std::string bin = executable_dir();
 
   std::map<std::string, RunResult> results;  // condition/controller
