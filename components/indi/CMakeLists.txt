@@ -14,7 +14,7 @@ target_compile_options(autotrans_indi PRIVATE ${AUTOTRANS_WARNINGS})
 autotrans_unit_test(indi_unit_tests
   SOURCES tests/butterworth_test.cpp tests/propeller_model_test.cpp tests/rotor_allocation_test.cpp
           tests/params_test.cpp tests/closed_loop_test.cpp
-  LIBS autotrans_indi autotrans_sim)
+  LIBS autotrans_indi autotrans_sim autotrans_control_config)
 
 # Times one INDI update (not a test).
 add_executable(indi_bench bench/indi_bench.cpp)

@@ -41,15 +41,6 @@ std::optional<std::string> hanging_contact(const scenario::World& world,
 }
 
 // Multiplies every penalty weight (collision and feasibility) by factor.
-void scale_penalties(TrajectoryCostParams& cost, double factor) {
-  cost.collision.weight *= factor;
-  for (PenaltyTerm* term : {&cost.feasibility.thrust, &cost.feasibility.tilt,
-                            &cost.feasibility.speed, &cost.feasibility.acceleration,
-                            &cost.feasibility.cable_taut}) {
-    term->weight *= factor;
-  }
-}
-
 
 // The offline-checking backend: the same seed, limits, bubbles and energy + time
 // cost as the real-time one, with the limits as explicit constraints at the sample
@@ -108,6 +99,42 @@ const char* to_string(Backend backend) {
   return backend == Backend::kIpopt ? "ipopt" : "lbfgs";
 }
 
+PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem) {
+  const double f = params.limit_fraction;
+  const double v_max = problem.limits.v_max_or(Vehicle::v_max);
+  const double a_max = problem.limits.a_max_or(Vehicle::a_max);
+  PlannerSettings out{params.astar, params.optimizer};
+  KinodynamicAstarParams& s = out.search;
+  s.bounds_min = problem.bounds.min;
+  s.bounds_max = problem.bounds.max;
+  s.v_max = f * v_max;
+  s.a_max = f * a_max;
+  s.tension_epsilon = Vehicle::taut_margin / f;
+  s.gravity = Vehicle::gravity;
+  s.cable_length = Vehicle::cable_length;
+  s.payload_radius = Vehicle::payload_radius;
+  s.quadrotor_radius = Vehicle::quadrotor_radius;
+  TrajectoryCostParams& c = out.optimizer.cost;
+  c.system = SystemParams{Vehicle::quadrotor_mass, Vehicle::payload_mass, Vehicle::cable_length, Vehicle::gravity};
+  c.payload_radius = Vehicle::payload_radius;
+  c.quadrotor_radius = Vehicle::quadrotor_radius;
+  c.limits.thrust_min = Vehicle::thrust_min / f;
+  c.limits.thrust_max = f * Vehicle::thrust_max;
+  c.limits.max_tilt = f * Vehicle::tilt_max_deg * std::numbers::pi / 180.0;
+  c.limits.max_speed = f * v_max;
+  c.limits.max_acceleration = f * a_max;
+  c.limits.taut_margin = Vehicle::taut_margin / f;
+  return out;
+}
+
+void scale_penalties(TrajectoryCostParams& cost, double factor) {
+  cost.collision.weight *= factor;
+  for (PenaltyTerm* term : {&cost.feasibility.thrust, &cost.feasibility.tilt, &cost.feasibility.speed,
+                            &cost.feasibility.acceleration, &cost.feasibility.cable_taut}) {
+    term->weight *= factor;
+  }
+}
+
 Planner::Planner(const scenario::World& world, const PlannerParams& params)
     : world_(world), params_(params) {
   params_.validate();
@@ -122,9 +149,6 @@ Planner::~Planner() = default;
 PlanOutcome Planner::plan(Backend backend) {
   const Clock::time_point start = Clock::now();
   const scenario::Scenario& problem = world_.scenario();
-  const double fraction = params_.limit_fraction;
-  const double v_max = problem.limits.v_max_or(Vehicle::v_max);
-  const double a_max = problem.limits.a_max_or(Vehicle::a_max);
 
   PlanOutcome outcome;
   TrajectoryFile& file = outcome.file;
@@ -148,16 +172,8 @@ PlanOutcome Planner::plan(Backend backend) {
   }
 
   // Front end.
-  KinodynamicAstarParams search = params_.astar;
-  search.bounds_min = problem.bounds.min;
-  search.bounds_max = problem.bounds.max;
-  search.v_max = fraction * v_max;
-  search.a_max = fraction * a_max;
-  search.tension_epsilon = Vehicle::taut_margin / fraction;
-  search.gravity = Vehicle::gravity;
-  search.cable_length = Vehicle::cable_length;
-  search.payload_radius = Vehicle::payload_radius;
-  search.quadrotor_radius = Vehicle::quadrotor_radius;
+  PlannerSettings settings = planner_settings(params_, problem);
+  KinodynamicAstarParams& search = settings.search;
   KinodynamicAstar astar(search);
   KinodynamicAstarResult path =
       astar.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
@@ -192,18 +208,8 @@ PlanOutcome Planner::plan(Backend backend) {
   seed.points = resampled.intermediate_points;
   seed.durations = resampled.durations;
 
-  TrajectoryOptimizerParams optimizer_params = params_.optimizer;
+  TrajectoryOptimizerParams& optimizer_params = settings.optimizer;
   TrajectoryCostParams& cost = optimizer_params.cost;
-  cost.system = SystemParams{Vehicle::quadrotor_mass, Vehicle::payload_mass, Vehicle::cable_length,
-                             Vehicle::gravity};
-  cost.payload_radius = Vehicle::payload_radius;
-  cost.quadrotor_radius = Vehicle::quadrotor_radius;
-  cost.limits.thrust_min = Vehicle::thrust_min / fraction;
-  cost.limits.thrust_max = fraction * Vehicle::thrust_max;
-  cost.limits.max_tilt = fraction * Vehicle::tilt_max_deg * std::numbers::pi / 180.0;
-  cost.limits.max_speed = fraction * v_max;
-  cost.limits.max_acceleration = fraction * a_max;
-  cost.limits.taut_margin = Vehicle::taut_margin / fraction;
 
   CheckLimits check_limits = CheckLimits::for_scenario(problem);
   check_limits.sample_step = params_.check_sample_step;

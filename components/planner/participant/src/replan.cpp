@@ -25,48 +25,6 @@ const WholeBodyBubbles& vehicle_bubbles() {
   return bubbles;
 }
 
-// The search and cost settings aimed at limit_fraction of the vehicle's limits with the
-// scenario's overrides (the same rule as the Planner facade, see planner.hpp).
-struct VehicleSettings {
-  KinodynamicAstarParams search;
-  TrajectoryOptimizerParams optimizer;
-};
-
-VehicleSettings settings_for(const PlannerParams& params, const scenario::Scenario& problem) {
-  const double f = params.limit_fraction;
-  const double v_max = problem.limits.v_max_or(Vehicle::v_max);
-  const double a_max = problem.limits.a_max_or(Vehicle::a_max);
-  VehicleSettings out{params.astar, params.optimizer};
-  KinodynamicAstarParams& s = out.search;
-  s.bounds_min = problem.bounds.min;
-  s.bounds_max = problem.bounds.max;
-  s.v_max = f * v_max;
-  s.a_max = f * a_max;
-  s.tension_epsilon = Vehicle::taut_margin / f;
-  s.gravity = Vehicle::gravity;
-  s.cable_length = Vehicle::cable_length;
-  s.payload_radius = Vehicle::payload_radius;
-  s.quadrotor_radius = Vehicle::quadrotor_radius;
-  TrajectoryCostParams& c = out.optimizer.cost;
-  c.system = SystemParams{Vehicle::quadrotor_mass, Vehicle::payload_mass, Vehicle::cable_length, Vehicle::gravity};
-  c.payload_radius = Vehicle::payload_radius;
-  c.quadrotor_radius = Vehicle::quadrotor_radius;
-  c.limits.thrust_min = Vehicle::thrust_min / f;
-  c.limits.thrust_max = f * Vehicle::thrust_max;
-  c.limits.max_tilt = f * Vehicle::tilt_max_deg * std::numbers::pi / 180.0;
-  c.limits.max_speed = f * v_max;
-  c.limits.max_acceleration = f * a_max;
-  c.limits.taut_margin = Vehicle::taut_margin / f;
-  return out;
-}
-
-void multiply_penalties(TrajectoryCostParams& cost, double factor) {
-  cost.collision.weight *= factor;
-  auto& terms = cost.feasibility;
-  for (PenaltyTerm* term : {&terms.thrust, &terms.tilt, &terms.speed, &terms.acceleration, &terms.cable_taut})
-    term->weight *= factor;
-}
-
 // The first reason the result is not valid (see replan.hpp), or nullopt.
 std::optional<std::string> first_failure(const CheckReport& report, bool moving_head, double clearance) {
   if (clearance < 0.0) {
@@ -127,7 +85,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   };
   if (!request.head.allFinite() || !request.goal.allFinite()) return fail("start or goal is not finite");
 
-  VehicleSettings settings = settings_for(params, problem);
+  PlannerSettings settings = planner_settings(params, problem);
   // The search runs on the double integrator from (x_L, v_L); a head faster than its
   // speed limit (the optimiser's limit is the same fraction) is slowed for the seed only.
   const Eigen::Vector3d head_position = request.head.col(0);
@@ -185,7 +143,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     const CheckReport report = check_trajectory(check_world, optimum.trajectory, limits);
     failure = first_failure(report, moving_head, result.min_clearance);
     if (!failure || attempt >= params.retries) break;
-    multiply_penalties(cost, params.retry_weight_factor);
+    scale_penalties(cost, params.retry_weight_factor);
     cost.samples_per_piece *= 2;
     seed = optimum.solution;
   }

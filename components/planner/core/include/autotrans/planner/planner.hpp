@@ -84,6 +84,18 @@ struct PlanOutcome {
   int exit_code = 3;  // 0 ok, 3 failed
 };
 
+// The search and optimiser settings of one problem: the configured ones aimed at
+// limit_fraction of the default vehicle's limits, with the scenario's overrides and
+// bounds. One rule for the facade and for replanning from a moving state.
+struct PlannerSettings {
+  KinodynamicAstarParams search;
+  TrajectoryOptimizerParams optimizer;
+};
+PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem);
+
+// Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
+void scale_penalties(TrajectoryCostParams& cost, double factor);
+
 class Planner {
  public:
   // Builds the ESDF over the scenario bounds (its time is stats time_ms.map). Throws
