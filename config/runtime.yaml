@@ -10,3 +10,4 @@ lockstep_timeout_s: 10.0   # wall time to wait for a step's inputs before going 
 heartbeat_period_s: 1.0    # health heartbeat period
 log_level: info            # trace, debug, info, warn, error, off
 transport: default         # default: shared memory + UDP; udp: UDP only
+discovery_announcement_period_s: 0.5  # participant announcements after the first ten (50 ms apart); lease 20 s

@@ -260,8 +260,10 @@ int topic_pub(std::vector<std::string> args) {
       next += std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate));
       std::this_thread::sleep_until(next);
     }
-    // Reliable readers must have it before the writer goes away.
-    publisher->flush(std::chrono::seconds(2));
+    // Reliable readers must have it before the writer goes away: a reader whose side of the
+    // discovery is still under way acknowledges only once it matched us.
+    if (!publisher->flush(std::chrono::seconds(10)))
+      std::fprintf(stderr, "not every reader of %s acknowledged within 10 s\n", name.c_str());
     std::fprintf(stderr, "published %llu sample(s) on %s\n", static_cast<unsigned long long>(sent), name.c_str());
   });
   return status;

@@ -49,9 +49,11 @@ sleep 0.3
   payload_position: {x: -4.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
 state_pub=$!
 sleep 0.3
-# Drift replans off: the published state stands still while the reference moves. Long
-# trajectories (5 s and more) leave time for the mid-flight goal and map changes below.
-"$BIN/autotrans-planner" --scenario "$SCENARIO" --set participant.drift_threshold=1000 \
+# Drift replans off: the published state stands still while the reference moves.
+# The payload's speed limit is lowered to 0.8 m/s so that the first trajectory lasts about
+# 15 s: the second goal then arrives mid-flight however slowly the machine runs.
+{ cat "$SCENARIO"; printf 'limits:\n  v_max: 0.8\n'; } > "$WORK/slow_ceiling.yaml"
+"$BIN/autotrans-planner" --scenario "$WORK/slow_ceiling.yaml" --set participant.drift_threshold=1000 \
   > "$WORK/planner.log" 2>&1 &
 planner=$!
 sleep 1.5
@@ -156,7 +158,9 @@ check "the latest trajectory is still the second one (rejections keep it)" grep 
 
 # Map mode (uav1, no --scenario): the map comes from the mapper. A new map version with a
 # wall across the trajectory being flown makes the planner replan around it.
-planner1_args=(--vehicle uav1 --set participant.drift_threshold=1000)
+# limit_fraction 0.5: the planner flies at half of the limits, so the first trajectory lasts
+# long enough for the wall to appear ahead of the payload however slowly the machine runs.
+planner1_args=(--vehicle uav1 --set participant.drift_threshold=1000 --set limit_fraction=0.5)
 "$AUTOTRANS" topic echo planner_status --vehicle uav1 > "$WORK/status1.yaml" 2> /dev/null &
 echo_status1=$!
 sleep 0.3

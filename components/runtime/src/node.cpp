@@ -27,7 +27,9 @@ ParamSchema runtime_schema() {
       .number("lockstep_timeout_s", 10.0, 0.01, 3600.0, "wall time to wait for a step's inputs")
       .number("heartbeat_period_s", 1.0, 0.05, 60.0, "period of the health heartbeat")
       .text("log_level", "info", {"trace", "debug", "info", "warn", "error", "off"}, "spdlog level")
-      .text("transport", "default", {"default", "udp"}, "default: shared memory and UDP; udp: UDP only");
+      .text("transport", "default", {"default", "udp"}, "default: shared memory and UDP; udp: UDP only")
+      .number("discovery_announcement_period_s", 0.5, 0.05, 10.0,
+              "period of the participant announcements after the first ten (50 ms apart)");
   return schema;
 }
 
@@ -89,6 +91,7 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   options.heartbeat_period_s = params.number("heartbeat_period_s");
   options.log_level = params.text("log_level");
   options.transport = params.text("transport");
+  options.discovery_announcement_period_s = params.number("discovery_announcement_period_s");
   return options;
 }
 
@@ -118,6 +121,14 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
 
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   qos.name(options_.vehicle + "/" + options_.name);
+  // Discovery: a participant that misses another's first announcements (several start at
+  // once, or one is busy) learns of it at the next periodic announcement; Fast DDS's 3 s
+  // default made a new `topic pub` wait up to 6 s for the first match.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(options_.discovery_announcement_period_s);
+  discovery.initial_announcements.count = 10;
+  discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50000000);
   if (options_.transport == "udp") {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());

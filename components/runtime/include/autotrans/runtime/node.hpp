@@ -56,6 +56,7 @@ struct NodeOptions {
   double heartbeat_period_s = 1.0;
   std::string log_level = "info";
   std::string transport = "default";  // "default": shared memory + UDP; "udp": UDP only
+  double discovery_announcement_period_s = 0.5;  // periodic participant announcements, s
   // Optional: discovery callbacks (tools such as `autotrans topic list`). Not owned.
   eprosima::fastdds::dds::DomainParticipantListener* participant_listener = nullptr;
 };
