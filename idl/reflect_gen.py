@@ -8,7 +8,10 @@ conversion, validation of non-finite values and field-for-field comparison are
 written once, generically, for both C++ (Fast DDS) and C (Cyclone) types.
 
 It understands the subset of IDL the contract uses: modules, enums, structs with
-fields of primitive, string, enum, struct, fixed array and unbounded sequence type.
+fields of primitive, string (unbounded or bounded, `string<N>`), enum, struct, fixed
+array and unbounded sequence type. A bounded string is std::string-like
+eprosima::fastrtps::fixed_string<N> in C++ and char[N + 1] in C; the visitors tell
+it from the type.
 Anything else is a hard error naming the file and line, so that a contract change
 can never be silently half-reflected.
 
@@ -26,7 +29,7 @@ PRIMITIVES = {
 }
 
 FIELD_RE = re.compile(
-    r"^(?P<type>sequence<\s*(?P<elem>[\w ]+?)\s*>|[A-Za-z_][\w ]*?)\s+"
+    r"^(?P<type>sequence<\s*(?P<elem>[\w ]+?)\s*>|string<\s*(?P<bound>\d+)\s*>|[A-Za-z_][\w ]*?)\s+"
     r"(?P<name>[A-Za-z_]\w*)\s*(\[(?P<len>\d+)\])?\s*;$")
 
 
@@ -88,6 +91,8 @@ def parse(paths):
             kind, elem = "scalar", match.group("type")
             if match.group("elem"):
                 kind, elem = "sequence", match.group("elem").strip()
+            elif match.group("bound"):
+                elem = "string"
             elif match.group("len"):
                 kind = "array"
             current["fields"].append({"name": match.group("name"), "kind": kind,

@@ -3,14 +3,15 @@
 // payload of the same serialized size.
 //
 // Ours: this process (ping) re-executes its own binary as `autotrans bench dds --pong`
-// (the pong participant). Both use the project runtime (runtime::Node, QoS profile
-// Command by default: reliable, keep last 4, volatile). The ping side stamps a sample,
-// publishes it on bench/<session>/ping and waits on a condition variable until the
-// receive-thread callback of bench/<session>/pong reports the echo of that exact
-// header.seq; the pong echoes every sample from its receive-thread callback
-// (publish_as_is keeps the seq). The RTT is taken on std::chrono::steady_clock in the
-// ping's thread after it woke up, and also when the echo callback ran (before the
-// wake-up).
+// (the pong participant). Both use the project runtime (runtime::Node) with the QoS
+// profile the contract gives VehicleState (Sensor: best effort, keep last 1) unless
+// --qos command (reliable) is asked for. VehicleState is a fixed-size type, so between
+// two participants of one host Fast DDS delivers it by data sharing. The pong echoes
+// every sample from its receive-thread callback (publish_as_is keeps the seq). The ping
+// runs twice: "listener" sends the next ping from the echo's callback, as ddsperf does
+// by default, and the RTT is taken there; "thread" publishes from a thread that then
+// waits on a condition variable until the echo callback reports that exact header.seq,
+// and the RTT is taken after the wake-up (and also when the callback ran).
 //
 // ddsperf: `ddsperf pong` and `ddsperf ping size N` (one ping outstanding, a new ping
 // as soon as the pong arrived; reliable, keep last 1; KS topic whose payload is N
@@ -74,8 +75,9 @@ then Cyclone DDS's ddsperf ping/pong with a payload of the same serialized size.
   --csv FILE     write every measured round trip (us) to FILE
   --pin MODE     split (default): ping process on one CPU, pong on another;
                  same: both on one CPU; none: not pinned. Applies to ddsperf too.
-  --qos NAME     command (default: reliable, keep last 4) or sensor (best effort;
-                 ddsperf then runs with -u)
+  --qos NAME     sensor (default: best effort, the QoS of VehicleState's topics
+                 state and ground_truth; ddsperf then runs with -u) or command
+                 (reliable, keep last 4; ddsperf reliable)
 ddsperf is $AUTOTRANS_DDSPERF when set, else the one on PATH, else /usr/bin/ddsperf.
 Exit status: 0 measured (targets are reported, not asserted), 1 could not
 measure, 2 bad input.
@@ -513,24 +515,57 @@ struct Ours {
   bool ok = false;
   std::string failure;
   std::vector<int64_t> rtt_ns;       // woken ping thread
-  std::vector<int64_t> callback_ns;  // echo callback on the receive thread
+  std::vector<int64_t> callback_ns;  // echo callback on the receive thread (thread mode only)
+  bool listener = false;              // pings sent from the echo callback
   uint64_t timeouts = 0;
   double seconds = 0;  // warm-up + measurement
   size_t extra_readers = 0;
   CpuUse cpu;  // from the pong's start to its exit
 };
 
+// What the echo callback and the measuring thread share. Thread mode: the callback
+// records the echo and wakes the thread, which sends the next ping. Listener mode (as
+// ddsperf's default): the callback itself records the round trip and sends the next
+// ping, the thread only watches for lost samples.
 struct EchoBox {
   std::mutex mutex;
   std::condition_variable cv;
   uint64_t seq = 0;
   Clock::time_point at{};
+  // Listener mode only.
+  bool listener = false;
+  std::shared_ptr<runtime::Publisher<msg::VehicleState>> ping;
+  msg::VehicleState sample;
+  uint64_t expected = 0;       // seq of the ping in flight
+  Clock::time_point sent{};    // when it was published
+  uint64_t answered = 0;       // echoes of pings in flight, priming included
+  uint64_t wanted = 0;         // stop after this many
+  uint64_t skipped = 0;        // the first ones (priming, warm-up) are not recorded
+  std::vector<int64_t>* rtts = nullptr;
+
+  // Publishes the next ping; the caller holds `mutex`.
+  bool send_locked() {
+    sample.header().stamp_ns(0);  // stamped by the publisher, as in every participant
+    expected = ping->last_seq() + 1;
+    sent = Clock::now();
+    return ping->publish(sample);
+  }
+  // The echo callback in listener mode (a Fast DDS receive thread).
+  void on_echo_listener(uint64_t echo_seq, Clock::time_point now) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (echo_seq != expected || answered >= wanted) return;
+    ++answered;
+    if (answered > skipped) rtts->push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(now - sent).count());
+    if (answered < wanted) send_locked();
+    cv.notify_one();  // progress, for the watchdog; cheap when nobody waits
+  }
 };
 
 Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, const std::string& session,
                   const Placement& placement, uint64_t samples, uint64_t warmup,
-                  const std::vector<std::string>& pong_argv) {
+                  const std::vector<std::string>& pong_argv, bool listener) {
   Ours result;
+  result.listener = listener;
   const CpuSample cpu_start = cpu_sample();
   ScopedPin pin(placement.ping_cpu);  // every DDS thread of ours inherits it
   // The pong first, while this process has no DDS threads yet.
@@ -546,11 +581,15 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
   };
 
   EchoBox box;  // before the node: its callback must not outlive the box
+  box.listener = listener;
+  box.sample = bench_sample();
   runtime::Node node(options);
   auto ping = node.publisher<msg::VehicleState>(ping_topic(session), qos);
+  box.ping = ping;
   auto echo = node.subscribe<msg::VehicleState>(pong_topic(session), qos,
                                                 [&box](const msg::VehicleState& sample) {
                                                   const auto now = Clock::now();
+                                                  if (box.listener) return box.on_echo_listener(sample.header().seq(), now);
                                                   {
                                                     // A late echo of an older sample never
                                                     // overwrites the newer one.
@@ -573,53 +612,82 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   result.extra_readers = ping->matched() > 1 ? ping->matched() - 1 : 0;
-
-  msg::VehicleState sample = bench_sample();
-  // Sends one sample and waits for its echo. The RTT is taken right after the wait
-  // returns in this thread; the callback's time is kept too.
-  auto exchange = [&](std::chrono::nanoseconds timeout, int64_t* rtt, int64_t* at_callback) {
-    sample.header().stamp_ns(0);  // stamped by the publisher, as in every participant
-    const uint64_t expected = ping->last_seq() + 1;
-    const auto start = Clock::now();
-    if (!ping->publish(sample)) return false;
-    std::unique_lock<std::mutex> lock(box.mutex);
-    if (!box.cv.wait_until(lock, start + timeout, [&] { return box.seq == expected; })) return false;
-    const auto woke = Clock::now();
-    *rtt = std::chrono::duration_cast<std::chrono::nanoseconds>(woke - start).count();
-    *at_callback = std::chrono::duration_cast<std::chrono::nanoseconds>(box.at - start).count();
-    return true;
-  };
-
-  // Priming: a writer can match before the other side's reader has matched it, so
-  // repeat until one echo made it back (then both directions deliver).
-  int64_t rtt = 0, at_callback = 0;
-  const auto prime_end = Clock::now() + std::chrono::seconds(10);
-  while (!exchange(std::chrono::milliseconds(200), &rtt, &at_callback)) {
-    if (runtime::shutdown_requested()) return fail("interrupted");
-    if (!pong.running()) return fail("the pong participant exited: " + status_text(pong.status()));
-    if (Clock::now() >= prime_end) return fail("no echo came back within 10 s of matching");
-  }
-
   result.rtt_ns.reserve(samples);
   result.callback_ns.reserve(samples);
-  const auto started = Clock::now();
   constexpr uint64_t kMaxTimeouts = 5;
-  for (uint64_t i = 0; i < warmup + samples;) {
-    if (runtime::shutdown_requested()) return fail("interrupted");
-    if (!exchange(std::chrono::seconds(1), &rtt, &at_callback)) {
-      ++result.timeouts;
+
+  if (listener) {
+    // One priming echo (a writer can match before the other side's reader has matched
+    // it), then warm-up and measured round trips, all sent from the callback. A ping
+    // without an echo for 200 ms (priming) or 1 s is replaced by a new one from here.
+    std::unique_lock<std::mutex> lock(box.mutex);
+    box.rtts = &result.rtt_ns;
+    box.skipped = 1 + warmup;
+    box.wanted = 1 + warmup + samples;
+    const auto prime_end = Clock::now() + std::chrono::seconds(10);
+    std::chrono::steady_clock::time_point started{};
+    while (box.answered < box.wanted) {
+      if (runtime::shutdown_requested()) return lock.unlock(), fail("interrupted");
+      if (!pong.running()) return lock.unlock(), fail("the pong participant exited: " + status_text(pong.status()));
+      const uint64_t before = box.answered;
+      if (before == 0 && Clock::now() >= prime_end) return lock.unlock(), fail("no echo came back within 10 s of matching");
+      if (before == 0 && !box.send_locked()) return lock.unlock(), fail("the ping could not be published");
+      const auto patience = before == 0 ? std::chrono::milliseconds(200) : std::chrono::milliseconds(1000);
+      if (box.cv.wait_for(lock, patience, [&] { return box.answered != before; })) {
+        if (before == 0) started = Clock::now();
+        continue;
+      }
+      if (before == 0) continue;  // priming: try again
+      if (++result.timeouts >= kMaxTimeouts)
+        return lock.unlock(), fail(std::to_string(result.timeouts) + " samples got no echo within 1 s");
+      if (!box.send_locked()) return lock.unlock(), fail("the ping could not be published");
+    }
+    result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  } else {
+    msg::VehicleState sample = bench_sample();
+    // Sends one sample and waits for its echo. The RTT is taken right after the wait
+    // returns in this thread; the callback's time is kept too.
+    auto exchange = [&](std::chrono::nanoseconds timeout, int64_t* rtt, int64_t* at_callback) {
+      sample.header().stamp_ns(0);  // stamped by the publisher, as in every participant
+      const uint64_t expected = ping->last_seq() + 1;
+      const auto start = Clock::now();
+      if (!ping->publish(sample)) return false;
+      std::unique_lock<std::mutex> lock(box.mutex);
+      if (!box.cv.wait_until(lock, start + timeout, [&] { return box.seq == expected; })) return false;
+      const auto woke = Clock::now();
+      *rtt = std::chrono::duration_cast<std::chrono::nanoseconds>(woke - start).count();
+      *at_callback = std::chrono::duration_cast<std::chrono::nanoseconds>(box.at - start).count();
+      return true;
+    };
+
+    // Priming: a writer can match before the other side's reader has matched it, so
+    // repeat until one echo made it back (then both directions deliver).
+    int64_t rtt = 0, at_callback = 0;
+    const auto prime_end = Clock::now() + std::chrono::seconds(10);
+    while (!exchange(std::chrono::milliseconds(200), &rtt, &at_callback)) {
+      if (runtime::shutdown_requested()) return fail("interrupted");
       if (!pong.running()) return fail("the pong participant exited: " + status_text(pong.status()));
-      if (result.timeouts >= kMaxTimeouts)
-        return fail(std::to_string(result.timeouts) + " samples got no echo within 1 s");
-      continue;  // a new sample (new seq) replaces the lost one
+      if (Clock::now() >= prime_end) return fail("no echo came back within 10 s of matching");
     }
-    if (i >= warmup) {
-      result.rtt_ns.push_back(rtt);
-      result.callback_ns.push_back(at_callback);
+
+    const auto started = Clock::now();
+    for (uint64_t i = 0; i < warmup + samples;) {
+      if (runtime::shutdown_requested()) return fail("interrupted");
+      if (!exchange(std::chrono::seconds(1), &rtt, &at_callback)) {
+        ++result.timeouts;
+        if (!pong.running()) return fail("the pong participant exited: " + status_text(pong.status()));
+        if (result.timeouts >= kMaxTimeouts)
+          return fail(std::to_string(result.timeouts) + " samples got no echo within 1 s");
+        continue;  // a new sample (new seq) replaces the lost one
+      }
+      if (i >= warmup) {
+        result.rtt_ns.push_back(rtt);
+        result.callback_ns.push_back(at_callback);
+      }
+      ++i;
     }
-    ++i;
+    result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   }
-  result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
 
   const int status = pong.stop(std::chrono::seconds(5));
   if (pong.killed() || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
@@ -792,14 +860,18 @@ void print_row(const std::string& label, const Stats& s, const CpuUse& cpu) {
               s.count, cpu_text(cpu).c_str());
 }
 
-bool write_csv(const std::string& path, const Ours& ours) {
+bool write_csv(const std::string& path, const Ours& listener, const Ours& thread) {
   std::ofstream out(path);
   if (!out) return false;
-  out << "sample,rtt_us,rtt_at_callback_us\n";
-  char line[96];
-  for (size_t i = 0; i < ours.rtt_ns.size(); ++i) {
-    std::snprintf(line, sizeof(line), "%zu,%.3f,%.3f\n", i + 1, static_cast<double>(ours.rtt_ns[i]) * 1e-3,
-                  static_cast<double>(ours.callback_ns[i]) * 1e-3);
+  out << "sample,listener_rtt_us,thread_rtt_us,thread_rtt_at_callback_us\n";
+  char line[128];
+  const size_t rows = std::max(listener.rtt_ns.size(), thread.rtt_ns.size());
+  auto us = [](const std::vector<int64_t>& values, size_t i) {
+    return i < values.size() ? static_cast<double>(values[i]) * 1e-3 : std::nan("");
+  };
+  for (size_t i = 0; i < rows; ++i) {
+    std::snprintf(line, sizeof(line), "%zu,%.3f,%.3f,%.3f\n", i + 1, us(listener.rtt_ns, i), us(thread.rtt_ns, i),
+                  us(thread.callback_ns, i));
     out << line;
   }
   return static_cast<bool>(out);
@@ -824,7 +896,7 @@ int bench_dds(std::vector<std::string> args) {
   const std::string csv = take_option(args, "--csv");
   const std::string qos_name = [&] {
     std::string name = take_option(args, "--qos");
-    return name.empty() ? std::string("command") : name;
+    return name.empty() ? std::string("sensor") : name;
   }();
   if (qos_name != "command" && qos_name != "sensor")
     throw ConfigError("", 0, "--qos", "expected command (reliable) or sensor (best effort), got '" + qos_name + "'");
@@ -865,9 +937,10 @@ int bench_dds(std::vector<std::string> args) {
               placement.mode.c_str());
   std::printf("ours:      %s\n"
               "           %s, topics %s and %s, domain %d\n"
-              "           %llu round trips after %llu warm-up. The ping thread publishes, then waits on a condition\n"
-              "           variable that the echo's callback (a Fast DDS receive thread) signals; the pong echoes\n"
-              "           from its callback.\n",
+              "           %llu round trips after %llu warm-up, twice: \"listener\" sends the next ping from the\n"
+              "           echo's callback (a Fast DDS receive thread), as ddsperf's default does; \"thread\" has\n"
+              "           a thread publish, then wait on a condition variable that the echo's callback signals.\n"
+              "           The pong echoes from its callback.\n",
               transport_text.c_str(), qos_text.c_str(), ping_topic(session).c_str(), pong_topic(session).c_str(),
               options.domain_id, static_cast<unsigned long long>(samples), static_cast<unsigned long long>(warmup));
   if (program)
@@ -889,16 +962,23 @@ int bench_dds(std::vector<std::string> args) {
     pong_argv.push_back("--runtime-config");
     pong_argv.push_back(runtime_config);
   }
-  const Ours ours = measure_ours(options, qos, session, placement, samples, warmup, pong_argv);
-  if (!ours.ok) {
-    std::fprintf(stderr, "autotrans bench: our round trip could not be measured: %s\n", ours.failure.c_str());
-    return 1;
-  }
-  if (ours.extra_readers > 0)
-    std::printf("warning:  %zu more reader(s) of %s took part\n", ours.extra_readers, ping_topic(session).c_str());
+  const Ours ours = measure_ours(options, qos, session, placement, samples, warmup, pong_argv, true);
+  const Ours threaded = ours.ok && !runtime::shutdown_requested()
+                            ? measure_ours(options, qos, session, placement, samples, warmup, pong_argv, false)
+                            : Ours{};
+  for (const Ours* run : {&ours, &threaded})
+    if (!run->ok) {
+      std::fprintf(stderr, "autotrans bench: our round trip (%s) could not be measured: %s\n",
+                   run->listener ? "listener" : "thread", run->failure.c_str());
+      return 1;
+    }
+  for (const Ours* run : {&ours, &threaded})
+    if (run->extra_readers > 0)
+      std::printf("warning:  %zu more reader(s) of %s took part\n", run->extra_readers, ping_topic(session).c_str());
   const Stats our_stats = summarize(ours.rtt_ns);
-  const Stats our_callback_stats = summarize(ours.callback_ns);
-  if (!csv.empty() && !write_csv(csv, ours))
+  const Stats thread_stats = summarize(threaded.rtt_ns);
+  const Stats thread_callback_stats = summarize(threaded.callback_ns);
+  if (!csv.empty() && !write_csv(csv, ours, threaded))
     std::fprintf(stderr, "autotrans bench: cannot write %s\n", csv.c_str());
 
   std::vector<Ddsperf> references;
@@ -909,7 +989,7 @@ int bench_dds(std::vector<std::string> args) {
     ddsperf_note = "ddsperf: NOT FOUND (Debian package cyclonedds-tools): no reference measurement";
   } else {
     // About as many round trips as ours, plus the first second that is dropped.
-    const int seconds = std::max(4, static_cast<int>(std::ceil(ours.seconds)) + 2);
+    const int seconds = std::max(4, static_cast<int>(std::ceil(std::max(ours.seconds, threaded.seconds))) + 2);
     for (const char* mode : {"listener", "waitset"}) {
       if (runtime::shutdown_requested()) break;
       try {
@@ -925,8 +1005,9 @@ int bench_dds(std::vector<std::string> args) {
   }
 
   std::printf("\nround trip, us                               median      p90      p99       max  samples  bg CPU\n");
-  print_row("ours, ping thread woken (the figure)", our_stats, ours.cpu);
-  print_row("ours, timed at the echo callback", our_callback_stats, ours.cpu);
+  print_row("ours, ping listener (the figure)", our_stats, ours.cpu);
+  print_row("ours, ping thread", thread_stats, threaded.cpu);
+  print_row("ours, ping thread, timed at the callback", thread_callback_stats, threaded.cpu);
   for (const auto& reference : references) {
     if (reference.ran)
       print_row("ddsperf, ping " + reference.mode, reference.rtt, reference.cpu);
@@ -936,32 +1017,38 @@ int bench_dds(std::vector<std::string> args) {
   if (!ddsperf_note.empty()) std::printf("  %s\n", ddsperf_note.c_str());
   std::printf("  (bg CPU: CPUs kept busy by other processes during that measurement; hypervisor steal %.1f%%)\n",
               ours.cpu.steal_percent);
-  if (ours.timeouts > 0)
-    std::printf("note:     %llu of our samples got no echo within 1 s and were replaced by new ones\n",
-                static_cast<unsigned long long>(ours.timeouts));
+  for (const Ours* run : {&ours, &threaded})
+    if (run->timeouts > 0)
+      std::printf("note:     %llu of our samples (%s) got no echo within 1 s and were replaced by new ones\n",
+                  static_cast<unsigned long long>(run->timeouts), run->listener ? "listener" : "thread");
   for (const auto& reference : references)
     if (reference.ran && !reference.note.empty())
       std::printf("note:     ddsperf ping %s: %s\n", reference.mode.c_str(), reference.note.c_str());
-  if (ours.cpu.valid && ours.cpu.others_cpus > 0.1)
+  if ((ours.cpu.valid && ours.cpu.others_cpus > 0.1) || (threaded.cpu.valid && threaded.cpu.others_cpus > 0.1))
     std::printf("warning:  other processes were busy during our measurement: the figures are inflated\n");
 
-  const Ddsperf* reference = nullptr;
-  for (const auto& r : references)
-    if (r.ran && r.mode == "listener") reference = &r;
+  // Like against like: our listener mode against ddsperf's listener, our thread mode
+  // against ddsperf's waitset (a thread woken per echo).
+  auto find_reference = [&](const char* mode) -> const Ddsperf* {
+    for (const auto& r : references)
+      if (r.ran && r.mode == mode && r.rtt.median_us > 0) return &r;
+    return nullptr;
+  };
+  const Ddsperf* reference = find_reference("listener");
   const bool under_100 = our_stats.median_us < 100.0;
-  std::printf("\ntargets (reported, not asserted):\n");
+  std::printf("\ntargets (reported, not asserted), on the listener figures:\n");
   std::printf("  our median under 100 us:            %-8s (%.1f us)\n", under_100 ? "met" : "NOT met",
               our_stats.median_us);
-  if (reference && reference->rtt.median_us > 0) {
+  if (reference) {
     const double ratio = our_stats.median_us / reference->rtt.median_us;
     std::printf("  median within 2x of ddsperf:        %-8s (ours/ddsperf = %.2f; %.1f us vs %.1f us)\n",
                 ratio <= 2.0 ? "met" : "NOT met", ratio, our_stats.median_us, reference->rtt.median_us);
-    for (const auto& r : references)
-      if (r.ran && &r != reference && r.rtt.median_us > 0)
-        std::printf("  for reference, ours/ddsperf %s: %.2f\n", r.mode.c_str(), our_stats.median_us / r.rtt.median_us);
   } else {
     std::printf("  median within 2x of ddsperf:        not evaluated (no ddsperf result)\n");
   }
+  if (const Ddsperf* waitset = find_reference("waitset"))
+    std::printf("  for reference, ours thread / ddsperf waitset: %.2f (%.1f us vs %.1f us)\n",
+                thread_stats.median_us / waitset->rtt.median_us, thread_stats.median_us, waitset->rtt.median_us);
   std::fflush(stdout);
   return 0;
 }

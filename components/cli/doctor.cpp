@@ -168,13 +168,14 @@ void check_discovery(Report& report, const runtime::NodeOptions& base, double ti
     a.transport = b.transport = transport;
     a.log_level = b.log_level = "warn";
     const auto start = std::chrono::steady_clock::now();
-    runtime::Node node_a(a);
-    runtime::Node node_b(b);
+    // Before the nodes: their receive threads may still call back while this scope ends.
     std::mutex mutex;
     std::condition_variable cv;
     uint64_t echoed = 0;
+    runtime::Node node_a(a);
+    runtime::Node node_b(b);
     auto pong_publisher = node_b.publisher<msg::Goal>(pong_topic, runtime::QosProfile::Command);
-    auto echo = node_b.subscribe<msg::Goal>(ping_topic, runtime::QosProfile::Command, [&](const msg::Goal& goal) {
+    auto echo = node_b.subscribe<msg::Goal>(ping_topic, runtime::QosProfile::Command, [pong_publisher](const msg::Goal& goal) {
       msg::Goal copy = goal;
       pong_publisher->publish_as_is(copy);
     });
@@ -195,13 +196,28 @@ void check_discovery(Report& report, const runtime::NodeOptions& base, double ti
                      "a different ROS_DISCOVERY_SERVER or FASTRTPS_DEFAULT_PROFILES_FILE in the environment");
       continue;
     }
+    // A writer matches its reader before or after the reader matches the writer; a
+    // volatile sample sent in between is not delivered (with data sharing it is never
+    // repaired). So ping every 200 ms until one echo came back, then time one more.
     msg::Goal goal;
     goal.payload_position().x(1.0);
-    ping_publisher->publish(goal);
-    const auto sent = std::chrono::steady_clock::now();
-    std::unique_lock<std::mutex> lock(mutex);
-    const bool answered = cv.wait_for(lock, timeout, [&] { return echoed == 1; });
-    const double rtt_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - sent).count();
+    const auto give_up = std::chrono::steady_clock::now() + timeout;
+    bool primed = false;
+    while (!primed && std::chrono::steady_clock::now() < give_up) {
+      ping_publisher->publish(goal);
+      std::unique_lock<std::mutex> lock(mutex);
+      primed = cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return echoed != 0; });
+    }
+    bool answered = false;
+    double rtt_us = 0.0;
+    if (primed) {
+      const uint64_t expected = ping_publisher->last_seq() + 1;
+      const auto sent = std::chrono::steady_clock::now();
+      ping_publisher->publish(goal);
+      std::unique_lock<std::mutex> lock(mutex);
+      answered = cv.wait_for(lock, timeout, [&] { return echoed == expected; });
+      rtt_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - sent).count();
+    }
     char text[200];
     if (answered) {
       std::snprintf(text, sizeof(text), "discovery over %s in %.0f ms, one round trip %.0f us", label.c_str(),

@@ -127,9 +127,10 @@ int topic_echo(std::vector<std::string> args) {
   if (args.size() != 1) throw ConfigError("", 0, "TOPIC", "usage: autotrans topic echo TOPIC [-n N]");
   std::string name;
   const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
-  Node node(options);
+  // Before the node: its receive threads may still call back while this function returns.
   std::atomic<uint64_t> printed{0};
   std::mutex print_mutex;
+  Node node(options);
   std::shared_ptr<void> subscription;
   runtime::with_message_type(topic.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
@@ -160,9 +161,9 @@ int topic_hz(std::vector<std::string> args) {
   if (window < 2) throw ConfigError("", 0, "--window", "needs at least 2 samples");
   std::string name;
   const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
-  Node node(options);
-  std::mutex mutex;
+  std::mutex mutex;  // these two before the node, which may call back until destroyed
   std::deque<std::chrono::steady_clock::time_point> arrivals;
+  Node node(options);
   std::shared_ptr<void> subscription;
   runtime::with_message_type(topic.type, [&](auto tag) {
     using T = typename decltype(tag)::type;
@@ -241,6 +242,10 @@ int topic_pub(std::vector<std::string> args) {
     if (rate <= 0 &&
         !publisher->wait_for_matched(1, std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000))))
       std::fprintf(stderr, "no reader of %s appeared within %.1f s; publishing anyway\n", name.c_str(), wait_s);
+    else if (rate <= 0)
+      // Our writer has matched the reader; the reader's side of the match usually follows
+      // within milliseconds, and a volatile sample sent before it would be lost.
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
     node.set_state(msg::PARTICIPANT_RUNNING, "publishing " + name);
     const bool keep_stamp = sample.header().stamp_ns() != 0;
     uint64_t sent = 0;

@@ -69,5 +69,5 @@ print(f"payload: max hover error {100 * hover:.2f} cm (1-3 s), max tracking erro
 sys.exit(0 if hover < 0.03 and moving < 0.05 and end < 0.05 else 1)
 PY
 sleep 0.5
-check "nothing left in /dev/shm" bash -c "[ -z \"\$(ls /dev/shm 2>/dev/null | grep -E '^(sem\\.)?fastrtps_' || true)\" ]"
+check "nothing left in /dev/shm" bash -c "[ -z \"\$(ls /dev/shm 2>/dev/null | grep -E '^((sem\\.)?fastrtps_|fast_datasharing)' || true)\" ]"
 finish

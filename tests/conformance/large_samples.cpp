@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
   const size_t map_bytes = std::stoul(argv[2]), cloud_points = std::stoul(argv[3]);
   std::vector<std::string> args(argv + 4, argv + argc);
   auto options = runtime::node_options_from_args(mode == "send" ? "large-sender" : "large-receiver", args);
+  // What the receiver's callbacks use lives longer than the node, whose receive threads
+  // may still deliver a frame while main returns.
+  std::atomic<bool> map_ok{false}, cloud_ok{false};
+  const auto expected_map = make_map(mode == "send" ? 0 : map_bytes);
+  const auto expected_cloud = make_cloud(mode == "send" ? 0 : cloud_points);
   runtime::Node node(options);
   if (mode == "send") {
     auto map_publisher = node.publisher<msg::MapUpdate>(node.ns("map"), runtime::QosProfile::Latched);
@@ -61,9 +66,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   }
-  std::atomic<bool> map_ok{false}, cloud_ok{false};
-  const auto expected_map = make_map(map_bytes);
-  const auto expected_cloud = make_cloud(cloud_points);
   auto maps = node.subscribe<msg::MapUpdate>(node.ns("map"), runtime::QosProfile::Latched, [&](const msg::MapUpdate& m) {
     const bool same = m.octomap_binary() == expected_map.octomap_binary() && m.version() == 7;
     std::printf("map: %zu bytes, %s\n", m.octomap_binary().size(), same ? "intact" : "CORRUPT");

@@ -29,7 +29,7 @@ wait_for_text() {
   done
   return 1
 }
-dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^(sem\.)?fastrtps_' || true; }
+dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^((sem\.)?fastrtps_|fast_datasharing)' || true; }
 finish() {
   echo "$PASSED passed, $FAILED failed"
   [ "$FAILED" -eq 0 ]

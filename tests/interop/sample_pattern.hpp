@@ -52,6 +52,23 @@ concept CSequence = requires(S s) {
 
 template <class T> inline constexpr bool kAlwaysFalse = false;
 
+// A bounded IDL string (string<N>): eprosima::fastrtps::fixed_string<N> for Fast DDS,
+// char[N + 1] for Cyclone. Both hold at most kBound<T> bytes.
+template <class T>
+concept FixedString = requires(const T& s) {
+    T::max_size;
+    s.c_str();
+};
+template <class T>
+inline constexpr bool kIsCharArray = std::is_array_v<T> && std::is_same_v<std::remove_extent_t<T>, char>;
+template <class T> constexpr std::size_t bound_of() {
+    if constexpr (kIsCharArray<T>) {
+        return std::extent_v<T> - 1;
+    } else {
+        return T::max_size;
+    }
+}
+
 // SplitMix64 finaliser: a good 64-bit mix of (seed, position).
 constexpr uint64_t mix(uint64_t x) {
     x += 0x9e3779b97f4a7c15ULL;
@@ -182,6 +199,15 @@ private:
             const std::string s = next_string();
             ref = static_cast<char*>(R::alloc(s.size() + 1));
             std::memcpy(ref, s.c_str(), s.size() + 1);
+        } else if constexpr (detail::FixedString<T> || detail::kIsCharArray<T>) {
+            // The same draw as an unbounded string, cut to the bound (byte for byte).
+            const std::string s = next_string().substr(0, detail::bound_of<T>());
+            if constexpr (detail::kIsCharArray<T>) {
+                std::memset(ref, 0, sizeof(T));
+                std::memcpy(ref, s.data(), s.size());
+            } else {
+                ref = s;
+            }
         } else {
             static_assert(detail::kAlwaysFalse<T>, "field type not covered by the fill pattern");
         }
@@ -287,6 +313,10 @@ private:
             line(p, quote(ref));
         } else if constexpr (std::is_same_v<T, char*>) {
             line(p, ref == nullptr ? std::string("(null)") : quote(ref));
+        } else if constexpr (detail::kIsCharArray<T>) {
+            line(p, quote(std::string_view(ref, strnlen(ref, sizeof(T)))));
+        } else if constexpr (detail::FixedString<T>) {
+            line(p, quote(std::string_view(ref.c_str())));
         } else {
             static_assert(detail::kAlwaysFalse<T>, "field type not covered by the dump");
         }

@@ -17,6 +17,8 @@
 #include <string>
 #include <type_traits>
 
+#include <fastrtps/utils/fixed_size_string.hpp>
+
 #include "autotrans/runtime/params.hpp"
 #include "autotrans_reflect.hpp"
 
@@ -24,10 +26,16 @@ namespace autotrans::runtime {
 
 namespace detail {
 
+// A bounded IDL string (string<N>), as fastddsgen generates it.
+template <class T> struct IsBoundedString : std::false_type {};
+template <size_t N> struct IsBoundedString<eprosima::fastrtps::fixed_string<N>> : std::true_type {};
+
 template <class T>
 std::string scalar_text(const T& value) {
   if constexpr (std::is_same_v<T, bool>) {
     return value ? "true" : "false";
+  } else if constexpr (IsBoundedString<T>::value) {
+    return scalar_text(value.to_string());
   } else if constexpr (std::is_same_v<T, std::string>) {
     std::string quoted = "\"";
     for (char c : value) {
@@ -124,6 +132,11 @@ struct YamlReader {
       if (!value.IsScalar()) fail(value, where, "expected a single value");
       const std::string& text = value.Scalar();
       if constexpr (std::is_same_v<T, std::string>) {
+        out = text;
+      } else if constexpr (detail::IsBoundedString<T>::value) {
+        // Never truncated silently: a longer text is refused with its length.
+        if (text.size() > T::max_size)
+          fail(value, where, "at most " + std::to_string(T::max_size) + " bytes, got " + std::to_string(text.size()));
         out = text;
       } else if constexpr (std::is_same_v<T, bool>) {
         if (text != "true" && text != "false") fail(value, where, "expected true or false, got '" + text + "'");

@@ -245,6 +245,7 @@ class Node {
   eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     QosProfile profile,
                                                     eprosima::fastdds::dds::DataReaderListener* listener);
+  bool data_sharing(QosProfile profile) const;
   void spin_wall();
   void spin_sim();
   void heartbeat_loop();
@@ -296,7 +297,7 @@ template <class T>
 bool Publisher<T>::publish(T& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (sample.header().stamp_ns() == 0) sample.header().stamp_ns(node_.now_ns());
-  if (sample.header().frame_id().empty()) sample.header().frame_id("world");
+  if (sample.header().frame_id().size() == 0) sample.header().frame_id("world");
   sample.header().seq(seq_ + 1);
   if (auto error = finite_error(sample)) {
     node_.counters().rejected++;
