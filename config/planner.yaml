@@ -21,6 +21,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   check_spacing: 0.05         # largest body motion between collision samples, m (< 2 safety_margin)
 pieces:                       # MINCO piece count = ceil(path duration / target_duration), clamped
   target_duration: 1.0        # s
+  target_duration_after_fallback: 0.7  # s, when the seed needed the fallback search (quick changes of lean)
   min: 2
   max: 40
 cost:                         # the optimiser's cost (paper eq. (23))

@@ -9,7 +9,7 @@ target_compile_options(autotrans_planner_core PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(planner_core_unit_tests
   SOURCES tests/planner_test.cpp tests/planner_params_test.cpp
-  LIBS autotrans_planner_core)
+  LIBS autotrans_planner_core autotrans_scenario_families)
 
 # Plan time and success rate on fixed-seed random-box scenes (not a test).
 add_executable(planner_bench bench/planner_bench.cpp)

@@ -99,6 +99,27 @@ const char* to_string(Backend backend) {
   return backend == Backend::kIpopt ? "ipopt" : "lbfgs";
 }
 
+KinodynamicAstarResult search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
+                                   const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
+                                   const Eigen::Vector3d& goal, const DistanceField& field, bool* used_fallback) {
+  if (used_fallback) *used_fallback = false;
+  KinodynamicAstarResult path = KinodynamicAstar(search).search(start_position, start_velocity, goal, field);
+  if (path.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0) return path;
+  // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
+  KinodynamicAstarParams fine = search;
+  fine.input_samples_per_axis = params.fallback_input_samples_per_axis;
+  const int coarse_expansions = path.expansions;
+  path = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
+  path.expansions += coarse_expansions;
+  if (used_fallback) *used_fallback = true;
+  return path;
+}
+
+int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback) {
+  const double target = used_fallback ? params.target_piece_duration_after_fallback : params.target_piece_duration;
+  return std::clamp(piece_count_for_duration(path, target), params.min_pieces, params.max_pieces);
+}
+
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem) {
   const double f = params.limit_fraction;
   const double v_max = problem.limits.v_max_or(Vehicle::v_max);
@@ -174,17 +195,10 @@ PlanOutcome Planner::plan(Backend backend) {
   // Front end.
   PlannerSettings settings = planner_settings(params_, problem);
   KinodynamicAstarParams& search = settings.search;
-  KinodynamicAstar astar(search);
-  KinodynamicAstarResult path =
-      astar.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
-  if (path.status == SearchStatus::kNoPathFound && params_.fallback_input_samples_per_axis > 0) {
-    // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
-    search.input_samples_per_axis = params_.fallback_input_samples_per_axis;
-    KinodynamicAstar fine(search);
-    const int coarse_expansions = path.expansions;
-    path = fine.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, *esdf_);
-    path.expansions += coarse_expansions;
-  }
+  bool used_fallback = false;
+  const KinodynamicAstarResult path =
+      search_seed(params_, search, problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload,
+                  DistanceFieldRef<Esdf>(*esdf_), &used_fallback);
   file.stats["time_ms.frontend"] = milliseconds_since(start);
   file.stats["expansions"] = path.expansions;
   if (path.status == SearchStatus::kStartInCollision) {
@@ -199,8 +213,7 @@ PlanOutcome Planner::plan(Backend backend) {
 
   // Back end: MINCO seed from the path, both ends at rest.
   const Clock::time_point backend_start = Clock::now();
-  const int pieces = std::clamp(piece_count_for_duration(path.path, params_.target_piece_duration),
-                                params_.min_pieces, params_.max_pieces);
+  const int pieces = seed_piece_count(params_, path.path, used_fallback);
   const MincoSeed resampled = resample_for_minco(path.path, pieces);
   OptimizationSeed seed;
   seed.head.col(0) = problem.start.payload;

@@ -55,6 +55,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   }
 
   out.target_piece_duration = p.number("pieces.target_duration");
+  out.target_piece_duration_after_fallback = p.number("pieces.target_duration_after_fallback");
   out.min_pieces = integer(p, "pieces.min");
   out.max_pieces = integer(p, "pieces.max");
   if (out.min_pieces > out.max_pieces) {
@@ -122,6 +123,8 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.check_spacing", 0.05, 1e-4, 10.0,
               "A* collision sample spacing (body motion), m; < 2 search.safety_margin")
       .number("pieces.target_duration", 1.0, 0.01, 100.0, "MINCO piece duration aimed at, s")
+      .number("pieces.target_duration_after_fallback", 0.7, 0.01, 100.0,
+              "the same when the seed came from the fallback search, s")
       .integer("pieces.min", 2, 1, 10000, "fewest MINCO pieces")
       .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
       .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "autotrans/planner/planner.hpp"
+#include "autotrans/planner/scenario_families.hpp"
 
 namespace autotrans::planner {
 namespace {
@@ -84,6 +85,40 @@ TEST(Planner, LowHorizontalSlotWithRaisedAccelerationLimitPlansAndPassesTheCheck
   s.obstacles.push_back(scenario::AxisAlignedBox{{3.95, -2.0, 0.0}, {4.05, 2.0, 0.8}});
   s.obstacles.push_back(scenario::AxisAlignedBox{{3.95, -2.0, 1.85}, {4.05, 2.0, 3.0}});
   expect_success(s);
+}
+
+// Seeds from the fallback search are cut into shorter pieces (0.7 s instead of 1 s).
+TEST(Planner, SeedPieceCountIsDenserAfterTheFallbackSearch) {
+  const PlannerParams params = config();
+  ASSERT_DOUBLE_EQ(params.target_piece_duration, 1.0);
+  ASSERT_DOUBLE_EQ(params.target_piece_duration_after_fallback, 0.7);
+  KinodynamicPath path;
+  path.segments.push_back(CubicSegment::constant_acceleration(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                              Eigen::Vector3d(1.0, 0.0, 0.0), 3.5));
+  EXPECT_EQ(seed_piece_count(params, path, false), 4);  // ceil(3.5 / 1.0)
+  EXPECT_EQ(seed_piece_count(params, path, true), 5);   // ceil(3.5 / 0.7)
+  path.segments.back() = CubicSegment::constant_acceleration(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                                             Eigen::Vector3d(1.0, 0.0, 0.0), 100.0);
+  EXPECT_EQ(seed_piece_count(params, path, true), params.max_pieces);
+}
+
+// The two scenes of the benchmark's gap family (seed 1) that failed with 1 s pieces: the
+// coarse search finds no way through the low slot, the fallback search does, and the
+// optimiser, seeded with 0.7 s pieces, reaches a trajectory the check accepts.
+TEST(Planner, GapFamilyScenesThatNeedTheFallbackPlanAndPassTheCheck) {
+  for (const int index : {8, 27}) {
+    const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, index);
+    const scenario::World world(problem);
+    const Esdf esdf(world, problem.bounds.min, problem.bounds.max, config().esdf);
+    PlannerSettings settings = planner_settings(config(), problem);
+    bool used_fallback = false;
+    const KinodynamicAstarResult path = search_seed(config(), settings.search, problem.start.payload,
+                                                    Eigen::Vector3d::Zero(), problem.goal.payload,
+                                                    DistanceFieldRef<Esdf>(esdf), &used_fallback);
+    ASSERT_TRUE(path.ok()) << problem.name << ": " << path.message;
+    EXPECT_TRUE(used_fallback) << problem.name;
+    expect_success(problem);
+  }
 }
 
 void expect_failure(const scenario::Scenario& problem, const std::string& reason_prefix,

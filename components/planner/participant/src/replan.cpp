@@ -92,23 +92,16 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   Eigen::Vector3d search_velocity = request.head.col(1);
   const double speed = search_velocity.norm();
   if (speed > 0.99 * settings.search.v_max) search_velocity *= 0.99 * settings.search.v_max / speed;
-  KinodynamicAstar astar(settings.search);
-  KinodynamicAstarResult path = astar.search(head_position, search_velocity, request.goal, esdf);
-  if (path.status == SearchStatus::kNoPathFound && params.fallback_input_samples_per_axis > 0) {
-    KinodynamicAstarParams finer = settings.search;
-    finer.input_samples_per_axis = params.fallback_input_samples_per_axis;
-    KinodynamicAstar fine(finer);
-    const int coarse = path.expansions;
-    path = fine.search(head_position, search_velocity, request.goal, esdf);
-    path.expansions += coarse;
-  }
+  bool used_fallback = false;
+  const KinodynamicAstarResult path =
+      search_seed(params, settings.search, head_position, search_velocity, request.goal, DistanceFieldRef<Esdf>(esdf),
+                  &used_fallback);
   file.stats["time_ms.frontend"] = ms_since(start);
   file.stats["expansions"] = path.expansions;
   if (!path.ok()) return fail(std::string("no path from the current state: ") + to_string(path.status) + ": " + path.message);
 
   const Clock::time_point backend_start = Clock::now();
-  const int pieces =
-      std::clamp(piece_count_for_duration(path.path, params.target_piece_duration), params.min_pieces, params.max_pieces);
+  const int pieces = seed_piece_count(params, path.path, used_fallback);
   const MincoSeed resampled = resample_for_minco(path.path, pieces);
   OptimizationSeed seed;
   seed.head = request.head;

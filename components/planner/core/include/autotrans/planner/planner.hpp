@@ -53,6 +53,9 @@ struct PlannerParams {
   // MINCO piece count: ceil(path duration / target_piece_duration), clamped to
   // [min_pieces, max_pieces].
   double target_piece_duration = 1.0;  // s
+  // The same when the seed needed the fallback search: such paths change acceleration
+  // (cable lean) quickly, and a denser MINCO seed keeps to them.
+  double target_piece_duration_after_fallback = 0.7;  // s
   int min_pieces = 2;                  // clamp of that count
   int max_pieces = 40;
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
@@ -92,6 +95,17 @@ struct PlannerSettings {
   TrajectoryOptimizerParams optimizer;
 };
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem);
+
+// The front end's seed: the search with the configured input grid, then, after "no
+// path", the search with fallback_input_samples_per_axis. `expansions` counts both;
+// `used_fallback` says whether the second search ran.
+KinodynamicAstarResult search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
+                                   const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
+                                   const Eigen::Vector3d& goal, const DistanceField& field,
+                                   bool* used_fallback = nullptr);
+
+// MINCO piece count of a seed path: ceil(duration / target piece duration), clamped.
+int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback);
 
 // Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
 void scale_penalties(TrajectoryCostParams& cost, double factor);
