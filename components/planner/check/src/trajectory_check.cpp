@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 namespace autotrans::planner {
 
@@ -137,6 +138,10 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
   report.max_thrust = report.max_tilt_deg = report.max_speed = report.max_acceleration = 0.0;
   report.min_vertical_acceleration = kInf;
   const int steps = static_cast<int>(std::ceil(duration / limits.sample_step));
+  std::vector<double> times(static_cast<size_t>(steps) + 1);
+  std::vector<Vector3d> payload_at(times.size()), quadrotor_at(times.size());
+  double quadrotor_speed_max = 0.0, quadrotor_acceleration_max = 0.0;
+  // Dynamic limits at every sample.
   for (int k = 0; k <= steps; ++k) {
     const double t = std::min(k * limits.sample_step, duration);
     const Vector3d payload = trajectory.position(t);
@@ -144,22 +149,19 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
     const Vector3d payload_acceleration = trajectory.derivative(t, 2);
     const Vector3d quadrotor = quadrotor_position(t);
     const double h = kDifferenceStep;
-    const Vector3d quadrotor_acceleration =
-        (quadrotor_position(t + h) - 2.0 * quadrotor + quadrotor_position(t - h)) / (h * h);
+    const Vector3d quadrotor_ahead = quadrotor_position(t + h), quadrotor_behind = quadrotor_position(t - h);
+    const Vector3d quadrotor_acceleration = (quadrotor_ahead - 2.0 * quadrotor + quadrotor_behind) / (h * h);
+    quadrotor_speed_max = std::max(quadrotor_speed_max, ((quadrotor_ahead - quadrotor_behind) / (2.0 * h)).norm());
+    quadrotor_acceleration_max = std::max(quadrotor_acceleration_max, quadrotor_acceleration.norm());
+    times[static_cast<size_t>(k)] = t;
+    payload_at[static_cast<size_t>(k)] = payload;
+    quadrotor_at[static_cast<size_t>(k)] = quadrotor;
 
-    const double payload_clearance = world.signed_distance(payload) - limits.payload_radius;
-    const double quadrotor_clearance = world.signed_distance(quadrotor) - limits.quadrotor_radius;
-    const double cable_clearance = world.segment_clearance(quadrotor, payload);
     const Vector3d thrust = limits.quadrotor_mass * (quadrotor_acceleration + g * up) +
                             limits.payload_mass * (payload_acceleration + g * up);
     const double thrust_norm = thrust.norm();
     const double tilt_deg = std::acos(std::clamp(thrust.z() / thrust_norm, -1.0, 1.0)) * 180.0 / std::numbers::pi;
 
-    if (payload_clearance < 0.0) payload_contact.violated(t, payload_clearance, payload_clearance < report.min_clearance_payload);
-    if (cable_clearance < 0.0) cable_contact.violated(t, cable_clearance, cable_clearance < report.min_clearance_cable);
-    if (quadrotor_clearance < 0.0) {
-      quadrotor_contact.violated(t, quadrotor_clearance, quadrotor_clearance < report.min_clearance_quadrotor);
-    }
     if (thrust_norm < limits.thrust_min / slack) thrust_low.violated(t, thrust_norm, thrust_norm < report.min_thrust);
     if (thrust_norm > limits.thrust_max * slack) thrust_high.violated(t, thrust_norm, thrust_norm > report.max_thrust);
     if (tilt_deg > limits.tilt_max_deg * slack) tilt.violated(t, tilt_deg, tilt_deg > report.max_tilt_deg);
@@ -171,9 +173,6 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
       taut.violated(t, payload_acceleration.z(), payload_acceleration.z() < report.min_vertical_acceleration);
     }
 
-    report.min_clearance_payload = std::min(report.min_clearance_payload, payload_clearance);
-    report.min_clearance_cable = std::min(report.min_clearance_cable, cable_clearance);
-    report.min_clearance_quadrotor = std::min(report.min_clearance_quadrotor, quadrotor_clearance);
     report.min_thrust = std::min(report.min_thrust, thrust_norm);
     report.max_thrust = std::max(report.max_thrust, thrust_norm);
     report.max_tilt_deg = std::max(report.max_tilt_deg, tilt_deg);
@@ -182,6 +181,45 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
     report.min_vertical_acceleration = std::min(report.min_vertical_acceleration, payload_acceleration.z());
     ++report.samples;
   }
+
+  // Clearance of each body at the samples. A body whose points move at most `speed`
+  // changes its distance to the solids by at most speed * dt (distance is 1-Lipschitz;
+  // for the cable, every point of the segment moves at most as fast as its faster end).
+  // So after a sample with clearance c, the next (c - floor) / speed seconds cannot go
+  // below floor and are not queried, where floor = max(0, the smallest clearance at every
+  // tenth sample). Every sample below floor, hence every contact and the smallest
+  // clearance of all samples, is still found exactly; with skip_far_samples off every
+  // sample is queried (what the tests compare against).
+  // Speed bounds: the sampled maxima, plus what the sampled maximum acceleration adds
+  // between two samples, plus 5 % and 1 mm/s.
+  const double dt = limits.sample_step;
+  const double payload_speed = 1.05 * (report.max_speed + report.max_acceleration * dt) + 1e-3;
+  const double quadrotor_speed = 1.05 * (quadrotor_speed_max + quadrotor_acceleration_max * dt) + 1e-3;
+  const double cable_speed = std::max(payload_speed, quadrotor_speed);
+  const auto clearances = [&](Tracker& contact, double& min_clearance, double body_speed, auto&& clearance) {
+    double floor = 0.0;
+    if (limits.skip_far_samples) {
+      double coarse_min = kInf;
+      for (size_t k = 0; k < times.size(); k += 10) coarse_min = std::min(coarse_min, clearance(k));
+      floor = std::max(0.0, coarse_min);
+    }
+    double skip_until = -kInf;
+    for (size_t k = 0; k < times.size(); ++k) {
+      const double t = times[k];
+      if (t < skip_until) continue;
+      const double c = clearance(k);
+      ++report.clearance_queries;
+      if (c < 0.0) contact.violated(t, c, c < min_clearance);
+      min_clearance = std::min(min_clearance, c);
+      if (limits.skip_far_samples && c > floor) skip_until = t + (c - floor) / body_speed;
+    }
+  };
+  clearances(payload_contact, report.min_clearance_payload, payload_speed,
+             [&](size_t k) { return world.signed_distance(payload_at[k]) - limits.payload_radius; });
+  clearances(cable_contact, report.min_clearance_cable, cable_speed,
+             [&](size_t k) { return world.segment_clearance(quadrotor_at[k], payload_at[k]); });
+  clearances(quadrotor_contact, report.min_clearance_quadrotor, quadrotor_speed,
+             [&](size_t k) { return world.signed_distance(quadrotor_at[k]) - limits.quadrotor_radius; });
   for (const Tracker* tracker : {&payload_contact, &cable_contact, &quadrotor_contact, &thrust_low, &thrust_high,
                                  &tilt, &speed, &acceleration, &taut}) {
     tracker->report(report.failures);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "autotrans/planner/trajectory_check.hpp"
 
@@ -127,6 +128,52 @@ TEST(TrajectoryCheck, ScenarioLimitsOverrideTheVehicle) {
   CheckLimits bad;
   bad.sample_step = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+// Skipping the clearance queries that cannot be below the smallest clearance changes
+// nothing in the report: random scenes of boxes, cylinders and spheres, random
+// rest-to-rest flights through them (fast ones swing the cable), compared against
+// querying every sample: the same failures (first times, worst values), the same
+// smallest clearances to the last bit, and far fewer queries.
+TEST(TrajectoryCheck, SkippingFarSamplesGivesTheSameReportAsQueryingEverySample) {
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> x(1.0, 7.0), y(-2.0, 2.0), z(0.3, 3.0), size(0.1, 0.6), duration(3.0, 12.0);
+  long queries_skipping = 0, queries_all = 0;
+  int invalid = 0;
+  for (int scene = 0; scene < 60; ++scene) {
+    scenario::Scenario s = open_scene();
+    for (int k = 0; k < 4; ++k) {
+      const Vector3d centre(x(rng), y(rng), z(rng));
+      switch (k % 3) {
+        case 0: s.obstacles.push_back(scenario::AxisAlignedBox{centre, centre + Vector3d::Constant(size(rng))}); break;
+        case 1: s.obstacles.push_back(scenario::Cylinder{centre.head<2>(), 0.5 * size(rng), 0.0, centre.z()}); break;
+        default: s.obstacles.push_back(scenario::Sphere{centre, 0.5 * size(rng)}); break;
+      }
+    }
+    const Vector3d from(0.0, y(rng), 1.0 + 0.5 * z(rng)), to(8.0, y(rng), 1.0 + 0.5 * z(rng));
+    s.start.payload = from;
+    s.goal.payload = to;
+    const scenario::World world(s);
+    const PayloadTrajectory flight = rest_to_rest(from, to, duration(rng));
+    CheckLimits all_samples;
+    all_samples.skip_far_samples = false;
+    const CheckReport skipping = check_trajectory(world, flight, CheckLimits{});
+    const CheckReport every = check_trajectory(world, flight, all_samples);
+    EXPECT_EQ(skipping.failures, every.failures) << "scene " << scene;
+    EXPECT_EQ(skipping.valid, every.valid);
+    EXPECT_EQ(skipping.min_clearance_payload, every.min_clearance_payload) << "scene " << scene;
+    EXPECT_EQ(skipping.min_clearance_cable, every.min_clearance_cable) << "scene " << scene;
+    EXPECT_EQ(skipping.min_clearance_quadrotor, every.min_clearance_quadrotor) << "scene " << scene;
+    EXPECT_EQ(every.clearance_queries, 3 * every.samples);
+    queries_skipping += skipping.clearance_queries;
+    queries_all += every.clearance_queries;
+    invalid += every.valid ? 0 : 1;
+  }
+  EXPECT_GE(invalid, 10);   // contacts were among the cases compared
+  EXPECT_LE(invalid, 50);   // and so were valid flights
+  EXPECT_LT(queries_skipping, queries_all / 3);
+  std::printf("clearance queries: %ld with skipping, %ld without; %d of 60 flights invalid\n", queries_skipping,
+              queries_all, invalid);
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ struct CheckLimits {
   double goal_position_tolerance = 0.05;      // m
   double goal_speed_tolerance = 0.05;         // m/s
   double goal_acceleration_tolerance = 0.1;   // m/s^2
+  // Skip clearance queries at samples that provably cannot be below the smallest
+  // clearance (see check_trajectory); the result is the same as querying every sample.
+  bool skip_far_samples = true;
 
   // The default vehicle with the scenario's limit overrides.
   static CheckLimits for_scenario(const scenario::Scenario& scenario);
@@ -51,6 +54,7 @@ struct CheckReport {
   // One line per kind of failure, with the first time it happened and the worst value.
   std::vector<std::string> failures;
   int samples = 0;
+  int clearance_queries = 0;  // world distance queries made (3 per sample without skipping)
   // Extremes over all samples (what a benchmark table shows).
   double min_clearance_payload = 0, min_clearance_cable = 0, min_clearance_quadrotor = 0;  // m
   double min_thrust = 0, max_thrust = 0;  // N
