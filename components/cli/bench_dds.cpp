@@ -621,17 +621,22 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
     // it), then warm-up and measured round trips, all sent from the callback. A ping
     // without an echo for 200 ms (priming) or 1 s is replaced by a new one from here.
     std::unique_lock<std::mutex> lock(box.mutex);
+    // Stopping the pong (in fail) waits for it; the echo callback must not block on us.
+    const auto bail = [&](const std::string& why) {
+      lock.unlock();
+      return fail(why);
+    };
     box.rtts = &result.rtt_ns;
     box.skipped = 1 + warmup;
     box.wanted = 1 + warmup + samples;
     const auto prime_end = Clock::now() + std::chrono::seconds(10);
     std::chrono::steady_clock::time_point started{};
     while (box.answered < box.wanted) {
-      if (runtime::shutdown_requested()) return lock.unlock(), fail("interrupted");
-      if (!pong.running()) return lock.unlock(), fail("the pong participant exited: " + status_text(pong.status()));
+      if (runtime::shutdown_requested()) return bail("interrupted");
+      if (!pong.running()) return bail("the pong participant exited: " + status_text(pong.status()));
       const uint64_t before = box.answered;
-      if (before == 0 && Clock::now() >= prime_end) return lock.unlock(), fail("no echo came back within 10 s of matching");
-      if (before == 0 && !box.send_locked()) return lock.unlock(), fail("the ping could not be published");
+      if (before == 0 && Clock::now() >= prime_end) return bail("no echo came back within 10 s of matching");
+      if (before == 0 && !box.send_locked()) return bail("the ping could not be published");
       const auto patience = before == 0 ? std::chrono::milliseconds(200) : std::chrono::milliseconds(1000);
       if (box.cv.wait_for(lock, patience, [&] { return box.answered != before; })) {
         if (before == 0) started = Clock::now();
@@ -639,8 +644,8 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
       }
       if (before == 0) continue;  // priming: try again
       if (++result.timeouts >= kMaxTimeouts)
-        return lock.unlock(), fail(std::to_string(result.timeouts) + " samples got no echo within 1 s");
-      if (!box.send_locked()) return lock.unlock(), fail("the ping could not be published");
+        return bail(std::to_string(result.timeouts) + " samples got no echo within 1 s");
+      if (!box.send_locked()) return bail("the ping could not be published");
     }
     result.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   } else {
