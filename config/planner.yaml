@@ -12,7 +12,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
   fallback_input_samples_per_axis: 5  # a second search with this many after "no path" (0: none)
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
-  heuristic_weight: 3.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes
+  heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"
   shot_interval: 3            # expansions between analytic shots to the goal
   shot_retries: 3             # slower shots tried when one breaks only dynamic limits

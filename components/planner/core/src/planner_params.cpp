@@ -112,7 +112,7 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.primitive_duration", 0.25, 0.01, 5.0, "A* motion primitive duration, s")
       .integer("search.input_samples_per_axis", 3, 2, 15, "A* acceleration samples per axis")
       .number("search.lambda_T", 10.0, 0.0, kBig, "A* time weight, m^2/s^4")
-      .number("search.heuristic_weight", 3.0, 1.0, 100.0, "A* heuristic inflation, 1")
+      .number("search.heuristic_weight", 8.0, 1.0, 100.0, "A* heuristic inflation, 1")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
       .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
