@@ -2,6 +2,7 @@
 // values, ray intervals against analytic values, segment minima against dense
 // sampling.
 #include "geometry.hpp"
+#include "sampled_minimum.hpp"
 
 #include <gtest/gtest.h>
 
@@ -139,30 +140,7 @@ TEST(RayInterval, SphereChordTangentAndMiss) {
 
 // ---- Segment minima, against dense sampling ----
 
-// Minimum of a convex g on [0, 1] by dense sampling, refined four times around the
-// best sample (a convex g keeps its minimiser within one step of the best sample):
-// the final step is about 1e-11 in t.
-double sampled_minimum(const std::function<double(double)>& g) {
-  double lo = 0.0, hi = 1.0, best = std::numeric_limits<double>::infinity();
-  constexpr int kSamples = 1000;
-  for (int level = 0; level < 4; ++level) {
-    const double step = (hi - lo) / kSamples;
-    double best_t = lo, best_level = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= kSamples; ++k) {
-      const double t = k == kSamples ? hi : lo + step * k;
-      const double value = g(t);
-      if (value < best_level) {
-        best_level = value;
-        best_t = t;
-      }
-    }
-    best = std::min(best, best_level);
-    const double new_lo = std::max(lo, best_t - step), new_hi = std::min(hi, best_t + step);
-    lo = new_lo;
-    hi = new_hi;
-  }
-  return best;
-}
+using test_support::sampled_minimum;
 
 struct SegmentCase {
   Vector3d a, b;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "geometry.hpp"
+#include "sampled_minimum.hpp"
 
 namespace autotrans::scenario {
 namespace {
@@ -82,29 +83,7 @@ double ref_signed_distance(const Scenario& s, const Vector3d& p) {
   return best;
 }
 
-// Minimum of g on [0, 1] by dense sampling (1001 points), refined four times around
-// the best sample: exact to ~1e-11 in t for a convex or concave g.
-double sampled_minimum(const std::function<double(double)>& g) {
-  double lo = 0.0, hi = 1.0, best = kInf;
-  constexpr int kSamples = 1000;
-  for (int level = 0; level < 4; ++level) {
-    const double step = (hi - lo) / kSamples;
-    double best_t = lo, best_level = kInf;
-    for (int k = 0; k <= kSamples; ++k) {
-      const double t = k == kSamples ? hi : lo + step * k;
-      const double value = g(t);
-      if (value < best_level) {
-        best_level = value;
-        best_t = t;
-      }
-    }
-    best = std::min(best, best_level);
-    const double new_lo = std::max(lo, best_t - step), new_hi = std::min(hi, best_t + step);
-    lo = new_lo;
-    hi = new_hi;
-  }
-  return best;
-}
+using test_support::sampled_minimum;
 
 // Each solid's sd is convex along a segment (the bounds' is concave), so sample each
 // separately and take the minimum.
