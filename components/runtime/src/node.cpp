@@ -192,18 +192,8 @@ Topic* Node::topic_for(const std::string& name, TypeSupport type) {
   return topic;
 }
 
-// Data sharing: Fast DDS's delivery through a writer's shared-memory pool to readers of
-// the same host, automatic for fixed-size types when both sides allow it. It is shared
-// memory, so off with transport udp; and off in lockstep, where a keep-last pool slot
-// can be reused before a reader took its sample, which a reproducible run must never see
-// (conformance_lockstep compares two runs bit for bit).
-bool Node::data_sharing(QosProfile profile) const {
-  return options_.transport != "udp" && !options_.lockstep && profile != QosProfile::Lockstep;
-}
-
 DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosProfile profile) {
-  DataWriterQos qos = writer_qos(profile, options_.lockstep);
-  if (!data_sharing(profile)) qos.data_sharing().off();
+  const DataWriterQos qos = writer_qos(profile, options_.lockstep, options_.transport != "udp");
   DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), qos);
   if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'");
   return writer;
@@ -215,8 +205,7 @@ DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosP
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
     subscribed_topics_[topic]++;
   }
-  DataReaderQos qos = reader_qos(profile, options_.lockstep);
-  if (!data_sharing(profile)) qos.data_sharing().off();
+  const DataReaderQos qos = reader_qos(profile, options_.lockstep, options_.transport != "udp");
   DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), qos, listener, StatusMask::data_available());
   if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'");
   return reader;

@@ -47,11 +47,16 @@ Policy policy_of(QosProfile profile, bool lockstep) {
   return policy;
 }
 
+bool data_sharing(QosProfile profile, bool lockstep, bool shared_memory) {
+  return shared_memory && !lockstep && profile != QosProfile::Lockstep;
+}
+
 }  // namespace
 
-DataWriterQos writer_qos(QosProfile profile, bool lockstep) {
+DataWriterQos writer_qos(QosProfile profile, bool lockstep, bool shared_memory) {
   const Policy policy = policy_of(profile, lockstep);
   DataWriterQos qos = DATAWRITER_QOS_DEFAULT;
+  if (!data_sharing(profile, lockstep, shared_memory)) qos.data_sharing().off();
   qos.reliability().kind = policy.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = policy.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
   qos.history().kind = KEEP_LAST_HISTORY_QOS;
@@ -71,9 +76,10 @@ DataWriterQos writer_qos(QosProfile profile, bool lockstep) {
   return qos;
 }
 
-DataReaderQos reader_qos(QosProfile profile, bool lockstep) {
+DataReaderQos reader_qos(QosProfile profile, bool lockstep, bool shared_memory) {
   const Policy policy = policy_of(profile, lockstep);
   DataReaderQos qos = DATAREADER_QOS_DEFAULT;
+  if (!data_sharing(profile, lockstep, shared_memory)) qos.data_sharing().off();
   qos.reliability().kind = policy.reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = policy.transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
   qos.history().kind = KEEP_LAST_HISTORY_QOS;

@@ -61,3 +61,21 @@ TEST(MessageYaml, ErrorsNameFieldAndLine) {
   from_yaml("state: PARTICIPANT_DEGRADED", "t", heartbeat);
   EXPECT_EQ(heartbeat.state(), msg::PARTICIPANT_DEGRADED);
 }
+
+// header.frame_id is a bounded string<63>: 63 bytes are kept, 64 are refused with the
+// field path and the length, never cut short.
+TEST(MessageYaml, BoundedFrameIdIsRefusedWhenTooLong) {
+  msg::VehicleState state;
+  const std::string longest(63, 'f');
+  from_yaml("header: {frame_id: " + longest + "}\n", "test", state);
+  EXPECT_EQ(state.header().frame_id().to_string(), longest);
+  try {
+    from_yaml("header: {frame_id: " + longest + "g}\n", "state.yaml", state);
+    FAIL() << "a 64-byte frame_id was accepted";
+  } catch (const ConfigError& error) {
+    const std::string text = error.what();
+    EXPECT_NE(text.find("at most 63 bytes, got 64"), std::string::npos) << text;
+    EXPECT_EQ(error.key(), "header.frame_id");
+  }
+  EXPECT_EQ(state.header().frame_id().to_string(), longest);  // unchanged by the refusal
+}

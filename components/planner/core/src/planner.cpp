@@ -99,20 +99,19 @@ const char* to_string(Backend backend) {
   return backend == Backend::kIpopt ? "ipopt" : "lbfgs";
 }
 
-KinodynamicAstarResult search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
-                                   const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
-                                   const Eigen::Vector3d& goal, const DistanceField& field, bool* used_fallback) {
-  if (used_fallback) *used_fallback = false;
-  KinodynamicAstarResult path = KinodynamicAstar(search).search(start_position, start_velocity, goal, field);
-  if (path.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0) return path;
+SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
+                       const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
+                       const Eigen::Vector3d& goal, const DistanceField& field) {
+  SeedSearch seed{KinodynamicAstar(search).search(start_position, start_velocity, goal, field), false};
+  if (seed.search.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0) return seed;
   // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
   KinodynamicAstarParams fine = search;
   fine.input_samples_per_axis = params.fallback_input_samples_per_axis;
-  const int coarse_expansions = path.expansions;
-  path = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
-  path.expansions += coarse_expansions;
-  if (used_fallback) *used_fallback = true;
-  return path;
+  const int coarse_expansions = seed.search.expansions;
+  seed.search = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
+  seed.search.expansions += coarse_expansions;
+  seed.used_fallback = true;
+  return seed;
 }
 
 int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback) {
@@ -195,10 +194,9 @@ PlanOutcome Planner::plan(Backend backend) {
   // Front end.
   PlannerSettings settings = planner_settings(params_, problem);
   KinodynamicAstarParams& search = settings.search;
-  bool used_fallback = false;
-  const KinodynamicAstarResult path =
-      search_seed(params_, search, problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload,
-                  DistanceFieldRef<Esdf>(*esdf_), &used_fallback);
+  const SeedSearch seed_search = search_seed(params_, search, problem.start.payload, Eigen::Vector3d::Zero(),
+                                             problem.goal.payload, DistanceFieldRef<Esdf>(*esdf_));
+  const KinodynamicAstarResult& path = seed_search.search;
   file.stats["time_ms.frontend"] = milliseconds_since(start);
   file.stats["expansions"] = path.expansions;
   if (path.status == SearchStatus::kStartInCollision) {
@@ -213,7 +211,7 @@ PlanOutcome Planner::plan(Backend backend) {
 
   // Back end: MINCO seed from the path, both ends at rest.
   const Clock::time_point backend_start = Clock::now();
-  const int pieces = seed_piece_count(params_, path.path, used_fallback);
+  const int pieces = seed_piece_count(params_, path.path, seed_search.used_fallback);
   const MincoSeed resampled = resample_for_minco(path.path, pieces);
   OptimizationSeed seed;
   seed.head.col(0) = problem.start.payload;

@@ -110,13 +110,11 @@ TEST(Planner, GapFamilyScenesThatNeedTheFallbackPlanAndPassTheCheck) {
     const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, index);
     const scenario::World world(problem);
     const Esdf esdf(world, problem.bounds.min, problem.bounds.max, config().esdf);
-    PlannerSettings settings = planner_settings(config(), problem);
-    bool used_fallback = false;
-    const KinodynamicAstarResult path = search_seed(config(), settings.search, problem.start.payload,
-                                                    Eigen::Vector3d::Zero(), problem.goal.payload,
-                                                    DistanceFieldRef<Esdf>(esdf), &used_fallback);
-    ASSERT_TRUE(path.ok()) << problem.name << ": " << path.message;
-    EXPECT_TRUE(used_fallback) << problem.name;
+    const PlannerSettings settings = planner_settings(config(), problem);
+    const SeedSearch seed = search_seed(config(), settings.search, problem.start.payload, Eigen::Vector3d::Zero(),
+                                        problem.goal.payload, DistanceFieldRef<Esdf>(esdf));
+    ASSERT_TRUE(seed.search.ok()) << problem.name << ": " << seed.search.message;
+    EXPECT_TRUE(seed.used_fallback) << problem.name;
     expect_success(problem);
   }
 }

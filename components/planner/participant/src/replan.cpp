@@ -92,16 +92,15 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   Eigen::Vector3d search_velocity = request.head.col(1);
   const double speed = search_velocity.norm();
   if (speed > 0.99 * settings.search.v_max) search_velocity *= 0.99 * settings.search.v_max / speed;
-  bool used_fallback = false;
-  const KinodynamicAstarResult path =
-      search_seed(params, settings.search, head_position, search_velocity, request.goal, DistanceFieldRef<Esdf>(esdf),
-                  &used_fallback);
+  const SeedSearch seed_search =
+      search_seed(params, settings.search, head_position, search_velocity, request.goal, DistanceFieldRef<Esdf>(esdf));
+  const KinodynamicAstarResult& path = seed_search.search;
   file.stats["time_ms.frontend"] = ms_since(start);
   file.stats["expansions"] = path.expansions;
   if (!path.ok()) return fail(std::string("no path from the current state: ") + to_string(path.status) + ": " + path.message);
 
   const Clock::time_point backend_start = Clock::now();
-  const int pieces = seed_piece_count(params, path.path, used_fallback);
+  const int pieces = seed_piece_count(params, path.path, seed_search.used_fallback);
   const MincoSeed resampled = resample_for_minco(path.path, pieces);
   OptimizationSeed seed;
   seed.head = request.head;

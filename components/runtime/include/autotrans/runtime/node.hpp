@@ -245,7 +245,6 @@ class Node {
   eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     QosProfile profile,
                                                     eprosima::fastdds::dds::DataReaderListener* listener);
-  bool data_sharing(QosProfile profile) const;
   void spin_wall();
   void spin_sim();
   void heartbeat_loop();

@@ -23,7 +23,13 @@ std::optional<QosProfile> qos_from_string(const std::string& name);
 
 // In lockstep mode every profile is made reliable and transient local: a lost
 // sample would stall a step.
-eprosima::fastdds::dds::DataWriterQos writer_qos(QosProfile profile, bool lockstep);
-eprosima::fastdds::dds::DataReaderQos reader_qos(QosProfile profile, bool lockstep);
+//
+// Data sharing (Fast DDS's delivery through a writer's shared-memory pool to readers
+// of the same host, automatic for fixed-size types when both sides allow it) is on
+// unless shared_memory is false (transport udp) or in lockstep, where a keep-last pool
+// slot can be reused before a reader took its sample, which a reproducible run must
+// never see (conformance_lockstep compares two runs bit for bit).
+eprosima::fastdds::dds::DataWriterQos writer_qos(QosProfile profile, bool lockstep, bool shared_memory = true);
+eprosima::fastdds::dds::DataReaderQos reader_qos(QosProfile profile, bool lockstep, bool shared_memory = true);
 
 }  // namespace autotrans::runtime

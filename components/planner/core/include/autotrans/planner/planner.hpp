@@ -97,12 +97,14 @@ struct PlannerSettings {
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem);
 
 // The front end's seed: the search with the configured input grid, then, after "no
-// path", the search with fallback_input_samples_per_axis. `expansions` counts both;
-// `used_fallback` says whether the second search ran.
-KinodynamicAstarResult search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
-                                   const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
-                                   const Eigen::Vector3d& goal, const DistanceField& field,
-                                   bool* used_fallback = nullptr);
+// path", the search with fallback_input_samples_per_axis (`expansions` counts both).
+struct SeedSearch {
+  KinodynamicAstarResult search;
+  bool used_fallback = false;  // the second search ran
+};
+SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
+                       const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
+                       const Eigen::Vector3d& goal, const DistanceField& field);
 
 // MINCO piece count of a seed path: ceil(duration / target piece duration), clamped.
 int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback);

@@ -1,0 +1,27 @@
+// QoS profiles: data sharing is allowed (AUTO) only with shared memory and outside
+// lockstep, for writers and readers alike.
+#include "autotrans/runtime/qos.hpp"
+
+#include <gtest/gtest.h>
+
+namespace autotrans::runtime {
+namespace {
+
+using eprosima::fastdds::dds::AUTO;
+using eprosima::fastdds::dds::OFF;
+
+TEST(Qos, DataSharingOnlyWithSharedMemoryAndOutsideLockstep) {
+  for (QosProfile profile : {QosProfile::Sensor, QosProfile::Command, QosProfile::Latched, QosProfile::Status}) {
+    EXPECT_EQ(writer_qos(profile, false, true).data_sharing().kind(), AUTO) << to_string(profile);
+    EXPECT_EQ(reader_qos(profile, false, true).data_sharing().kind(), AUTO) << to_string(profile);
+    EXPECT_EQ(writer_qos(profile, false, false).data_sharing().kind(), OFF) << to_string(profile);
+    EXPECT_EQ(reader_qos(profile, false, false).data_sharing().kind(), OFF) << to_string(profile);
+    EXPECT_EQ(writer_qos(profile, true, true).data_sharing().kind(), OFF) << to_string(profile);
+    EXPECT_EQ(reader_qos(profile, true, true).data_sharing().kind(), OFF) << to_string(profile);
+  }
+  EXPECT_EQ(writer_qos(QosProfile::Lockstep, false, true).data_sharing().kind(), OFF);
+  EXPECT_EQ(reader_qos(QosProfile::Lockstep, false, true).data_sharing().kind(), OFF);
+}
+
+}  // namespace
+}  // namespace autotrans::runtime
