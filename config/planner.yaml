@@ -11,6 +11,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   primitive_duration: 0.25    # constant-acceleration primitive, s
   input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
   fallback_input_samples_per_axis: 5  # a second search with this many after "no path" (0: none)
+  fallback_after_expansions: 600  # budget of the first search when a fallback follows
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
   heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"
@@ -19,9 +20,12 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   shot_slowdown: 1.5          # duration factor of each slower shot
   safety_margin: 0.05         # clearance demanded beyond each bubble, m (0.1 leaves low slots no seed)
   check_spacing: 0.05         # largest body motion between collision samples, m (< 2 safety_margin)
-pieces:                       # MINCO piece count = ceil(path duration / target_duration), clamped
-  target_duration: 1.0        # s
-  target_duration_after_fallback: 0.7  # s, when the seed needed the fallback search (quick changes of lean)
+pieces:                       # MINCO pieces of the seed: short near solids, long in free space (count clamped)
+  target_duration: 1.0        # s, longest piece where the hanging system is within near_clearance of a solid
+  target_duration_after_fallback: 0.7  # s, the same when the seed needed the fallback search (quick changes of lean)
+  free_space_duration: 2.0    # s, longest piece elsewhere
+  near_clearance: 0.5         # m, whole-body surface clearance below which target_duration applies
+  near_clearance_after_fallback: 2.0  # m, the same for target_duration_after_fallback (a swing is set up early)
   min: 2
   max: 40
 cost:                         # the optimiser's cost (paper eq. (23))

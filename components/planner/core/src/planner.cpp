@@ -102,7 +102,11 @@ const char* to_string(Backend backend) {
 SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
                        const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
                        const Eigen::Vector3d& goal, const DistanceField& field) {
-  SeedSearch seed{KinodynamicAstar(search).search(start_position, start_velocity, goal, field), false};
+  KinodynamicAstarParams coarse = search;
+  if (params.fallback_input_samples_per_axis > 0) {
+    coarse.max_expansions = std::min(search.max_expansions, params.fallback_after_expansions);
+  }
+  SeedSearch seed{KinodynamicAstar(coarse).search(start_position, start_velocity, goal, field), false};
   if (seed.search.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0) return seed;
   // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
   KinodynamicAstarParams fine = search;
@@ -114,9 +118,12 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
   return seed;
 }
 
-int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback) {
-  const double target = used_fallback ? params.target_piece_duration_after_fallback : params.target_piece_duration;
-  return std::clamp(piece_count_for_duration(path, target), params.min_pieces, params.max_pieces);
+PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fallback) {
+  return {.near_duration = used_fallback ? params.target_piece_duration_after_fallback : params.target_piece_duration,
+          .free_duration = params.free_piece_duration,
+          .near_clearance = used_fallback ? params.near_clearance_after_fallback : params.near_clearance,
+          .min_pieces = params.min_pieces,
+          .max_pieces = params.max_pieces};
 }
 
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem) {
@@ -211,8 +218,10 @@ PlanOutcome Planner::plan(Backend backend) {
 
   // Back end: MINCO seed from the path, both ends at rest.
   const Clock::time_point backend_start = Clock::now();
-  const int pieces = seed_piece_count(params_, path.path, seed_search.used_fallback);
-  const MincoSeed resampled = resample_for_minco(path.path, pieces);
+  const MincoSeed resampled =
+      allocate_minco_seed(path.path, seed_piece_allocation(params_, seed_search.used_fallback),
+                          WholeBodyBubbles(search.cable_length, search.payload_radius, search.quadrotor_radius, search.cable_bubble_radius), search.gravity, DistanceFieldRef<Esdf>(*esdf_));
+  const int pieces = static_cast<int>(resampled.durations.size());
   OptimizationSeed seed;
   seed.head.col(0) = problem.start.payload;
   seed.tail.col(0) = problem.goal.payload;

@@ -1,6 +1,7 @@
 // PlannerParams: the schema of config/planner.yaml, the conversion of its values, and
 // validation. The schema's defaults are the struct's defaults (PlannerParams() reads them),
 // and the planner test asserts that config/planner.yaml repeats them exactly.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -49,6 +50,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   a.check_spacing = p.number("search.check_spacing");
   a.cable_bubble_radius = p.number("cost.cable_bubble_radius");
   out.fallback_input_samples_per_axis = integer(p, "search.fallback_input_samples_per_axis");
+  out.fallback_after_expansions = integer(p, "search.fallback_after_expansions");
   if (!(a.check_spacing < 2.0 * a.safety_margin)) {
     throw runtime::ConfigError(p.origin("search.check_spacing"), 0, "search.check_spacing",
                                "must be below 2 * search.safety_margin");
@@ -56,6 +58,13 @@ void fill(const runtime::Params& p, PlannerParams& out) {
 
   out.target_piece_duration = p.number("pieces.target_duration");
   out.target_piece_duration_after_fallback = p.number("pieces.target_duration_after_fallback");
+  out.free_piece_duration = p.number("pieces.free_space_duration");
+  out.near_clearance = p.number("pieces.near_clearance");
+  out.near_clearance_after_fallback = p.number("pieces.near_clearance_after_fallback");
+  if (out.free_piece_duration < std::max(out.target_piece_duration, out.target_piece_duration_after_fallback)) {
+    throw runtime::ConfigError(p.origin("pieces.free_space_duration"), 0, "pieces.free_space_duration",
+                               "must be >= pieces.target_duration and pieces.target_duration_after_fallback");
+  }
   out.min_pieces = integer(p, "pieces.min");
   out.max_pieces = integer(p, "pieces.max");
   if (out.min_pieces > out.max_pieces) {
@@ -113,6 +122,8 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("search.input_samples_per_axis", 3, 2, 15, "A* acceleration samples per axis")
       .number("search.lambda_T", 10.0, 0.0, kBig, "A* time weight, m^2/s^4")
       .number("search.heuristic_weight", 8.0, 1.0, 100.0, "A* heuristic inflation, 1")
+      .integer("search.fallback_after_expansions", 600, 1, 100000000,
+               "first-search budget when a fallback follows")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
       .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
@@ -125,6 +136,12 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("pieces.target_duration", 1.0, 0.01, 100.0, "MINCO piece duration aimed at, s")
       .number("pieces.target_duration_after_fallback", 0.7, 0.01, 100.0,
               "the same when the seed came from the fallback search, s")
+      .number("pieces.free_space_duration", 2.0, 0.01, 100.0,
+              "MINCO piece duration aimed at away from solids, s")
+      .number("pieces.near_clearance", 0.5, 0.0, 100.0,
+              "whole-body clearance below which pieces.target_duration applies, m")
+      .number("pieces.near_clearance_after_fallback", 2.0, 0.0, 100.0,
+              "the same for pieces.target_duration_after_fallback, m")
       .integer("pieces.min", 2, 1, 10000, "fewest MINCO pieces")
       .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
       .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")
@@ -182,6 +199,12 @@ void PlannerParams::validate() const {
   esdf.validate();
   require(std::isfinite(target_piece_duration) && target_piece_duration > 0.0,
           "target_piece_duration", "finite and > 0");
+  require(std::isfinite(free_piece_duration) &&
+              free_piece_duration >= std::max(target_piece_duration, target_piece_duration_after_fallback),
+          "free_piece_duration", ">= target_piece_duration and target_piece_duration_after_fallback");
+  require(std::isfinite(near_clearance) && near_clearance >= 0.0, "near_clearance", "finite and >= 0");
+  require(std::isfinite(near_clearance_after_fallback) && near_clearance_after_fallback >= 0.0,
+          "near_clearance_after_fallback", "finite and >= 0");
   require(fallback_input_samples_per_axis == 0 || fallback_input_samples_per_axis >= 2,
           "fallback_input_samples_per_axis", "0 or >= 2");
   require(min_pieces >= 1 && max_pieces >= min_pieces, "min_pieces", ">= 1 and <= max_pieces");

@@ -87,19 +87,21 @@ TEST(Planner, LowHorizontalSlotWithRaisedAccelerationLimitPlansAndPassesTheCheck
   expect_success(s);
 }
 
-// Seeds from the fallback search are cut into shorter pieces (0.7 s instead of 1 s).
-TEST(Planner, SeedPieceCountIsDenserAfterTheFallbackSearch) {
+// Seeds from the fallback search get shorter pieces near solids (0.7 s instead of 1 s),
+// starting farther out (2 m of whole-body clearance instead of 0.5 m); in free space both
+// get 2 s pieces.
+TEST(Planner, SeedPieceAllocationIsDenserAfterTheFallbackSearch) {
   const PlannerParams params = config();
-  ASSERT_DOUBLE_EQ(params.target_piece_duration, 1.0);
-  ASSERT_DOUBLE_EQ(params.target_piece_duration_after_fallback, 0.7);
-  KinodynamicPath path;
-  path.segments.push_back(CubicSegment::constant_acceleration(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                                              Eigen::Vector3d(1.0, 0.0, 0.0), 3.5));
-  EXPECT_EQ(seed_piece_count(params, path, false), 4);  // ceil(3.5 / 1.0)
-  EXPECT_EQ(seed_piece_count(params, path, true), 5);   // ceil(3.5 / 0.7)
-  path.segments.back() = CubicSegment::constant_acceleration(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                                             Eigen::Vector3d(1.0, 0.0, 0.0), 100.0);
-  EXPECT_EQ(seed_piece_count(params, path, true), params.max_pieces);
+  const PieceAllocation coarse = seed_piece_allocation(params, false), fine = seed_piece_allocation(params, true);
+  EXPECT_DOUBLE_EQ(coarse.near_duration, 1.0);
+  EXPECT_DOUBLE_EQ(fine.near_duration, 0.7);
+  EXPECT_DOUBLE_EQ(coarse.near_clearance, 0.5);
+  EXPECT_DOUBLE_EQ(fine.near_clearance, 2.0);
+  for (const PieceAllocation& a : {coarse, fine}) {
+    EXPECT_DOUBLE_EQ(a.free_duration, 2.0);
+    EXPECT_EQ(a.min_pieces, params.min_pieces);
+    EXPECT_EQ(a.max_pieces, params.max_pieces);
+  }
 }
 
 // The two scenes of the benchmark's gap family (seed 1) that failed with 1 s pieces: the

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "autotrans/planner/esdf.hpp"
@@ -143,6 +144,28 @@ TEST(EsdfQuery, InvalidParametersAndGridsThrow) {
   flat.reset(Vector3d::Zero(), 0.1, Vector3i(4, 1, 4));
   EXPECT_THROW(Esdf(flat, {0.1, 1.0}), std::invalid_argument);
   EXPECT_THROW(EsdfParams({-0.1, 1.0}).validate(), std::invalid_argument);
+}
+
+// Esdf::kLipschitzBound (1 + sqrt(3)) bounds the slope between any two points: random
+// pairs up to 1 m apart inside and around a random grid (also outside its box of centres),
+// plus pairs 1e-4 m apart where the interpolant is steepest.
+TEST(EsdfQuery, LipschitzBoundHoldsEverywhere) {
+  const OccupancyGrid grid = random_grid(Vector3i(12, 9, 7), 0.3, 41);
+  const Esdf esdf(grid, EsdfParams{0.2, 3.0});
+  std::mt19937 rng(43);
+  std::uniform_real_distribution<double> x(-1.2, 2.8), y(-0.8, 2.9), z(0.0, 3.2), unit(-1.0, 1.0);
+  double steepest = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const Vector3d p(x(rng), y(rng), z(rng));
+    const double length = (k % 2 == 0) ? 1e-4 : 1.0;
+    const Vector3d q = p + length * Vector3d(unit(rng), unit(rng), unit(rng));
+    const double distance = (p - q).norm();
+    if (distance == 0.0) continue;
+    steepest = std::max(steepest, std::abs(esdf.distance(p) - esdf.distance(q)) / distance);
+  }
+  EXPECT_LE(steepest, Esdf::kLipschitzBound);
+  EXPECT_GT(steepest, 1.0);  // the bound is not vacuous: the interpolant is steeper than 1
+  std::printf("steepest measured slope %.4f (bound %.4f)\n", steepest, Esdf::kLipschitzBound);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
+
+#include "analytic_fields.hpp"
 
 namespace autotrans::planner {
 namespace {
@@ -53,6 +56,59 @@ TEST(KinodynamicPath, MincoSeedSamplesEqualPiecesOnThePath) {
   EXPECT_LT(seed.end_state.col(1).norm(), 1e-12);
   EXPECT_THROW((void)resample_for_minco(path, 0), std::invalid_argument);
   EXPECT_THROW((void)resample_for_minco(KinodynamicPath{}, 3), std::invalid_argument);
+}
+
+// A 20 m pass at 2 m/s through a wall across x = 10 (0.2 m thick). The cable hangs
+// (a = 0), so the worst surface clearance is the quadrotor sphere's, |x - 10| - 0.1 - r_Q,
+// and the system is "near" (clearance < 1 m) for |x - 10| < 1.28 m: 1.28 s of the 10 s.
+// Density 1/0.5 there and 1/2 elsewhere: N = 1.28 / 0.5 + 8.72 / 2 = 6.92, so 7 pieces.
+TEST(KinodynamicPath, AllocatedPiecesAreShortNearSolidsAndLongInFreeSpace) {
+  KinodynamicPath path;
+  path.segments.push_back(CubicSegment::constant_acceleration({0, 0, 1}, {2, 0, 0}, {0, 0, 0}, 10.0));
+  const WholeBodyBubbles bubbles(0.668, 0.12, 0.18, 0.05);
+  test::AnalyticField wall;
+  wall.add_box({9.9, -50, -50}, {10.1, 50, 50});
+  const PieceAllocation allocation{.near_duration = 0.5, .free_duration = 2.0, .near_clearance = 1.0,
+                                   .min_pieces = 1, .max_pieces = 40};
+  const MincoSeed seed = allocate_minco_seed(path, allocation, bubbles, 9.81, DistanceFieldRef(wall));
+  ASSERT_EQ(seed.durations.size(), 7);
+  ASSERT_EQ(seed.intermediate_points.cols(), 6);
+  EXPECT_NEAR(seed.durations.sum(), 10.0, 1e-12);
+  const double near_begin = (10.0 - 1.28) / 2.0, near_end = (10.0 + 1.28) / 2.0;  // s
+  double begin = 0.0;
+  for (int k = 0; k < 7; ++k) {
+    const double end = begin + seed.durations(k);
+    const bool overlaps_near = end > near_begin && begin < near_end;
+    // A piece gets at most one unit of density: <= 0.5 s if it lies inside the near
+    // span, <= 2 s outside it (0.02 s sampling of the clearance allows 0.03 s).
+    if (begin >= near_begin - 0.02 && end <= near_end + 0.02) EXPECT_LE(seed.durations(k), 0.5 + 1e-9) << k;
+    EXPECT_LE(seed.durations(k), overlaps_near ? 2.0 : 2.0 + 1e-9) << k;
+    EXPECT_GT(seed.durations(k), 0.4) << k;  // N / M = 0.989: every piece holds ~1 unit
+    if (k > 0) EXPECT_LT((seed.intermediate_points.col(k - 1) - path.position(begin)).norm(), 1e-12);
+    begin = end;
+  }
+  // The near span holds 1.28 / 0.5 = 2.56 units: at least two pieces start inside it.
+  int starts_inside = 0;
+  begin = 0.0;
+  for (int k = 0; k < 7; ++k) {
+    if (begin >= near_begin && begin <= near_end) ++starts_inside;
+    begin += seed.durations(k);
+  }
+  EXPECT_GE(starts_inside, 2);
+  EXPECT_LT((seed.end_state.col(0) - Eigen::Vector3d(20, 0, 1)).norm(), 1e-12);
+
+  // Without solids nearby every piece is free: ceil(10 / 2) = 5 equal pieces.
+  test::AnalyticField far_away;
+  far_away.add_box({100, 100, 100}, {101, 101, 101});
+  const MincoSeed free_seed = allocate_minco_seed(path, allocation, bubbles, 9.81, DistanceFieldRef(far_away));
+  ASSERT_EQ(free_seed.durations.size(), 5);
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(free_seed.durations(k), 2.0, 1e-9);
+  // The clamp wins over the density.
+  PieceAllocation clamped = allocation;
+  clamped.min_pieces = clamped.max_pieces = 3;
+  EXPECT_EQ(allocate_minco_seed(path, clamped, bubbles, 9.81, DistanceFieldRef(wall)).durations.size(), 3);
+  clamped.free_duration = 0.1;  // below near_duration
+  EXPECT_THROW((void)allocate_minco_seed(path, clamped, bubbles, 9.81, DistanceFieldRef(wall)), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "autotrans/planner/trajectory_cost.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -46,8 +48,15 @@ TrajectoryCost::TrajectoryCost(const TrajectoryCostParams& params, const Clearan
       feasibility_(params.system, params.limits, params.feasibility) {
   const WholeBodyBubbles layout(params.system.cable_length, params.payload_radius,
                                 params.quadrotor_radius, params.cable_bubble_radius);
+  const double lipschitz = field.lipschitz_bound();
+  skipping_ = std::isfinite(lipschitz);
+  const double half_length = 0.5 * params.system.cable_length;
   for (const WholeBodyBubbles::Bubble& bubble : layout.bubbles()) {
-    bubbles_.push_back({bubble, bubble.radius + params.safety_margin});
+    const double required = bubble.radius + params.safety_margin;
+    const double skip_above =
+        skipping_ ? required + lipschitz * std::abs(bubble.distance_from_payload - half_length)
+                  : std::numeric_limits<double>::infinity();
+    bubbles_.push_back({bubble, required, skip_above});
   }
 }
 
@@ -156,7 +165,13 @@ double TrajectoryCost::sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d*
   Eigen::Vector3d by_cable_fraction = Eigen::Vector3d::Zero();  // sum_b (d_b / l) dg/dc_b
   Eigen::Vector3d field_gradient;
   collision = 0.0;
+  // Bubbles provably clear from the cable midpoint's clearance (header: Skipping).
+  double midpoint_clearance = -std::numeric_limits<double>::infinity();
+  if (skipping_) {
+    midpoint_clearance = field_.distance(z[0] - (0.5 * params_.system.cable_length) * rho, field_gradient);
+  }
   for (const Bubble& bubble : bubbles_) {
+    if (midpoint_clearance >= bubble.skip_above) continue;
     const Eigen::Vector3d centre = WholeBodyBubbles::centre(bubble.shape, z[0], rho);
     const double clearance = field_.distance(centre, field_gradient);
     const SmoothedL1 phi =

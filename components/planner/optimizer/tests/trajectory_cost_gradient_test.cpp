@@ -98,17 +98,68 @@ TEST(TrajectoryCostGradient, EachTermAloneMatchesCentralDifferences) {
   }
 }
 
-// The same with the ESDF of boxes (trilinear interpolant, C0 gradient across voxel faces:
-// a difference step of 1e-6 m rarely straddles a face; the seeds are fixed).
-TEST(TrajectoryCostGradient, FullCostWithAnEsdfOfBoxesMatchesCentralDifferences) {
+scenario::Scenario three_boxes(double half_width = 3.0, double height = 4.0) {
   scenario::Scenario problem;
   problem.name = "gradient";
-  problem.bounds = {Eigen::Vector3d(-2.0, -3.0, 0.0), Eigen::Vector3d(12.0, 3.0, 4.0)};
+  problem.bounds = {Eigen::Vector3d(-2.0, -half_width, 0.0), Eigen::Vector3d(12.0, half_width, height)};
   problem.start.payload = Eigen::Vector3d(0.0, 0.0, 1.5);
   problem.goal.payload = Eigen::Vector3d(9.0, 0.0, 1.5);
   problem.obstacles.push_back(scenario::AxisAlignedBox{{1.3, 0.25, 0.0}, {1.8, 1.0, 4.0}});
   problem.obstacles.push_back(scenario::AxisAlignedBox{{3.0, -1.0, 2.1}, {4.0, 1.0, 2.6}});
   problem.obstacles.push_back(scenario::AxisAlignedBox{{5.5, -0.9, 0.0}, {6.2, -0.15, 3.0}});
+  return problem;
+}
+
+// The ESDF, counting queries, with its Lipschitz bound declared or hidden (no skipping).
+class CountingField final : public ClearanceField {
+ public:
+  CountingField(const Esdf& esdf, bool declare_bound) : esdf_(esdf), declare_bound_(declare_bound) {}
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d& gradient) const override {
+    ++queries;
+    return esdf_.distance(p, gradient);
+  }
+  double lipschitz_bound() const override {
+    return declare_bound_ ? Esdf::kLipschitzBound : ClearanceField::lipschitz_bound();
+  }
+  mutable long queries = 0;
+
+ private:
+  const Esdf& esdf_;
+  bool declare_bound_;
+};
+
+// Skipping bubbles that the cable midpoint's clearance proves clear changes nothing: the
+// same cost and gradient to the last bit, with far fewer field queries (random seeds,
+// boxes near some pieces only, the bounds' walls 6 m away).
+TEST(TrajectoryCostGradient, SkippingProvablyClearBubblesIsExact) {
+  const scenario::Scenario problem = three_boxes(6.0, 6.0);
+  const scenario::World world(problem);
+  const Esdf esdf(world, problem.bounds.min, problem.bounds.max, EsdfParams{0.1, 3.0});
+  const CountingField every(esdf, false);
+  const CountingField skipping(esdf, true);
+  EXPECT_EQ(ClearanceFieldRef<Esdf>(esdf).lipschitz_bound(), Esdf::kLipschitzBound);
+  TrajectoryCostParams params = active_params();
+  for (int pieces : {2, 4, 6}) {
+    for (unsigned trial = 0; trial < 5; ++trial) {
+      const OptimizationSeed seed = random_seed(pieces, 900 + 10 * pieces + trial);
+      TrajectoryCost reference(params, every), fast(params, skipping);
+      for (TrajectoryCost* cost : {&reference, &fast}) cost->set_boundary(seed.head, seed.tail, pieces);
+      Eigen::VectorXd x, gradient_reference, gradient_fast;
+      reference.pack(seed.points, seed.durations, x);
+      const double value_reference = reference(x, gradient_reference);
+      const double value_fast = fast(x, gradient_fast);
+      EXPECT_EQ(value_reference, value_fast) << pieces << " " << trial;
+      EXPECT_EQ(reference.breakdown().collision, fast.breakdown().collision);
+      EXPECT_EQ((gradient_reference - gradient_fast).cwiseAbs().maxCoeff(), 0.0) << pieces << " " << trial;
+    }
+  }
+  EXPECT_LT(10 * skipping.queries, 9 * every.queries);  // at least a tenth saved (26 % measured)
+}
+
+// The same with the ESDF of boxes (trilinear interpolant, C0 gradient across voxel faces:
+// a difference step of 1e-6 m rarely straddles a face; the seeds are fixed).
+TEST(TrajectoryCostGradient, FullCostWithAnEsdfOfBoxesMatchesCentralDifferences) {
+  const scenario::Scenario problem = three_boxes();
   const scenario::World world(problem);
   const Esdf esdf(world, problem.bounds.min, problem.bounds.max, EsdfParams{0.1, 3.0});
   const ClearanceFieldRef<Esdf> field(esdf);

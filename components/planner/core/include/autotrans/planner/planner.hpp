@@ -50,12 +50,21 @@ struct PlannerParams {
   // When the search finds no path, it runs once more with this many input samples per
   // axis (0: no second search).
   int fallback_input_samples_per_axis = 5;
-  // MINCO piece count: ceil(path duration / target_piece_duration), clamped to
-  // [min_pieces, max_pieces].
+  // With a fallback configured, the first search gives up after this many expansions
+  // (a coarse grid that cannot pass a low slot exhausts itself slowly).
+  int fallback_after_expansions = 600;
+  // MINCO pieces of a seed (allocate_minco_seed): at most target_piece_duration long where
+  // the hanging system is within near_clearance of a solid, at most free_piece_duration
+  // elsewhere; count clamped to [min_pieces, max_pieces].
   double target_piece_duration = 1.0;  // s
-  // The same when the seed needed the fallback search: such paths change acceleration
-  // (cable lean) quickly, and a denser MINCO seed keeps to them.
+  // The near target when the seed needed the fallback search: such paths change
+  // acceleration (cable lean) quickly, and a denser MINCO seed keeps to them.
   double target_piece_duration_after_fallback = 0.7;  // s
+  double free_piece_duration = 2.0;    // s, >= both targets above
+  double near_clearance = 0.5;         // m, whole-body surface clearance
+  // The same after the fallback search: its manoeuvres (a swing through a low slot) are
+  // set up well before the solid, so the dense pieces start farther out.
+  double near_clearance_after_fallback = 2.0;  // m
   int min_pieces = 2;                  // clamp of that count
   int max_pieces = 40;
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
@@ -96,8 +105,9 @@ struct PlannerSettings {
 };
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem);
 
-// The front end's seed: the search with the configured input grid, then, after "no
-// path", the search with fallback_input_samples_per_axis (`expansions` counts both).
+// The front end's seed: the search with the configured input grid (at most
+// fallback_after_expansions expansions when a fallback follows), then, after "no path",
+// the search with fallback_input_samples_per_axis (`expansions` counts both).
 struct SeedSearch {
   KinodynamicAstarResult search;
   bool used_fallback = false;  // the second search ran
@@ -106,8 +116,8 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
                        const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
                        const Eigen::Vector3d& goal, const DistanceField& field);
 
-// MINCO piece count of a seed path: ceil(duration / target piece duration), clamped.
-int seed_piece_count(const PlannerParams& params, const KinodynamicPath& path, bool used_fallback);
+// How the seed path is cut into MINCO pieces (near target depends on used_fallback).
+PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fallback);
 
 // Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
 void scale_penalties(TrajectoryCostParams& cost, double factor);

@@ -64,6 +64,14 @@ struct EsdfParams {
 
 class Esdf {
  public:
+  // Lipschitz bound of distance(p) over all of space, 1 + sqrt(3). Neighbouring centres'
+  // values differ by at most h (both free or both occupied: a distance to a set is
+  // 1-Lipschitz; free next to occupied: +h/2 and -h/2; clamping keeps it), so in a cell
+  // each partial derivative of the trilinear interpolant, a convex combination of edge
+  // differences over h, is at most 1 and |gradient| <= sqrt(3). Outside the box of
+  // centres, v(q(p)) - |p - q(p)| adds at most 1 (q is 1-Lipschitz, so is |p - q(p)|).
+  static constexpr double kLipschitzBound = 2.7320508075688772;
+
   // Builds over the axis-aligned region [lo, hi] of `world` (clipped to the scenario
   // bounds grown by one voxel, so the bounds' solid shows). The voxel lattice is
   // global: voxel corners at integer multiples of params.resolution, so successive

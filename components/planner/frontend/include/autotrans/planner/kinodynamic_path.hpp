@@ -7,7 +7,9 @@
 
 #include <Eigen/Core>
 
+#include "autotrans/planner/distance_field.hpp"
 #include "autotrans/planner/double_integrator_obvp.hpp"
+#include "autotrans/planner/whole_body_bubbles.hpp"
 
 namespace autotrans::planner {
 
@@ -41,7 +43,7 @@ struct MincoSeed {
   Eigen::Matrix3d start_state;        ///< columns: position, velocity, acceleration at t = 0
   Eigen::Matrix3d end_state;          ///< same at the end of the path
   Eigen::Matrix3Xd intermediate_points;  ///< 3 x (M - 1), positions at the piece boundaries
-  Eigen::VectorXd durations;          ///< M piece durations, s (equal, summing to the path duration)
+  Eigen::VectorXd durations;          ///< M piece durations, s (summing to the path duration)
 };
 
 /// Samples `piece_count` (>= 1) equal-duration pieces along the path; throws
@@ -51,5 +53,30 @@ struct MincoSeed {
 /// ceil(duration / target_piece_duration), at least 1: a piece count for resample_for_minco.
 [[nodiscard]] int piece_count_for_duration(const KinodynamicPath& path,
                                            double target_piece_duration);
+
+/// How many MINCO pieces a path gets, and where: pieces at most `near_duration` long
+/// where the hanging system passes within `near_clearance` of a solid, at most
+/// `free_duration` long elsewhere (free space needs few pieces; every piece costs the
+/// optimiser a point, a duration and K quadrature samples).
+struct PieceAllocation {
+  double near_duration = 1.0;   ///< s, > 0
+  double free_duration = 2.0;   ///< s, >= near_duration
+  double near_clearance = 1.0;  ///< m, whole-body surface clearance below which a sample is "near"
+  int min_pieces = 2;           ///< clamp of the count, >= 1
+  int max_pieces = 40;          ///< >= min_pieces
+  /// Throws std::invalid_argument naming the first invalid field.
+  void validate() const;
+};
+
+/// Cuts the path into M pieces with boundaries at equal steps of the "piece density"
+/// n(t) = 1 / near_duration where the whole-body surface clearance (bubbles about the
+/// payload with the cable along the path's acceleration, eq. (5)) is below
+/// near_clearance, 1 / free_duration elsewhere: N = integral of n over the path (midpoint
+/// rule on samples 0.02 s apart), M = clamp(ceil(N), min, max), and piece k ends where the
+/// running integral reaches k N / M. Unclamped, no piece is longer than its local target.
+/// Throws std::invalid_argument on an empty path or invalid allocation.
+[[nodiscard]] MincoSeed allocate_minco_seed(const KinodynamicPath& path, const PieceAllocation& allocation,
+                                            const WholeBodyBubbles& bubbles, double gravity,
+                                            const DistanceField& field);
 
 }  // namespace autotrans::planner

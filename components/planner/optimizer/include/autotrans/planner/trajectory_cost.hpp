@@ -27,6 +27,12 @@
 // and E is 1-Lipschitz, so E(centre_b) >= radius_b + margin for every bubble implies that
 // the whole segment keeps a clearance >= margin (and so do both spheres).
 //
+// Skipping (exact): with L the field's Lipschitz bound and c_m = x_L - (l/2) rho the
+// cable's midpoint, E(c_b) >= E(c_m) - L |d_b - l/2|, so bubble b has phi = 0 (value and
+// derivative) whenever E(c_m) >= radius_b + margin + L |d_b - l/2|; such bubbles are not
+// queried. Far from solids one query replaces all of them; cost and gradient are the
+// same to the last bit as without skipping (tested).
+//
 // Gradient (derived in trajectory_cost.cpp): per sample, dg/dz from the penalties; then
 //   dJ/dc_i  += (T_i/K) w_j sum_{r=0..4} beta_r(t_j) (dg/dz_r)^T        beta_r = d^r/dt^r (1, t, .., t^7)
 //   dJ/dT_i  += (w_j/K) g + (T_i/K) w_j (j/K) sum_{r=0..4} (dg/dz_r) . z_{r+1}(t_j)
@@ -37,6 +43,7 @@
 // operator() allocates nothing once set_boundary() has sized the workspaces.
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 #include "autotrans/planner/flatness.hpp"
@@ -46,21 +53,31 @@
 
 namespace autotrans::planner {
 
-// Signed clearance to the nearest solid, m (> 0 free), and its gradient; 1-Lipschitz.
+// Signed clearance to the nearest solid, m (> 0 free), and its gradient.
 class ClearanceField {
  public:
   virtual ~ClearanceField() = default;
   virtual double distance(const Eigen::Vector3d& point, Eigen::Vector3d& gradient) const = 0;
+  // L with |distance(p) - distance(q)| <= L |p - q| everywhere, or +infinity when
+  // unknown. The cost uses it to skip bubbles that provably have zero penalty.
+  virtual double lipschitz_bound() const { return std::numeric_limits<double>::infinity(); }
 };
 
 // Non-owning adapter for any Field with `double distance(const Vector3d&, Vector3d&) const`
-// (for example Esdf).
+// (for example Esdf); forwards Field::kLipschitzBound when the field declares one.
 template <class Field>
 class ClearanceFieldRef final : public ClearanceField {
  public:
   explicit ClearanceFieldRef(const Field& field) : field_(field) {}
   double distance(const Eigen::Vector3d& point, Eigen::Vector3d& gradient) const override {
     return field_.distance(point, gradient);
+  }
+  double lipschitz_bound() const override {
+    if constexpr (requires { Field::kLipschitzBound; }) {
+      return Field::kLipschitzBound;
+    } else {
+      return ClearanceField::lipschitz_bound();
+    }
   }
 
  private:
@@ -128,12 +145,14 @@ class TrajectoryCost {
   struct Bubble {
     WholeBodyBubbles::Bubble shape;  // distance along the cable from the payload, radius (m)
     double required_clearance;       // radius + safety margin, m
+    double skip_above;               // no penalty when E(cable midpoint) >= this, m
   };
 
   TrajectoryCostParams params_;
   const ClearanceField& field_;
   FeasibilityPenalty feasibility_;
   std::vector<Bubble> bubbles_;
+  bool skipping_ = false;  // the field has a finite Lipschitz bound
   Minco minco_;
   Eigen::Matrix3Xd points_;
   Eigen::VectorXd durations_;
