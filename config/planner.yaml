@@ -12,6 +12,9 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
   fallback_input_samples_per_axis: 5  # a second search with this many after "no path" (0: none)
   fallback_after_expansions: 600  # budget of the first search when a fallback follows
+  guide_resolution: 0.3       # m, cell of the fallback search's geodesic guide round solids (0: none)
+  guide_margin: 3.0           # m, the guide covers the start-goal box grown by this
+  guide_weight: 8.0           # factor of the detour time lambda_T (G - |goal - p|) / v_max in the heuristic
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
   heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"

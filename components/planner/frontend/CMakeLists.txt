@@ -6,6 +6,7 @@ add_library(autotrans_frontend STATIC
   src/kinodynamic_path.cpp
   src/kinodynamic_astar_params.cpp
   src/segment_feasibility.cpp
+  src/geodesic_guide.cpp
   src/kinodynamic_astar.cpp)
 target_include_directories(autotrans_frontend PUBLIC include)
 target_link_libraries(autotrans_frontend PUBLIC Eigen3::Eigen)
@@ -18,6 +19,7 @@ autotrans_unit_test(frontend_unit_tests
     tests/kinodynamic_astar_test.cpp
     tests/kinodynamic_path_test.cpp
     tests/joint_swing_test.cpp
+    tests/geodesic_guide_test.cpp
   LIBS autotrans_frontend)
 # Own executable: it replaces the global operator new to count allocations.
 autotrans_unit_test(frontend_allocation_test

@@ -112,7 +112,18 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
   KinodynamicAstarParams fine = search;
   fine.input_samples_per_axis = params.fallback_input_samples_per_axis;
   const int coarse_expansions = seed.search.expansions;
-  seed.search = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
+  KinodynamicAstar fallback(fine);
+  GeodesicGuide guide;
+  if (params.guide.resolution > 0.0) {
+    GeodesicGuideParams guide_params = params.guide;
+    guide_params.min_clearance = search.payload_radius;
+    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(guide_params.margin);
+    const Eigen::Vector3d lo = (start_position.cwiseMin(goal) - grow).cwiseMax(search.bounds_min);
+    const Eigen::Vector3d hi = (start_position.cwiseMax(goal) + grow).cwiseMin(search.bounds_max);
+    guide.build(field, lo, hi, goal, guide_params);
+    fallback.set_guide(&guide);
+  }
+  seed.search = fallback.search(start_position, start_velocity, goal, field);
   seed.search.expansions += coarse_expansions;
   seed.used_fallback = true;
   return seed;

@@ -42,6 +42,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   a.input_samples_per_axis = integer(p, "search.input_samples_per_axis");
   a.lambda_T = p.number("search.lambda_T");
   a.heuristic_weight = p.number("search.heuristic_weight");
+  a.guide_weight = p.number("search.guide_weight");
   a.max_expansions = integer(p, "search.max_expansions");
   a.shot_interval = integer(p, "search.shot_interval");
   a.shot_retries = integer(p, "search.shot_retries");
@@ -51,6 +52,8 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   a.cable_bubble_radius = p.number("cost.cable_bubble_radius");
   out.fallback_input_samples_per_axis = integer(p, "search.fallback_input_samples_per_axis");
   out.fallback_after_expansions = integer(p, "search.fallback_after_expansions");
+  out.guide.resolution = p.number("search.guide_resolution");
+  out.guide.margin = p.number("search.guide_margin");
   if (!(a.check_spacing < 2.0 * a.safety_margin)) {
     throw runtime::ConfigError(p.origin("search.check_spacing"), 0, "search.check_spacing",
                                "must be below 2 * search.safety_margin");
@@ -124,6 +127,10 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.heuristic_weight", 8.0, 1.0, 100.0, "A* heuristic inflation, 1")
       .integer("search.fallback_after_expansions", 600, 1, 100000000,
                "first-search budget when a fallback follows")
+      .number("search.guide_resolution", 0.3, 0.0, 10.0,
+              "cell of the fallback search's geodesic guide, m (0: no guide)")
+      .number("search.guide_weight", 8.0, 0.0, 1000.0, "factor of the guide's detour term in the heuristic, 1")
+      .number("search.guide_margin", 3.0, 0.0, 1000.0, "the guide covers the start-goal box grown by this, m")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
       .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
@@ -205,6 +212,10 @@ void PlannerParams::validate() const {
   require(std::isfinite(near_clearance) && near_clearance >= 0.0, "near_clearance", "finite and >= 0");
   require(std::isfinite(near_clearance_after_fallback) && near_clearance_after_fallback >= 0.0,
           "near_clearance_after_fallback", "finite and >= 0");
+  require(fallback_after_expansions >= 1, "fallback_after_expansions", ">= 1");
+  require(guide.resolution == 0.0 || (std::isfinite(guide.resolution) && guide.resolution > 0.0), "guide.resolution",
+          "0 or finite and > 0");
+  require(std::isfinite(guide.margin) && guide.margin >= 0.0, "guide.margin", "finite and >= 0");
   require(fallback_input_samples_per_axis == 0 || fallback_input_samples_per_axis >= 2,
           "fallback_input_samples_per_axis", "0 or >= 2");
   require(min_pieces >= 1 && max_pieces >= min_pieces, "min_pieces", ">= 1 and <= max_pieces");

@@ -205,6 +205,23 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   EXPECT_LT((ipopt.file.trajectory.position(ipopt.file.trajectory.duration()) - s.goal.payload).norm(), 1e-6);
 }
 
+// The scanned building (real data): every configured trip through its corridors and
+// doors plans and passes the independent check against the scan's leaf cubes, including
+// north_room and south_door, where the straight line leads into a wall and the fallback
+// search follows the geodesic guide. Skipped when the shared data folder is absent.
+TEST(Planner, Geb079TripsPlanThroughCorridorsAndDoors) {
+  if (!std::filesystem::exists(kSource + "/../shared/data/geb079.bt")) {
+    GTEST_SKIP() << "no " << kSource << "/../shared/data/geb079.bt (shared data absent)";
+  }
+  int trips = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/config/scenarios/geb079")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++trips;
+    expect_success(scenario::load_scenario(entry.path().string()));
+  }
+  EXPECT_EQ(trips, 6);
+}
+
 }  // namespace
 }  // namespace autotrans::planner
 

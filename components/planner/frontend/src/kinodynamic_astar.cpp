@@ -123,8 +123,12 @@ std::uint64_t KinodynamicAstar::cell_key(const Eigen::Vector3d& position,
 double KinodynamicAstar::heuristic(const Eigen::Vector3d& position,
                                    const Eigen::Vector3d& velocity,
                                    const Eigen::Vector3d& goal) const {
-  return params_.heuristic_weight *
-         optimal_obvp_to_rest(goal - position, velocity, params_.lambda_T).cost;
+  double cost = optimal_obvp_to_rest(goal - position, velocity, params_.lambda_T).cost;
+  if (guide_ != nullptr) {
+    const double detour = guide_->distance(position) - (goal - position).norm();
+    if (std::isfinite(detour) && detour > 0.0) cost += params_.guide_weight * params_.lambda_T * detour / params_.v_max;
+  }
+  return params_.heuristic_weight * cost;
 }
 
 void KinodynamicAstar::push_open(std::int32_t node, const Eigen::Vector3d& goal) {

@@ -24,6 +24,7 @@ void KinodynamicAstarParams::validate() const {
   require(positive(primitive_duration), "primitive_duration", "must be > 0 s");
   require(input_samples_per_axis >= 2, "input_samples_per_axis", "must be >= 2");
   require(positive(lambda_T), "lambda_T", "must be > 0 m^2/s^4");
+  require(std::isfinite(guide_weight) && guide_weight >= 0.0, "guide_weight", "must be finite and >= 0");
   require(std::isfinite(heuristic_weight) && heuristic_weight >= 1.0, "heuristic_weight",
           "must be >= 1");
   require(max_expansions >= 1, "max_expansions", "must be >= 1");

@@ -53,6 +53,10 @@ struct PlannerParams {
   // With a fallback configured, the first search gives up after this many expansions
   // (a coarse grid that cannot pass a low slot exhausts itself slowly).
   int fallback_after_expansions = 600;
+  // The fallback search's heuristic follows a geodesic guide (geodesic_guide.hpp) over
+  // the start-goal box grown by guide.margin; guide.min_clearance is set to the payload
+  // radius by search_seed. guide_resolution 0 turns the guide off.
+  GeodesicGuideParams guide;
   // MINCO pieces of a seed (allocate_minco_seed): at most target_piece_duration long where
   // the hanging system is within near_clearance of a solid, at most free_piece_duration
   // elsewhere; count clamped to [min_pieces, max_pieces].

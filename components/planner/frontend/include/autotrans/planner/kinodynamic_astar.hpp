@@ -12,7 +12,11 @@
 // Heuristic: heuristic_weight times the optimal cost of the unconstrained double-integrator
 // OBVP to the goal at rest (double_integrator_obvp.hpp). Every path the search can return
 // is a feasible input history of that unconstrained problem, so with heuristic_weight = 1
-// the heuristic is admissible.
+// the heuristic is admissible. With a guide (set_guide: geodesic distance G to the goal
+// round the solids) the heuristic adds heuristic_weight * guide_weight * lambda_T *
+// (G - |goal - p|) / v_max where G is finite and longer than the straight line:
+// guide_weight times the least time a detour costs, which pulls the search out of dead
+// ends the straight line leads into (not admissible).
 // Goal test: every `shot_interval` expansions (and at the start node) the optimal OBVP cubic
 // to the goal at rest is tried (then, if it broke only the dynamic limits, up to
 // shot_retries slower ones); it is accepted only if it passes the same feasibility check
@@ -38,6 +42,7 @@
 #include <Eigen/Core>
 
 #include "autotrans/planner/distance_field.hpp"
+#include "autotrans/planner/geodesic_guide.hpp"
 #include "autotrans/planner/kinodynamic_path.hpp"
 #include "autotrans/planner/whole_body_bubbles.hpp"
 
@@ -55,6 +60,8 @@ struct KinodynamicAstarParams {
   /// far fewer expansions, costlier paths; Fast-Planner uses 5). The first accepted shot
   /// ends the search either way, so no optimality is claimed for the returned path.
   double heuristic_weight = 5.0;
+  /// >= 0, factor of the guide's detour term in the heuristic (used only with set_guide).
+  double guide_weight = 1.0;
   int max_expansions = 50000;     ///< nodes popped before giving up
   int shot_interval = 3;          ///< try the analytic shot every this many expansions (>= 1)
   /// When the cost-optimal shot breaks only the dynamic limits, retry it up to this many
@@ -141,7 +148,11 @@ class KinodynamicAstar {
                   static_cast<const DistanceField&>(ref));
   }
 
-  /// heuristic_weight * optimal unconstrained OBVP cost from (p, v) to goal at rest.
+  /// Guide for the heuristic (nullptr: none); must outlive the searches that use it.
+  void set_guide(const GeodesicGuide* guide) { guide_ = guide; }
+
+  /// heuristic_weight * (optimal unconstrained OBVP cost from (p, v) to goal at rest + the
+  /// guide's detour term, see the file comment).
   [[nodiscard]] double heuristic(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                  const Eigen::Vector3d& goal) const;
 
@@ -199,6 +210,7 @@ class KinodynamicAstar {
   void push_open(std::int32_t node, const Eigen::Vector3d& goal);
 
   KinodynamicAstarParams params_;
+  const GeodesicGuide* guide_ = nullptr;
   WholeBodyBubbles bubbles_;
   std::vector<Eigen::Vector3d> inputs_;
   Eigen::Vector3i position_cells_;
