@@ -16,3 +16,9 @@ add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench PRIVATE autotrans_planner_core)
 target_compile_options(planner_bench PRIVATE ${AUTOTRANS_WARNINGS})
 target_compile_definitions(planner_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+
+# Microseconds per evaluation of the optimiser's cost at the planner's seeds (not a test).
+add_executable(cost_bench bench/cost_bench.cpp)
+target_link_libraries(cost_bench PRIVATE autotrans_planner_core autotrans_scenario_families)
+target_compile_options(cost_bench PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(cost_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

@@ -1,6 +1,7 @@
 #include "autotrans/planner/minco.hpp"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +12,20 @@ constexpr int kN = Minco::kCoefficientsPerPiece;
 constexpr int kBandwidth = 8;  // lower and upper, for the row order in minco.hpp
 // Derivative order of each row of a junction block (offset 3 is the point row, order 0).
 constexpr int kJunctionOrder[kN] = {4, 5, 6, 0, 0, 1, 2, 3};
+
+// kFalling[r][j] = j! / (j - r)!, the coefficient of t^(j - r) in d^r/dt^r t^j (exact
+// integers; a table, because basis() runs for every quadrature sample and order).
+constexpr auto kFalling = [] {
+  std::array<std::array<double, kN>, kN> table{};
+  for (int order = 0; order < kN; ++order) {
+    for (int j = order; j < kN; ++j) {
+      double product = 1.0;
+      for (int k = j - order + 1; k <= j; ++k) product *= k;
+      table[order][j] = product;
+    }
+  }
+  return table;
+}();
 constexpr int kPointRow = 3;
 constexpr double kFactorial[7] = {1.0, 1.0, 2.0, 6.0, 24.0, 120.0, 720.0};
 
@@ -43,13 +58,10 @@ Eigen::Matrix4d snap_gram(double duration) {
 
 PolynomialBasis Minco::basis(int order, double t) {
   PolynomialBasis values = PolynomialBasis::Zero();
-  double falling = 1.0;  // j! / (j - order)! for j = order
-  for (int j = 2; j <= order; ++j) falling *= j;
   double power = 1.0;  // t^(j - order)
   for (int j = order; j < kN; ++j) {
-    values(j) = falling * power;
+    values(j) = kFalling[order][j] * power;
     power *= t;
-    falling *= double(j + 1) / double(j + 1 - order);
   }
   return values;
 }

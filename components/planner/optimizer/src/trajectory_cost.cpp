@@ -126,8 +126,9 @@ void TrajectoryCost::accumulate_penalties() {
   Eigen::Vector3d grad[kOrders];
   PolynomialBasis basis[kOrders + 1];
   for (int i = 0; i < pieces(); ++i) {
-    const auto coefficients = minco_.coefficients().middleRows<kN>(kN * i);
-    auto cost_by_piece = cost_by_coefficients_.middleRows<kN>(kN * i);
+    // Fixed-size copies: the products below then run on 8 x 3 blocks at compile-time size.
+    const Eigen::Matrix<double, kN, 3> coefficients = minco_.coefficients().middleRows<kN>(kN * i);
+    Eigen::Matrix<double, kN, 3> cost_by_piece = Eigen::Matrix<double, kN, 3>::Zero();
     const double step = durations_(i) / samples;
     for (int j = 0; j <= samples; ++j) {
       const double trapezoid = (j == 0 || j == samples) ? 0.5 : 1.0;
@@ -151,6 +152,7 @@ void TrajectoryCost::accumulate_penalties() {
       }
       cost_by_durations_(i) += trapezoid * (g / samples + step * fraction * rate);
     }
+    cost_by_coefficients_.middleRows<kN>(kN * i) += cost_by_piece;
   }
 }
 
