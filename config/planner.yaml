@@ -15,6 +15,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   guide_resolution: 0.3       # m, cell of the fallback search's geodesic guide round solids (0: none)
   guide_margin: 3.0           # m, the guide covers the start-goal box grown by this
   guide_weight: 8.0           # factor of the detour time lambda_T (G - |goal - p|) / v_max in the heuristic
+  guided_expansions: 30000    # budget of the guided fallback search; an unguided one gets the rest of max_expansions
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
   heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"
@@ -52,7 +53,7 @@ lbfgs:
   max_iterations: 300         # per optimisation (0: unbounded)
   max_line_search: 64         # cost evaluations per line search
 retries:                      # after the independent check rejects the optimised trajectory
-  count: 4                    # restarts from the last result
+  count: 4                    # restarts from the front end's seed
   weight_factor: 10.0         # every penalty weight times this per restart (and samples_per_piece doubled)
 check:
   sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)

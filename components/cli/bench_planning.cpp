@@ -293,6 +293,10 @@ int bench_planning(std::vector<std::string> args) {
           const Run run = plan_one(label, problem, params, planner::Backend::kLbfgs, "");
           times.push_back(run.time_ms);
           valid += run.valid;
+          if (!run.valid) {
+            std::printf("scaling %-28s %6g: %s not valid: %s\n", label.c_str(), value, problem.name.c_str(),
+                        run.reason.c_str());
+          }
         }
         points.push_back({value, quantile(times, 0.5), quantile(times, 0.05), quantile(times, 0.95)});
         csv << label << "," << value << "," << points.back()[1] << "," << points.back()[2] << "," << points.back()[3]

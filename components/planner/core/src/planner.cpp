@@ -111,21 +111,32 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
   // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
   KinodynamicAstarParams fine = search;
   fine.input_samples_per_axis = params.fallback_input_samples_per_axis;
-  const int coarse_expansions = seed.search.expansions;
-  KinodynamicAstar fallback(fine);
-  GeodesicGuide guide;
-  if (params.guide.resolution > 0.0) {
+  int expansions = seed.search.expansions;
+  seed.used_fallback = true;
+  if (params.guide.resolution > 0.0 && params.guided_expansions > 0) {
+    // The guided search first; its greedy pull can also trap it in front of an opening the
+    // whole body needs a run-up for, so the plain one gets the rest of the budget.
     GeodesicGuideParams guide_params = params.guide;
-    guide_params.min_clearance = search.payload_radius;
+    guide_params.min_clearance = std::max(search.payload_radius, search.quadrotor_radius) + search.safety_margin;
     const Eigen::Vector3d grow = Eigen::Vector3d::Constant(guide_params.margin);
     const Eigen::Vector3d lo = (start_position.cwiseMin(goal) - grow).cwiseMax(search.bounds_min);
     const Eigen::Vector3d hi = (start_position.cwiseMax(goal) + grow).cwiseMin(search.bounds_max);
+    GeodesicGuide guide;
     guide.build(field, lo, hi, goal, guide_params);
-    fallback.set_guide(&guide);
+    KinodynamicAstarParams guided = fine;
+    guided.max_expansions = std::min(fine.max_expansions, params.guided_expansions);
+    KinodynamicAstar guided_search(guided);
+    guided_search.set_guide(&guide);
+    seed.search = guided_search.search(start_position, start_velocity, goal, field);
+    expansions += seed.search.expansions;
+    if (seed.search.status != SearchStatus::kNoPathFound || guided.max_expansions >= fine.max_expansions) {
+      seed.search.expansions = expansions;
+      return seed;
+    }
+    fine.max_expansions -= guided.max_expansions;
   }
-  seed.search = fallback.search(start_position, start_velocity, goal, field);
-  seed.search.expansions += coarse_expansions;
-  seed.used_fallback = true;
+  seed.search = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
+  seed.search.expansions += expansions;
   return seed;
 }
 
@@ -275,7 +286,6 @@ PlanOutcome Planner::plan(Backend backend) {
     if (outcome.check.valid || attempt >= params_.retries) break;
     scale_penalties(cost, params_.retry_weight_factor);
     cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
-    seed = result.solution;
   }
   file.trajectory = result.trajectory;
   file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "autotrans/planner/planner.hpp"
@@ -104,12 +105,14 @@ TEST(Planner, SeedPieceAllocationIsDenserAfterTheFallbackSearch) {
   }
 }
 
-// The two scenes of the benchmark's gap family (seed 1) that failed with 1 s pieces: the
-// coarse search finds no way through the low slot, the fallback search does, and the
-// optimiser, seeded with 0.7 s pieces, reaches a trajectory the check accepts.
+// Gap scenes that once failed: 1-8 and 1-27 with 1 s pieces; 2-3 when retries restarted
+// from the failed result (it stayed at near-zero thrust with the tilt flipped); 5-15 when
+// only the guided fallback search ran (its pull to the slot trapped it). The coarse
+// search finds no way through the low slot, the fallback does, and the optimiser reaches
+// a trajectory the check accepts.
 TEST(Planner, GapFamilyScenesThatNeedTheFallbackPlanAndPassTheCheck) {
-  for (const int index : {8, 27}) {
-    const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, index);
+  for (const auto& [family_seed, index] : {std::pair{1, 8}, std::pair{1, 27}, std::pair{2, 3}, std::pair{5, 15}}) {
+    const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, family_seed, index);
     const scenario::World world(problem);
     const Esdf esdf(world, problem.bounds.min, problem.bounds.max, config().esdf);
     const PlannerSettings settings = planner_settings(config(), problem);

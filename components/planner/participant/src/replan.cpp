@@ -139,8 +139,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     failure = first_failure(report, moving_head, result.min_clearance);
     if (!failure || attempt >= params.retries) break;
     scale_penalties(cost, params.retry_weight_factor);
-    cost.samples_per_piece *= 2;
-    seed = optimum.solution;
+    cost.samples_per_piece *= 2;  // and again from the front end's seed (planner.hpp: Retries)
   }
   file.trajectory = optimum.trajectory;
   file.stats["time_ms.backend"] = ms_since(backend_start);

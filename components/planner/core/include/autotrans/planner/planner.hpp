@@ -13,7 +13,9 @@
 // outside still lands inside the checker's 2 % tolerance.
 //
 // Retries: when the optimised trajectory fails check_trajectory, the optimiser is restarted
-// from its own result with every penalty weight (collision and feasibility) multiplied by
+// from the front end's seed (not from its own result: a failed result can sit in a basin
+// no heavier penalty leaves, e.g. near-zero thrust with the tilt flipped in the gap
+// family) with every penalty weight (collision and feasibility) multiplied by
 // `retry_weight_factor` and the quadrature samples per piece doubled (a violation between
 // samples shows on the finer grid), at most `retries` times; then the plan fails with the
 // checker's first failure.
@@ -57,6 +59,9 @@ struct PlannerParams {
   // the start-goal box grown by guide.margin; guide.min_clearance is set to the payload
   // radius by search_seed. guide_resolution 0 turns the guide off.
   GeodesicGuideParams guide;
+  // Budget of the guided fallback search; if it finds nothing, an unguided one runs with
+  // the rest of astar.max_expansions (0: no guided search).
+  int guided_expansions = 30000;
   // MINCO pieces of a seed (allocate_minco_seed): at most target_piece_duration long where
   // the hanging system is within near_clearance of a solid, at most free_piece_duration
   // elsewhere; count clamped to [min_pieces, max_pieces].
@@ -111,7 +116,9 @@ PlannerSettings planner_settings(const PlannerParams& params, const scenario::Sc
 
 // The front end's seed: the search with the configured input grid (at most
 // fallback_after_expansions expansions when a fallback follows), then, after "no path",
-// the search with fallback_input_samples_per_axis (`expansions` counts both).
+// the search with fallback_input_samples_per_axis: guided (geodesic guide, at most
+// guided_expansions), then, if that finds nothing, unguided with the rest of
+// max_expansions (`expansions` counts them all).
 struct SeedSearch {
   KinodynamicAstarResult search;
   bool used_fallback = false;  // the second search ran
