@@ -53,7 +53,7 @@ lbfgs:
   max_iterations: 300         # per optimisation (0: unbounded)
   max_line_search: 64         # cost evaluations per line search
 retries:                      # after the independent check rejects the optimised trajectory
-  count: 4                    # restarts from the front end's seed
+  count: 4                    # restarts: the first from the failed result, the others from the front end's seed
   weight_factor: 10.0         # every penalty weight times this per restart (and samples_per_piece doubled)
 check:
   sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)

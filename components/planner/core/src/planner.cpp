@@ -176,6 +176,10 @@ PlannerSettings planner_settings(const PlannerParams& params, const scenario::Sc
   return out;
 }
 
+const OptimizationSeed& retry_start(const OptimizationSeed& seed, const OptimizationResult& failed, int retry) {
+  return retry == 1 ? failed.solution : seed;
+}
+
 void scale_penalties(TrajectoryCostParams& cost, double factor) {
   cost.collision.weight *= factor;
   for (PenaltyTerm* term : {&cost.feasibility.thrust, &cost.feasibility.tilt, &cost.feasibility.speed,
@@ -270,10 +274,11 @@ PlanOutcome Planner::plan(Backend backend) {
   double check_ms = 0.0;
   int iterations = 0, evaluations = 0, attempt = 0;
   OptimizationResult result;
+  OptimizationSeed current = seed;
   for (;; ++attempt) {
     TrajectoryOptimizer optimizer(optimizer_params, field);
     try {
-      result = optimizer.optimize(seed);
+      result = optimizer.optimize(current);
     } catch (const std::exception& error) {  // e.g. a singular MINCO system at extreme times
       file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
       return fail(std::string("optimiser did not reach feasibility: ") + error.what());
@@ -286,6 +291,7 @@ PlanOutcome Planner::plan(Backend backend) {
     if (outcome.check.valid || attempt >= params_.retries) break;
     scale_penalties(cost, params_.retry_weight_factor);
     cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
+    current = retry_start(seed, result, attempt + 1);
   }
   file.trajectory = result.trajectory;
   file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;

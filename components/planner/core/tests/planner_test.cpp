@@ -105,8 +105,19 @@ TEST(Planner, SeedPieceAllocationIsDenserAfterTheFallbackSearch) {
   }
 }
 
-// Gap scenes that once failed: 1-8 and 1-27 with 1 s pieces; 2-3 when retries restarted
-// from the failed result (it stayed at near-zero thrust with the tilt flipped); 5-15 when
+// The first retry continues from the failed result, later ones restart from the seed.
+TEST(Planner, RetriesStartFromTheResultOnceThenFromTheSeed) {
+  OptimizationSeed seed;
+  seed.points = Eigen::Matrix3Xd::Constant(3, 2, 1.0);
+  OptimizationResult failed;
+  failed.solution.points = Eigen::Matrix3Xd::Constant(3, 2, 2.0);
+  EXPECT_EQ(&retry_start(seed, failed, 1), &failed.solution);
+  EXPECT_EQ(&retry_start(seed, failed, 2), &seed);
+  EXPECT_EQ(&retry_start(seed, failed, 4), &seed);
+}
+
+// Gap scenes that once failed: 1-8 and 1-27 with 1 s pieces; 2-3 when every retry restarted
+// from the last failed result (it stayed at near-zero thrust with the tilt flipped); 5-15 when
 // only the guided fallback search ran (its pull to the slot trapped it). The coarse
 // search finds no way through the low slot, the fallback does, and the optimiser reaches
 // a trajectory the check accepts.

@@ -126,10 +126,11 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   int iterations = 0, attempt = 0;
   OptimizationResult optimum;
   std::optional<std::string> failure;
+  OptimizationSeed current = seed;
   for (;; ++attempt) {
     TrajectoryOptimizer optimizer(settings.optimizer, field);
     try {
-      optimum = optimizer.optimize(seed);
+      optimum = optimizer.optimize(current);
     } catch (const std::exception& error) {
       return fail(std::string("optimiser did not reach feasibility: ") + error.what());
     }
@@ -139,7 +140,8 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     failure = first_failure(report, moving_head, result.min_clearance);
     if (!failure || attempt >= params.retries) break;
     scale_penalties(cost, params.retry_weight_factor);
-    cost.samples_per_piece *= 2;  // and again from the front end's seed (planner.hpp: Retries)
+    cost.samples_per_piece *= 2;
+    current = retry_start(seed, optimum, attempt + 1);
   }
   file.trajectory = optimum.trajectory;
   file.stats["time_ms.backend"] = ms_since(backend_start);

@@ -13,9 +13,10 @@
 // outside still lands inside the checker's 2 % tolerance.
 //
 // Retries: when the optimised trajectory fails check_trajectory, the optimiser is restarted
-// from the front end's seed (not from its own result: a failed result can sit in a basin
-// no heavier penalty leaves, e.g. near-zero thrust with the tilt flipped in the gap
-// family) with every penalty weight (collision and feasibility) multiplied by
+// (retry_start: the first time from its own result, usually a near miss; after that from
+// the front end's seed, because a failed result can sit in a basin no heavier penalty
+// leaves, e.g. near-zero thrust with the tilt flipped in the gap family) with every
+// penalty weight (collision and feasibility) multiplied by
 // `retry_weight_factor` and the quadrature samples per piece doubled (a violation between
 // samples shows on the finer grid), at most `retries` times; then the plan fails with the
 // checker's first failure.
@@ -129,6 +130,10 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
 
 // How the seed path is cut into MINCO pieces (near target depends on used_fallback).
 PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fallback);
+
+// Where retry number `retry` (1, 2, ...) starts: the failed result for the first, the
+// front end's seed after that (see Retries above).
+const OptimizationSeed& retry_start(const OptimizationSeed& seed, const OptimizationResult& failed, int retry);
 
 // Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
 void scale_penalties(TrajectoryCostParams& cost, double factor);
