@@ -55,11 +55,7 @@ int main(int argc, char** argv) {
       std::printf("%-14s no seed: %s\n", problem.name.c_str(), found.search.message.c_str());
       continue;
     }
-    const KinodynamicAstarParams& s = settings.search;
-    const MincoSeed resampled =
-        allocate_minco_seed(found.search.path, seed_piece_allocation(params, found.used_fallback),
-                            WholeBodyBubbles(s.cable_length, s.payload_radius, s.quadrotor_radius, s.cable_bubble_radius),
-                            s.gravity, DistanceFieldRef<Esdf>(esdf));
+    const MincoSeed resampled = minco_seed_for(params, settings.search, found, DistanceFieldRef<Esdf>(esdf));
     const ClearanceFieldRef<Esdf> field(esdf);
     TrajectoryCost cost(settings.optimizer.cost, field);
     const int pieces = static_cast<int>(resampled.durations.size());

@@ -148,6 +148,14 @@ PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fal
           .max_pieces = params.max_pieces};
 }
 
+MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarParams& search, const SeedSearch& found,
+                         const DistanceField& field) {
+  const WholeBodyBubbles bubbles(search.cable_length, search.payload_radius, search.quadrotor_radius,
+                                 search.cable_bubble_radius);
+  return allocate_minco_seed(found.search.path, seed_piece_allocation(params, found.used_fallback), bubbles,
+                             search.gravity, field);
+}
+
 PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem) {
   const double f = params.limit_fraction;
   const double v_max = problem.limits.v_max_or(Vehicle::v_max);
@@ -244,9 +252,7 @@ PlanOutcome Planner::plan(Backend backend) {
 
   // Back end: MINCO seed from the path, both ends at rest.
   const Clock::time_point backend_start = Clock::now();
-  const MincoSeed resampled =
-      allocate_minco_seed(path.path, seed_piece_allocation(params_, seed_search.used_fallback),
-                          WholeBodyBubbles(search.cable_length, search.payload_radius, search.quadrotor_radius, search.cable_bubble_radius), search.gravity, DistanceFieldRef<Esdf>(*esdf_));
+  const MincoSeed resampled = minco_seed_for(params_, search, seed_search, DistanceFieldRef<Esdf>(*esdf_));
   const int pieces = static_cast<int>(resampled.durations.size());
   OptimizationSeed seed;
   seed.head.col(0) = problem.start.payload;

@@ -7,6 +7,26 @@
 #include <vector>
 
 namespace autotrans::planner {
+namespace {
+
+// The seed whose pieces end at `boundaries` (increasing times from 0 to the path's end).
+MincoSeed seed_at_boundaries(const KinodynamicPath& path, const std::vector<double>& boundaries) {
+  const double total = boundaries.back();
+  const int pieces = static_cast<int>(boundaries.size()) - 1;
+  MincoSeed seed;
+  seed.start_state << path.position(0.0), path.velocity(0.0), path.acceleration(0.0);
+  seed.end_state << path.position(total), path.velocity(total), path.acceleration(total);
+  seed.intermediate_points.resize(3, pieces - 1);
+  seed.durations.resize(pieces);
+  for (int k = 0; k < pieces; ++k) {
+    const double begin = boundaries[static_cast<std::size_t>(k)];
+    seed.durations(k) = boundaries[static_cast<std::size_t>(k) + 1] - begin;
+    if (k > 0) seed.intermediate_points.col(k - 1) = path.position(begin);
+  }
+  return seed;
+}
+
+}  // namespace
 
 double KinodynamicPath::duration() const {
   double total = 0.0;
@@ -56,15 +76,11 @@ std::vector<PathWaypoint> KinodynamicPath::waypoints() const {
 MincoSeed resample_for_minco(const KinodynamicPath& path, int piece_count) {
   if (path.empty()) throw std::invalid_argument("resample_for_minco: path is empty");
   if (piece_count < 1) throw std::invalid_argument("resample_for_minco: piece_count must be >= 1");
-  const double total = path.duration();
-  const double piece = total / piece_count;
-  MincoSeed seed;
-  seed.start_state << path.position(0.0), path.velocity(0.0), path.acceleration(0.0);
-  seed.end_state << path.position(total), path.velocity(total), path.acceleration(total);
-  seed.intermediate_points.resize(3, piece_count - 1);
-  for (int i = 1; i < piece_count; ++i) seed.intermediate_points.col(i - 1) = path.position(i * piece);
-  seed.durations = Eigen::VectorXd::Constant(piece_count, piece);
-  return seed;
+  const double piece = path.duration() / piece_count;
+  std::vector<double> boundaries(static_cast<std::size_t>(piece_count) + 1);
+  for (int k = 0; k < piece_count; ++k) boundaries[static_cast<std::size_t>(k)] = k * piece;
+  boundaries.back() = path.duration();
+  return seed_at_boundaries(path, boundaries);
 }
 
 int piece_count_for_duration(const KinodynamicPath& path, double target_piece_duration) {
@@ -116,17 +132,7 @@ MincoSeed allocate_minco_seed(const KinodynamicPath& path, const PieceAllocation
     const double fraction = (level - running[s]) / (running[s + 1] - running[s]);
     boundaries[static_cast<std::size_t>(k)] = (static_cast<double>(s) + fraction) * step;
   }
-  MincoSeed seed;
-  seed.start_state << path.position(0.0), path.velocity(0.0), path.acceleration(0.0);
-  seed.end_state << path.position(total), path.velocity(total), path.acceleration(total);
-  seed.intermediate_points.resize(3, pieces - 1);
-  seed.durations.resize(pieces);
-  for (int k = 0; k < pieces; ++k) {
-    const double begin = boundaries[static_cast<std::size_t>(k)], end = boundaries[static_cast<std::size_t>(k) + 1];
-    seed.durations(k) = end - begin;
-    if (k > 0) seed.intermediate_points.col(k - 1) = path.position(begin);
-  }
-  return seed;
+  return seed_at_boundaries(path, boundaries);
 }
 
 }  // namespace autotrans::planner

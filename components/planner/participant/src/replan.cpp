@@ -100,10 +100,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   if (!path.ok()) return fail(std::string("no path from the current state: ") + to_string(path.status) + ": " + path.message);
 
   const Clock::time_point backend_start = Clock::now();
-  const MincoSeed resampled =
-      allocate_minco_seed(path.path, seed_piece_allocation(params, seed_search.used_fallback),
-                          WholeBodyBubbles(settings.search.cable_length, settings.search.payload_radius, settings.search.quadrotor_radius, settings.search.cable_bubble_radius), settings.search.gravity,
-                          DistanceFieldRef<Esdf>(esdf));
+  const MincoSeed resampled = minco_seed_for(params, settings.search, seed_search, DistanceFieldRef<Esdf>(esdf));
   const int pieces = static_cast<int>(resampled.durations.size());
   OptimizationSeed seed;
   seed.head = request.head;

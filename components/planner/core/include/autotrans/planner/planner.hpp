@@ -131,6 +131,11 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
 // How the seed path is cut into MINCO pieces (near target depends on used_fallback).
 PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fallback);
 
+// The MINCO seed of a successful search: its path cut by allocate_minco_seed with
+// seed_piece_allocation and the search's whole-body bubbles.
+MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarParams& search, const SeedSearch& found,
+                         const DistanceField& field);
+
 // Where retry number `retry` (1, 2, ...) starts: the failed result for the first, the
 // front end's seed after that (see Retries above).
 const OptimizationSeed& retry_start(const OptimizationSeed& seed, const OptimizationResult& failed, int retry);
