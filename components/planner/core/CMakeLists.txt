@@ -22,3 +22,9 @@ add_executable(cost_bench bench/cost_bench.cpp)
 target_link_libraries(cost_bench PRIVATE autotrans_planner_core autotrans_scenario_families)
 target_compile_options(cost_bench PRIVATE ${AUTOTRANS_WARNINGS})
 target_compile_definitions(cost_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+
+# One optimisation at a generated scene's seed, cost terms per iteration (diagnostic, not a test).
+add_executable(optimizer_trace bench/optimizer_trace.cpp)
+target_link_libraries(optimizer_trace PRIVATE autotrans_planner_core autotrans_scenario_families)
+target_compile_options(optimizer_trace PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(optimizer_trace PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

@@ -12,8 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "autotrans/planner/planner.hpp"
-#include "autotrans/planner/scenario_families.hpp"
+#include "family_seed.hpp"
 
 namespace {
 
@@ -45,26 +44,17 @@ int main(int argc, char** argv) {
   std::vector<double> all;
   std::printf("%-14s %6s %8s %10s\n", "scene", "pieces", "samples", "us/eval");
   for (int index = 0; index < scenes; ++index) {
-    const autotrans::scenario::Scenario problem = generate_scenario(family_from_name(family), seed, index);
-    const autotrans::scenario::World world(problem);
-    const Esdf esdf(world, problem.bounds.min, problem.bounds.max, params.esdf);
-    const PlannerSettings settings = planner_settings(params, problem);
-    const SeedSearch found = search_seed(params, settings.search, problem.start.payload, Eigen::Vector3d::Zero(),
-                                         problem.goal.payload, DistanceFieldRef<Esdf>(esdf));
-    if (!found.search.ok()) {
-      std::printf("%-14s no seed: %s\n", problem.name.c_str(), found.search.message.c_str());
+    const autotrans::planner::bench::FamilySeed at(params, family, seed, index);
+    if (!at.found.search.ok()) {
+      std::printf("%-14s no seed: %s\n", at.problem.name.c_str(), at.found.search.message.c_str());
       continue;
     }
-    const MincoSeed resampled = minco_seed_for(params, settings.search, found, DistanceFieldRef<Esdf>(esdf));
-    const ClearanceFieldRef<Esdf> field(esdf);
-    TrajectoryCost cost(settings.optimizer.cost, field);
-    const int pieces = static_cast<int>(resampled.durations.size());
-    BoundaryState head = BoundaryState::Zero(), tail = BoundaryState::Zero();
-    head.col(0) = problem.start.payload;
-    tail.col(0) = problem.goal.payload;
-    cost.set_boundary(head, tail, pieces);
+    const ClearanceFieldRef<Esdf> field(*at.esdf);
+    TrajectoryCost cost(at.settings.optimizer.cost, field);
+    const int pieces = at.pieces();
+    cost.set_boundary(at.head, at.tail, pieces);
     Eigen::VectorXd x, gradient;
-    cost.pack(resampled.intermediate_points, resampled.durations, x);
+    cost.pack(at.seed.intermediate_points, at.seed.durations, x);
     double checksum = 0.0;
     std::vector<double> rounds;
     for (int round = 0; round < 5; ++round) {
@@ -75,8 +65,8 @@ int main(int argc, char** argv) {
     }
     std::sort(rounds.begin(), rounds.end());
     all.push_back(rounds[2]);
-    std::printf("%-14s %6d %8d %10.2f   (checksum %.6g)\n", problem.name.c_str(), pieces,
-                pieces * (settings.optimizer.cost.samples_per_piece + 1), rounds[2], checksum);
+    std::printf("%-14s %6d %8d %10.2f   (checksum %.6g)\n", at.problem.name.c_str(), pieces,
+                pieces * (at.settings.optimizer.cost.samples_per_piece + 1), rounds[2], checksum);
   }
   if (all.empty()) return 3;
   std::sort(all.begin(), all.end());
