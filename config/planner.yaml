@@ -32,6 +32,9 @@ pieces:                       # MINCO pieces of the seed: short near solids, lon
   near_clearance_after_fallback: 2.0  # m, the same for target_duration_after_fallback (a swing is set up early)
   min: 2
   max: 40
+  shortest_duration: 0.25     # s, no seed piece is shorter: the shot of a millimetre move lasts ~40 ms, and
+                              # a piece that short needs thrust ~ snap ~ d/T^4 the optimiser cannot undo
+                              # (about sqrt(l/g) = 0.26 s, the cable's pendulum time)
 cost:                         # the optimiser's cost (paper eq. (23))
   samples_per_piece: 12       # K trapezoid intervals per piece (doubled on every retry)
   energy_weight: 1.0          # snap energy weight, 1 (energy in m^2/s^7)

@@ -145,7 +145,8 @@ PieceAllocation seed_piece_allocation(const PlannerParams& params, bool used_fal
           .free_duration = params.free_piece_duration,
           .near_clearance = used_fallback ? params.near_clearance_after_fallback : params.near_clearance,
           .min_pieces = params.min_pieces,
-          .max_pieces = params.max_pieces};
+          .max_pieces = params.max_pieces,
+          .shortest_duration = params.shortest_piece_duration};
 }
 
 MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarParams& search, const SeedSearch& found,

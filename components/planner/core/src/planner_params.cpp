@@ -71,6 +71,11 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   }
   out.min_pieces = integer(p, "pieces.min");
   out.max_pieces = integer(p, "pieces.max");
+  out.shortest_piece_duration = p.number("pieces.shortest_duration");
+  if (out.shortest_piece_duration > std::min(out.target_piece_duration, out.target_piece_duration_after_fallback)) {
+    throw runtime::ConfigError(p.origin("pieces.shortest_duration"), 0, "pieces.shortest_duration",
+                               "must be <= pieces.target_duration and pieces.target_duration_after_fallback");
+  }
   if (out.min_pieces > out.max_pieces) {
     throw runtime::ConfigError(p.origin("pieces.max"), 0, "pieces.max", "must be >= pieces.min");
   }
@@ -154,6 +159,7 @@ runtime::ParamSchema PlannerParams::schema() {
               "the same for pieces.target_duration_after_fallback, m")
       .integer("pieces.min", 2, 1, 10000, "fewest MINCO pieces")
       .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
+      .number("pieces.shortest_duration", 0.25, 0.0, 100.0, "no seed piece is shorter, s")
       .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")
       .number("cost.energy_weight", 1.0, 0.0, kBig, "weight of the snap energy, 1")
       .number("cost.time_weight", 100.0, 0.0, kBig, "rho_T, cost per second of duration")
@@ -223,6 +229,9 @@ void PlannerParams::validate() const {
   require(fallback_input_samples_per_axis == 0 || fallback_input_samples_per_axis >= 2,
           "fallback_input_samples_per_axis", "0 or >= 2");
   require(min_pieces >= 1 && max_pieces >= min_pieces, "min_pieces", ">= 1 and <= max_pieces");
+  require(std::isfinite(shortest_piece_duration) && shortest_piece_duration >= 0.0 &&
+              shortest_piece_duration <= std::min(target_piece_duration, target_piece_duration_after_fallback),
+          "shortest_piece_duration", "in [0, min(target_piece_duration, target_piece_duration_after_fallback)]");
   require(limit_fraction > 0.0 && limit_fraction <= 1.0, "limit_fraction", "in (0, 1]");
   require(retries >= 0, "retries", ">= 0");
   require(retry_weight_factor > 1.0, "retry_weight_factor", "> 1");

@@ -146,6 +146,24 @@ void expect_failure(const scenario::Scenario& problem, const std::string& reason
   EXPECT_TRUE(outcome.file.trajectory.empty());
 }
 
+// A goal 1 to 3 mm from the start (a "hold here" request). Without the seed's shortest
+// piece duration the optimiser started from a 40 ms shot and ended at 6000-18000 N of
+// thrust ("optimiser did not reach feasibility"); with it the plan is a gentle move.
+TEST(Planner, MillimetreMovesPlanAndPassTheCheck) {
+  for (const double distance : {0.001, 0.003}) {
+    scenario::Scenario s;
+    s.name = "millimetre";
+    s.bounds = {Eigen::Vector3d(-2, -2, 0), Eigen::Vector3d(2, 2, 3)};
+    s.start.payload = Eigen::Vector3d(0, 0, 1.3);
+    s.goal.payload = s.start.payload + Eigen::Vector3d(distance, 0, 0);
+    expect_success(s);
+    const scenario::World world(s);
+    PlannerParams without = config();
+    without.shortest_piece_duration = 0.0;
+    EXPECT_NE(Planner(world, without).plan().exit_code, 0) << "the floor is what makes this plan";
+  }
+}
+
 TEST(Planner, GoalInsideAnObstacleFailsWithItsReason) {
   scenario::Scenario s = wall_with_gap();
   s.obstacles.push_back(scenario::AxisAlignedBox{{6.5, -1.5, 0.8}, {7.5, -0.5, 1.6}});

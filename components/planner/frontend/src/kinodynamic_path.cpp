@@ -100,6 +100,8 @@ void PieceAllocation::validate() const {
   require(std::isfinite(near_clearance), "near_clearance", "finite");
   require(min_pieces >= 1, "min_pieces", ">= 1");
   require(max_pieces >= min_pieces, "max_pieces", ">= min_pieces");
+  require(std::isfinite(shortest_duration) && shortest_duration >= 0.0 && shortest_duration <= near_duration,
+          "shortest_duration", "finite and in [0, near_duration]");
 }
 
 MincoSeed allocate_minco_seed(const KinodynamicPath& path, const PieceAllocation& allocation,
@@ -132,7 +134,9 @@ MincoSeed allocate_minco_seed(const KinodynamicPath& path, const PieceAllocation
     const double fraction = (level - running[s]) / (running[s + 1] - running[s]);
     boundaries[static_cast<std::size_t>(k)] = (static_cast<double>(s) + fraction) * step;
   }
-  return seed_at_boundaries(path, boundaries);
+  MincoSeed seed = seed_at_boundaries(path, boundaries);
+  seed.durations = seed.durations.cwiseMax(allocation.shortest_duration);
+  return seed;
 }
 
 }  // namespace autotrans::planner

@@ -81,10 +81,14 @@ TEST(KinodynamicPath, AllocatedPiecesAreShortNearSolidsAndLongInFreeSpace) {
     const bool overlaps_near = end > near_begin && begin < near_end;
     // A piece gets at most one unit of density: <= 0.5 s if it lies inside the near
     // span, <= 2 s outside it (0.02 s sampling of the clearance allows 0.03 s).
-    if (begin >= near_begin - 0.02 && end <= near_end + 0.02) EXPECT_LE(seed.durations(k), 0.5 + 1e-9) << k;
+    if (begin >= near_begin - 0.02 && end <= near_end + 0.02) {
+      EXPECT_LE(seed.durations(k), 0.5 + 1e-9) << k;
+    }
     EXPECT_LE(seed.durations(k), overlaps_near ? 2.0 : 2.0 + 1e-9) << k;
     EXPECT_GT(seed.durations(k), 0.4) << k;  // N / M = 0.989: every piece holds ~1 unit
-    if (k > 0) EXPECT_LT((seed.intermediate_points.col(k - 1) - path.position(begin)).norm(), 1e-12);
+    if (k > 0) {
+      EXPECT_LT((seed.intermediate_points.col(k - 1) - path.position(begin)).norm(), 1e-12);
+    }
     begin = end;
   }
   // The near span holds 1.28 / 0.5 = 2.56 units: at least two pieces start inside it.
@@ -109,6 +113,39 @@ TEST(KinodynamicPath, AllocatedPiecesAreShortNearSolidsAndLongInFreeSpace) {
   EXPECT_EQ(allocate_minco_seed(path, clamped, bubbles, 9.81, DistanceFieldRef(wall)).durations.size(), 3);
   clamped.free_duration = 0.1;  // below near_duration
   EXPECT_THROW((void)allocate_minco_seed(path, clamped, bubbles, 9.81, DistanceFieldRef(wall)), std::invalid_argument);
+}
+
+// The front end's shot for a 2 mm move at rest lasts (36 d^2 / lambda_T)^(1/4) = 0.062 s
+// (double_integrator_obvp.hpp, lambda_T = 10). Two pieces of 0.031 s would be the seed;
+// shortest_duration lengthens both to 0.25 s and leaves the point where the path has it.
+TEST(KinodynamicPath, ShortestDurationLengthensOnlyTooShortPieces) {
+  KinodynamicPath path;
+  const Eigen::Vector3d start(0, 0, 1), goal(0.002, 0, 1);
+  const double shot = std::pow(36.0 * (goal - start).squaredNorm() / 10.0, 0.25);
+  path.segments.push_back(obvp_cubic_to_rest(start, Eigen::Vector3d::Zero(), goal, shot));
+  const WholeBodyBubbles bubbles(0.668, 0.12, 0.18, 0.05);
+  test::AnalyticField far_away;
+  far_away.add_box({100, 100, 100}, {101, 101, 101});
+  PieceAllocation allocation{.near_duration = 0.7, .free_duration = 2.0, .near_clearance = 0.5,
+                             .min_pieces = 2, .max_pieces = 40};
+  const MincoSeed unfloored = allocate_minco_seed(path, allocation, bubbles, 9.81, DistanceFieldRef(far_away));
+  ASSERT_EQ(unfloored.durations.size(), 2);
+  EXPECT_NEAR(unfloored.durations.sum(), shot, 1e-12);
+  EXPECT_NEAR(shot, 0.0616, 1e-4);
+  allocation.shortest_duration = 0.25;
+  const MincoSeed floored = allocate_minco_seed(path, allocation, bubbles, 9.81, DistanceFieldRef(far_away));
+  ASSERT_EQ(floored.durations.size(), 2);
+  EXPECT_DOUBLE_EQ(floored.durations(0), 0.25);
+  EXPECT_DOUBLE_EQ(floored.durations(1), 0.25);
+  EXPECT_EQ(floored.intermediate_points, unfloored.intermediate_points);
+  // Pieces already longer keep their durations exactly.
+  KinodynamicPath long_path;
+  long_path.segments.push_back(CubicSegment::constant_acceleration({0, 0, 1}, {2, 0, 0}, {0, 0, 0}, 10.0));
+  const MincoSeed long_seed = allocate_minco_seed(long_path, allocation, bubbles, 9.81, DistanceFieldRef(far_away));
+  EXPECT_NEAR(long_seed.durations.sum(), 10.0, 1e-12);
+  allocation.shortest_duration = 0.8;  // above near_duration
+  EXPECT_THROW((void)allocate_minco_seed(path, allocation, bubbles, 9.81, DistanceFieldRef(far_away)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -18,6 +18,18 @@ scenario::Scenario room(std::vector<scenario::Obstacle> obstacles = {}) {
 
 scenario::Obstacle box(Eigen::Vector3d lo, Eigen::Vector3d hi) { return scenario::AxisAlignedBox{lo, hi}; }
 
+// The result starts in the head state (x_L and three derivatives) and ends at the goal at rest.
+void expect_continues_and_settles(const ReplanResult& result, const ReplanRequest& request) {
+  ASSERT_TRUE(result.ok()) << result.file.reason;
+  const BoundaryState start = state_at(result.file.trajectory, 0.0);
+  for (int order = 0; order < 4; ++order)
+    EXPECT_LT((start.col(order) - request.head.col(order)).norm(), 1e-6) << "derivative " << order;
+  const double end = result.file.trajectory.duration();
+  EXPECT_LT((result.file.trajectory.position(end) - request.goal).norm(), 0.05);
+  EXPECT_LT(result.file.trajectory.derivative(end, 1).norm(), 0.05);
+  EXPECT_EQ(result.file.trajectory.degree(), 7);
+}
+
 TEST(PlanFromState, ContinuesTheHeadStateAndEndsAtTheGoalAtRest) {
   const scenario::World world(room({box({1.0, 1.0, 0.0}, {1.5, 2.0, 4.0})}));
   const PlannerParams params;
@@ -29,15 +41,26 @@ TEST(PlanFromState, ContinuesTheHeadStateAndEndsAtTheGoalAtRest) {
   request.head.col(3) << 0.5, 0.0, 0.2;
   request.goal << 2.5, 0.5, 1.2;
   const ReplanResult result = plan_from_state(request, world, esdf, params);
-  ASSERT_TRUE(result.ok()) << result.file.reason;
-  const BoundaryState start = state_at(result.file.trajectory, 0.0);
-  for (int order = 0; order < 4; ++order)
-    EXPECT_LT((start.col(order) - request.head.col(order)).norm(), 1e-6) << "derivative " << order;
-  const double end = result.file.trajectory.duration();
-  EXPECT_LT((result.file.trajectory.position(end) - request.goal).norm(), 0.05);
-  EXPECT_LT(result.file.trajectory.derivative(end, 1).norm(), 0.05);
+  expect_continues_and_settles(result, request);
   EXPECT_GE(result.min_clearance, 0.0);
-  EXPECT_EQ(result.file.trajectory.degree(), 7);
+}
+
+// A replan a couple of millimetres before the goal while still moving (the state a flown
+// gap trajectory has 0.8 s before its end): it used to fail at thousands of newtons of
+// thrust from a 60 ms seed.
+TEST(PlanFromState, MovingHeadMillimetresFromTheGoalSettlesThere) {
+  const scenario::World world(room());
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
+  ReplanRequest request;
+  request.goal << 2.0, 0.0, 1.3;
+  request.head.col(0) = request.goal - Eigen::Vector3d(0.002, 0.0, 0.0);
+  request.head.col(1) << 0.035, 0.02, 0.044;
+  request.head.col(2) << -0.198, -0.053, -0.131;
+  request.head.col(3) << 0.791, 0.044, 0.167;
+  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  expect_continues_and_settles(result, request);
+  EXPECT_GE(result.file.trajectory.duration(), 0.5);  // two pieces of at least 0.25 s
 }
 
 TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {

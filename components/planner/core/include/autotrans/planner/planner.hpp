@@ -77,6 +77,8 @@ struct PlannerParams {
   double near_clearance_after_fallback = 2.0;  // m
   int min_pieces = 2;                  // clamp of that count
   int max_pieces = 40;
+  // No seed piece shorter than this (PieceAllocation::shortest_duration), s.
+  double shortest_piece_duration = 0.25;
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
   int retries = 2;                     // >= 0, optimiser restarts after a failed check
   double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry

@@ -43,7 +43,8 @@ struct MincoSeed {
   Eigen::Matrix3d start_state;        ///< columns: position, velocity, acceleration at t = 0
   Eigen::Matrix3d end_state;          ///< same at the end of the path
   Eigen::Matrix3Xd intermediate_points;  ///< 3 x (M - 1), positions at the piece boundaries
-  Eigen::VectorXd durations;          ///< M piece durations, s (summing to the path duration)
+  Eigen::VectorXd durations;          ///< M piece durations, s (summing to the path duration unless
+                                      ///< PieceAllocation::shortest_duration lengthened some)
 };
 
 /// Samples `piece_count` (>= 1) equal-duration pieces along the path; throws
@@ -64,6 +65,12 @@ struct PieceAllocation {
   double near_clearance = 1.0;  ///< m, whole-body surface clearance below which a sample is "near"
   int min_pieces = 2;           ///< clamp of the count, >= 1
   int max_pieces = 40;          ///< >= min_pieces
+  /// s, in [0, near_duration]: pieces shorter than this are lengthened to it (their points
+  /// stay where the path puts them). The front end's shot to a goal a few millimetres away
+  /// lasts tens of milliseconds; a MINCO piece that short asks for snap ~ d / T^4 (the
+  /// quadrotor's thrust follows the payload's snap through the cable) that L-BFGS cannot
+  /// undo, since the cost grows like T^-7 there.
+  double shortest_duration = 0.0;
   /// Throws std::invalid_argument naming the first invalid field.
   void validate() const;
 };
@@ -74,6 +81,7 @@ struct PieceAllocation {
 /// near_clearance, 1 / free_duration elsewhere: N = integral of n over the path (midpoint
 /// rule on samples 0.02 s apart), M = clamp(ceil(N), min, max), and piece k ends where the
 /// running integral reaches k N / M. Unclamped, no piece is longer than its local target.
+/// Finally every duration below shortest_duration is raised to it.
 /// Throws std::invalid_argument on an empty path or invalid allocation.
 [[nodiscard]] MincoSeed allocate_minco_seed(const KinodynamicPath& path, const PieceAllocation& allocation,
                                             const WholeBodyBubbles& bubbles, double gravity,
