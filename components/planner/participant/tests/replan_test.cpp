@@ -63,6 +63,20 @@ TEST(PlanFromState, MovingHeadMillimetresFromTheGoalSettlesThere) {
   EXPECT_GE(result.file.trajectory.duration(), 0.5);  // two pieces of at least 0.25 s
 }
 
+// "Hold here": the goal is where the payload already rests.
+TEST(PlanFromState, GoalAtTheRestingHeadIsAHold) {
+  const scenario::World world(room());
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
+  ReplanRequest request;
+  request.goal << 1.0, -1.0, 1.3;
+  request.head.col(0) = request.goal;
+  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  expect_continues_and_settles(result, request);
+  const PayloadTrajectory& hold = result.file.trajectory;
+  for (double t = 0.0; t <= hold.duration(); t += 0.01) EXPECT_LT((hold.position(t) - request.goal).norm(), 1e-6);
+}
+
 TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {
   // A wall across the whole room between start and goal.
   const scenario::World world(room({box({1.0, -5.0, 0.0}, {1.2, 5.0, 4.0})}));
