@@ -17,15 +17,23 @@ namespace {
 constexpr double kMaxVoxels = 256.0 * 1024.0 * 1024.0;
 
 // The grid on the global lattice (corners at integer multiples of h) whose centres
-// cover [lo, hi] clipped to the bounds grown by one voxel, rasterised.
+// cover [lo, hi] clipped to the bounds grown by one voxel (and grown to them where
+// [lo, hi] reaches a face), rasterised.
 OccupancyGrid region_grid(const WorldOccupancy& solids, const Vector3d& lo, const Vector3d& hi,
                           const EsdfParams& params) {
   params.validate();
   if (!lo.allFinite() || !hi.allFinite()) throw std::invalid_argument("Esdf region: lo and hi must be finite");
   if ((lo.array() > hi.array()).any()) throw std::invalid_argument("Esdf region: lo above hi");
   const double h = params.resolution;
-  const Vector3d clipped_lo = lo.cwiseMax(solids.bounds().min - Vector3d::Constant(h));
-  const Vector3d clipped_hi = hi.cwiseMin(solids.bounds().max + Vector3d::Constant(h));
+  // Where the region reaches a face of the bounds it is taken one voxel past it, so that
+  // the outermost centres lie outside the bounds (occupied) and the field sees that face.
+  // Clipping at the face alone lost it whenever the face fell on a voxel centre (a bound
+  // at 3.45 m with h = 0.1 m: the last centre, 3.45, is inside and free, and the field
+  // read +0.5 m at the face; trajectories then left the flight volume).
+  const Vector3d grown_min = solids.bounds().min - Vector3d::Constant(h);
+  const Vector3d grown_max = solids.bounds().max + Vector3d::Constant(h);
+  const Vector3d clipped_lo = (lo.array() <= solids.bounds().min.array()).select(grown_min, lo.cwiseMax(grown_min));
+  const Vector3d clipped_hi = (hi.array() >= solids.bounds().max.array()).select(grown_max, hi.cwiseMin(grown_max));
   if ((clipped_lo.array() > clipped_hi.array()).any()) {
     throw std::invalid_argument("Esdf region: [lo, hi] misses the scenario bounds");
   }

@@ -100,5 +100,27 @@ TEST(EsdfRegion, GridOnGlobalLatticeCoversClippedRegion) {
   EXPECT_THROW(Esdf(world, Vector3d(0.0, 0.0, 0.0), Vector3d(1.0, 1.0, 1.0), {0.0, 2.0}), std::invalid_argument);
 }
 
+// Bounds whose faces fall on voxel centres (3.45 = 34.5 h) or anywhere else: the field
+// built over exactly the bounds (what the planner does) sees every face, within the
+// header's error bound of the exact distance. It read +0.5 m at the 3.45 m face when the
+// grid ended at that centre, which is inside the bounds and free.
+TEST(EsdfRegion, BoundsFacesShowWhereverTheyFallOnTheLattice) {
+  for (const double face : {3.45, 3.4, 3.43, 3.5}) {
+    scenario::Scenario s;
+    s.name = "faces";
+    s.bounds = {Vector3d(-1.05, -face, 0.0), Vector3d(7.0 + face, face, 2.45)};
+    s.start.payload = Vector3d(0.0, 0.0, 1.0);
+    s.goal.payload = Vector3d(5.0, 0.0, 1.0);
+    const scenario::World world(s);
+    const Esdf esdf(world, s.bounds.min, s.bounds.max, {0.1, 3.0});
+    const double bound = resolved_error_bound(0.1);
+    for (const Vector3d& p : {Vector3d(3.0, face - 0.2, 1.2), Vector3d(3.0, -face + 0.2, 1.2), Vector3d(6.9 + face, 0.3, 1.2),
+                              Vector3d(-0.85, 0.3, 1.2), Vector3d(3.0, 0.3, 2.3), Vector3d(3.0, face, 1.2)}) {
+      EXPECT_NEAR(esdf.distance(p), world.signed_distance(p), bound) << "face " << face << " at " << p.transpose();
+    }
+    EXPECT_LE(esdf.distance(Vector3d(3.0, face + 0.1, 1.2)), 0.0) << face;  // beyond the face: solid
+  }
+}
+
 }  // namespace
 }  // namespace autotrans::planner

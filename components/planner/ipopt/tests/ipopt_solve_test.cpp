@@ -154,8 +154,13 @@ TEST(IpoptSolve, BubblesBendThePathAroundABoxBesideTheLine) {
   EXPECT_LE(result.max_violation, 1e-6);
   interpolant_gap = 0.0;
   EXPECT_GE(worst_clearance(result.points, result.durations), -1e-6);
-  // The trilinear field agrees with the C1 interpolant the constraints use to 1 cm there.
-  EXPECT_LE(interpolant_gap, 0.01);
+  // The trilinear field agrees with the C1 interpolant the constraints use there. Both
+  // interpolate the same centre values; per axis Catmull-Rom minus linear is
+  // -u (1 - u) / 2 ((1 - u) D0 + u D1) with D the second differences of the values, which
+  // vanish where the field is affine and reach 2h at a ridge of a 1-Lipschitz field, so
+  // a cell crossed by one ridge differs by up to h / 4. The room's wall/floor ridge gives
+  // 1.2 cm on the initial straight line itself; 2 cm = h / 5 allows that and no worse.
+  EXPECT_LE(interpolant_gap, 0.02);
   // Bent away from the box (which lies at y > 2.6): the interior point beside the box
   // (x = 3) moved to y < 2.5.
   EXPECT_LT(result.points(1, 1), testing::kStart.y() - 0.05);

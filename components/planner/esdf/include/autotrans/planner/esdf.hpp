@@ -72,8 +72,9 @@ class Esdf {
   // centres, v(q(p)) - |p - q(p)| adds at most 1 (q is 1-Lipschitz, so is |p - q(p)|).
   static constexpr double kLipschitzBound = 2.7320508075688772;
 
-  // Builds over the axis-aligned region [lo, hi] of `world` (clipped to the scenario
-  // bounds grown by one voxel, so the bounds' solid shows). The voxel lattice is
+  // Builds over the axis-aligned region [lo, hi] of `world`, clipped to the scenario
+  // bounds grown by one voxel and grown to them where [lo, hi] reaches a face of the
+  // bounds, so the bounds' solid shows (the outermost centres lie outside). The voxel lattice is
   // global: voxel corners at integer multiples of params.resolution, so successive
   // local grids agree; the grid's centres cover the clipped region. Reads the
   // scenario's octomap files again: for repeated rebuilds keep a WorldOccupancy and
