@@ -15,7 +15,7 @@ namespace {
 
 using Eigen::Vector3d;
 
-GeodesicGuideParams params() { return {.resolution = 0.25, .margin = 0.0, .min_clearance = 0.12}; }
+GeodesicGuideParams params() { return {.resolution = 0.25, .margin = 0.0, .min_clearance = 0.12, .body = {}}; }
 
 // Far from every solid the guide is the straight-line distance, overestimated by the
 // 26-neighbour grid (at most 8 %) and its rounding, plus at most a cell.
@@ -64,6 +64,34 @@ TEST(GeodesicGuide, WalledInGoalAndThinWallsAreUnreachable) {
   EXPECT_EQ(guide.distance({8, 0, 1}), std::numeric_limits<double>::infinity());
 }
 
+// A wall across x = 5 with two ways through: a slot 0.6 m high (z 1.0 to 1.6) straight
+// ahead, and a full-height door at y in [3, 4]. The payload sphere fits the slot; the
+// hanging system (payload, cable, quadrotor stacked 0.67 m) does not, so as the body it
+// goes round by the door. use_single_point gives back the payload-only distances exactly.
+TEST(GeodesicGuide, HangingBodyGoesRoundASlotThePayloadAloneFits) {
+  test::AnalyticField field;
+  field.add_box({4.9, -5, -1}, {5.1, 3, 1.0});
+  field.add_box({4.9, -5, 1.6}, {5.1, 3, 5});
+  field.add_box({4.9, 4, -1}, {5.1, 5, 5});
+  const Vector3d start(1, 0, 1.3), goal(9, 0, 1.3);
+  GeodesicGuide payload_only;
+  payload_only.build(DistanceFieldRef(field), {0, -5, 0.5}, {10, 5, 3.5}, goal, params());
+  EXPECT_LE(payload_only.distance(start), 1.09 * 8.0 + 0.5);  // through the slot
+  GeodesicGuideParams hanging = params();
+  hanging.body = {{0.0, 0.12}, {0.25, 0.05}, {0.5, 0.05}, {0.75, 0.18}};
+  GeodesicGuide guide;
+  guide.build(DistanceFieldRef(field), {0, -5, 0.5}, {10, 5, 3.5}, goal, hanging);
+  EXPECT_GE(guide.distance(start), 10.0 - 0.3);  // round the door's jamb at (5, 3)
+  EXPECT_LE(guide.distance(start), 1.09 * 10.5 + 0.5);
+  // The quadrotor point of a cell 0.3 m below the slot's top sits in the wall above it.
+  EXPECT_EQ(guide.distance({5.0, 0.0, 1.3}), std::numeric_limits<double>::infinity());
+  guide.use_single_point(0.12);
+  for (const Vector3d& p : {start, Vector3d(5.0, 0.0, 1.3), Vector3d(7, -2, 2.5)}) {
+    EXPECT_EQ(guide.distance(p), payload_only.distance(p)) << p.transpose();
+  }
+  EXPECT_EQ(guide.reachable_cells(), payload_only.reachable_cells());
+}
+
 TEST(GeodesicGuide, InvalidInputIsRefusedWithTheField) {
   test::AnalyticField field;
   GeodesicGuide guide;
@@ -79,6 +107,11 @@ TEST(GeodesicGuide, InvalidInputIsRefusedWithTheField) {
                std::invalid_argument);
   EXPECT_THROW(guide.build(DistanceFieldRef(field), {0, 0, 0}, {1e6, 1e6, 1e6}, {0, 0, 0}, params()),
                std::invalid_argument);
+  GeodesicGuideParams bad_body = params();
+  bad_body.body = {{0.0, -0.1}};
+  EXPECT_THROW(guide.build(DistanceFieldRef(field), {0, 0, 0}, {1, 1, 1}, {0.5, 0.5, 0.5}, bad_body),
+               std::invalid_argument);
+  EXPECT_THROW(guide.use_single_point(-1.0), std::invalid_argument);
 }
 
 }  // namespace

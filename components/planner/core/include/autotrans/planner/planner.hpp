@@ -122,6 +122,11 @@ PlannerSettings planner_settings(const PlannerParams& params, const scenario::Sc
 // the search with fallback_input_samples_per_axis: guided (geodesic guide, at most
 // guided_expansions), then, if that finds nothing, unguided with the rest of
 // max_expansions (`expansions` counts them all).
+// The hanging system as the geodesic guide's body: the payload sphere, three points up the
+// cable (clearance l / 8, so every cable point is covered) and the quadrotor sphere, each
+// with the search's safety margin.
+std::vector<GuidePoint> hanging_guide_body(const KinodynamicAstarParams& search);
+
 struct SeedSearch {
   KinodynamicAstarResult search;
   bool used_fallback = false;  // the second search ran
