@@ -107,6 +107,34 @@ std::vector<GuidePoint> hanging_guide_body(const KinodynamicAstarParams& search)
   return {{0.0, search.payload_radius + margin}, {0.5 * l, 0.25 * l + margin}, {l, search.quadrotor_radius + margin}};
 }
 
+namespace {
+
+// The fallback search's guide. It follows the hanging system where that reaches the start
+// (a payload-only guide leads under shelves the quadrotor cannot pass), else cells that fit
+// the quadrotor sphere (a slot only a swung cable passes); over the start-goal box grown
+// by guide.margin, and over the whole search box when neither reaches the start there (a
+// door further off the straight line than the margin).
+void build_seed_guide(GeodesicGuide& guide, const PlannerParams& params, const KinodynamicAstarParams& search,
+                      const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const DistanceField& field) {
+  GeodesicGuideParams guide_params = params.guide;
+  guide_params.min_clearance = std::max(search.payload_radius, search.quadrotor_radius) + search.safety_margin;
+  guide_params.body = hanging_guide_body(search);
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(guide_params.margin);
+  Eigen::Vector3d lo = (start.cwiseMin(goal) - grow).cwiseMax(search.bounds_min);
+  Eigen::Vector3d hi = (start.cwiseMax(goal) + grow).cwiseMin(search.bounds_max);
+  for (;;) {
+    guide.build(field, lo, hi, goal, guide_params);
+    if (std::isfinite(guide.distance(start))) return;
+    guide.use_single_point(guide_params.min_clearance);
+    if (std::isfinite(guide.distance(start))) return;
+    if (lo == search.bounds_min && hi == search.bounds_max) return;
+    lo = search.bounds_min;
+    hi = search.bounds_max;
+  }
+}
+
+}  // namespace
+
 SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
                        const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
                        const Eigen::Vector3d& goal, const DistanceField& field) {
@@ -124,18 +152,8 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
   if (params.guide.resolution > 0.0 && params.guided_expansions > 0) {
     // The guided search first; its greedy pull can also trap it in front of an opening the
     // whole body needs a run-up for, so the plain one gets the rest of the budget.
-    // It follows the hanging system where that reaches the start (a payload-only guide
-    // leads under shelves the quadrotor cannot pass), else cells that fit the quadrotor
-    // sphere (a slot only a swung cable passes).
-    GeodesicGuideParams guide_params = params.guide;
-    guide_params.min_clearance = std::max(search.payload_radius, search.quadrotor_radius) + search.safety_margin;
-    guide_params.body = hanging_guide_body(search);
-    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(guide_params.margin);
-    const Eigen::Vector3d lo = (start_position.cwiseMin(goal) - grow).cwiseMax(search.bounds_min);
-    const Eigen::Vector3d hi = (start_position.cwiseMax(goal) + grow).cwiseMin(search.bounds_max);
     GeodesicGuide guide;
-    guide.build(field, lo, hi, goal, guide_params);
-    if (!std::isfinite(guide.distance(start_position))) guide.use_single_point(guide_params.min_clearance);
+    build_seed_guide(guide, params, search, start_position, goal, field);
     KinodynamicAstarParams guided = fine;
     guided.max_expansions = std::min(fine.max_expansions, params.guided_expansions);
     KinodynamicAstar guided_search(guided);

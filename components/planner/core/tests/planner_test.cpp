@@ -164,6 +164,35 @@ TEST(Planner, MillimetreMovesPlanAndPassTheCheck) {
   }
 }
 
+// A wall across the room: straight ahead a slot 0.6 m high (the hanging system is 0.97 m
+// and a_max 4 m/s^2 leans the cable 24 degrees at most), 3.5 m to the side a door, beyond
+// the guide's 3 m margin round the start-goal line. Both used to fail: the payload-only
+// guide led into the slot and 50,600 expansions found nothing. The hanging-system guide
+// over the whole box leads through the door.
+TEST(Planner, LowSlotAheadAndADoorBeyondTheGuideMarginPlansThroughTheDoor) {
+  scenario::Scenario s;
+  s.name = "slot-and-door";
+  s.bounds = {Eigen::Vector3d(-1, -5, 0), Eigen::Vector3d(11, 5, 3)};
+  s.start.payload = Eigen::Vector3d(1, 0, 1.2);
+  s.goal.payload = Eigen::Vector3d(9, 0, 1.2);
+  s.obstacles = {scenario::AxisAlignedBox{{4.9, -5, 0}, {5.1, 3, 1.0}},
+                 scenario::AxisAlignedBox{{4.9, -5, 1.6}, {5.1, 3, 3}},
+                 scenario::AxisAlignedBox{{4.9, 4, 0}, {5.1, 5, 3}}};
+  expect_success(s);
+  const scenario::World world(s);
+  const PlanOutcome outcome = Planner(world, config()).plan();
+  const PayloadTrajectory& trajectory = outcome.file.trajectory;
+  double crossing_y = -10.0;
+  for (double t = 0.0; t <= trajectory.duration(); t += 0.005) {
+    if (trajectory.position(t).x() >= 5.0) {
+      crossing_y = trajectory.position(t).y();
+      break;
+    }
+  }
+  EXPECT_GT(crossing_y, 3.0);
+  EXPECT_LT(crossing_y, 4.0);
+}
+
 TEST(Planner, GoalInsideAnObstacleFailsWithItsReason) {
   scenario::Scenario s = wall_with_gap();
   s.obstacles.push_back(scenario::AxisAlignedBox{{6.5, -1.5, 0.8}, {7.5, -0.5, 1.6}});
