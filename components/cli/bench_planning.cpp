@@ -33,7 +33,7 @@ namespace {
 using runtime::ConfigError;
 
 constexpr const char* kUsage = R"(usage: autotrans bench planning [options]
-  --families LIST      comma-separated: squares,gap,clutter (default all three)
+  --families LIST      comma-separated: squares,gap,clutter,floating (default the paper's three)
   --count N            scenarios per family (default 30)
   --seed S             seed of the generated families (default 1)
   --scenarios DIR      plan every *.yaml in DIR instead of the families

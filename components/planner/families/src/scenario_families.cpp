@@ -76,6 +76,30 @@ void add_clutter(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOption
   }
 }
 
+void add_floating(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double half_width = 1.5 + 2.5 * unit(rng), height = 2.2 + 1.8 * unit(rng);
+  s.bounds = {Vector3d(-1.0, -half_width, 0.0), Vector3d(options.length + 1.0, half_width, height)};
+  std::uniform_real_distribution<double> x(0.0, options.length), y(-half_width, half_width), z(0.0, height);
+  const int count = static_cast<int>(std::lround(options.floating_density * options.length * 2.0 * half_width * height));
+  for (int k = 0; k < count; ++k) {
+    const double kind = unit(rng);
+    if (kind < 0.5) {
+      const Vector3d centre(x(rng), y(rng), z(rng));
+      const Vector3d half = 0.5 * Vector3d(0.2 + 1.3 * unit(rng), 0.2 + 1.3 * unit(rng), 0.2 + 1.3 * unit(rng));
+      s.obstacles.push_back(scenario::AxisAlignedBox{centre - half, centre + half});
+    } else if (kind < 0.8) {
+      s.obstacles.push_back(scenario::Cylinder{Eigen::Vector2d(x(rng), y(rng)), 0.1 + 0.3 * unit(rng), 0.0, height});
+    } else {
+      s.obstacles.push_back(scenario::Sphere{Vector3d(x(rng), y(rng), 0.3 + (height - 0.3) * unit(rng)),
+                                             0.2 + 0.6 * unit(rng)});
+    }
+  }
+  std::uniform_real_distribution<double> side(-half_width + 0.7, half_width - 0.7), cruise(0.5, height - 1.2);
+  s.start.payload = Vector3d(0.0, side(rng), cruise(rng));
+  s.goal.payload = Vector3d(options.length, side(rng), cruise(rng));
+}
+
 }  // namespace
 
 const char* family_name(ScenarioFamily family) {
@@ -86,6 +110,8 @@ const char* family_name(ScenarioFamily family) {
       return "gap";
     case ScenarioFamily::kClutter:
       return "clutter";
+    case ScenarioFamily::kFloating:
+      return "floating";
   }
   return "?";
 }
@@ -94,7 +120,8 @@ ScenarioFamily family_from_name(const std::string& name) {
   if (name == "squares") return ScenarioFamily::kSquares;
   if (name == "gap") return ScenarioFamily::kGap;
   if (name == "clutter") return ScenarioFamily::kClutter;
-  throw std::invalid_argument("unknown scenario family '" + name + "' (squares, gap, clutter)");
+  if (name == "floating") return ScenarioFamily::kFloating;
+  throw std::invalid_argument("unknown scenario family '" + name + "' (squares, gap, clutter, floating)");
 }
 
 scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, int index,
@@ -116,6 +143,9 @@ scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, 
         break;
       case ScenarioFamily::kClutter:
         add_clutter(s, rng, options);
+        break;
+      case ScenarioFamily::kFloating:
+        add_floating(s, rng, options);
         break;
     }
     scenario::validate_scenario(s);

@@ -9,7 +9,8 @@ namespace {
 using Eigen::Vector3d;
 
 TEST(ScenarioFamilies, SameSeedSameScenarioAndFilesRoundTrip) {
-  for (ScenarioFamily family : {ScenarioFamily::kSquares, ScenarioFamily::kGap, ScenarioFamily::kClutter}) {
+  for (ScenarioFamily family : {ScenarioFamily::kSquares, ScenarioFamily::kGap, ScenarioFamily::kClutter,
+                                ScenarioFamily::kFloating}) {
     const scenario::Scenario a = generate_scenario(family, 7, 3), b = generate_scenario(family, 7, 3);
     EXPECT_EQ(a, b) << family_name(family);
     EXPECT_NE(a, generate_scenario(family, 7, 4)) << family_name(family);
@@ -21,7 +22,8 @@ TEST(ScenarioFamilies, SameSeedSameScenarioAndFilesRoundTrip) {
 }
 
 TEST(ScenarioFamilies, StartAndGoalKeepTheHangingSystemClear) {
-  for (ScenarioFamily family : {ScenarioFamily::kSquares, ScenarioFamily::kGap, ScenarioFamily::kClutter}) {
+  for (ScenarioFamily family : {ScenarioFamily::kSquares, ScenarioFamily::kGap, ScenarioFamily::kClutter,
+                                ScenarioFamily::kFloating}) {
     for (int index = 0; index < 20; ++index) {
       const scenario::Scenario s = generate_scenario(family, 1, index);
       const scenario::World world(s);

@@ -5,7 +5,13 @@
 //            hanging system (payload bottom to quadrotor top, 0.968 m), so it passes
 //            only with the cable swung through; a_max raised to 10 m/s^2 as the
 //            scenario spec suggests;
-//   clutter  a forest of vertical cylinders (trunks) with a few boxes.
+//   clutter  a forest of vertical cylinders (trunks) with a few boxes;
+//   floating obstacles anywhere in 3-D (not one of the paper's): a volume 3 to 8 m wide
+//            and 2.2 to 4 m high (faces anywhere on the ESDF lattice), boxes at any height
+//            (shelves and blocks the payload fits under but the hanging system may
+//            not), floor-to-ceiling cylinders and spheres; start and goal at random
+//            sides and heights at the two ends. A robustness family for the front end;
+//            a dense draw can close every way (no generator check that a path exists).
 // Every generated scenario passes validate_scenario, and its start and goal keep the
 // whole hanging system (both spheres and the cable) clear of every solid by at least
 // `clearance`. World frame ENU, metres.
@@ -19,16 +25,17 @@
 
 namespace autotrans::planner {
 
-enum class ScenarioFamily { kSquares, kGap, kClutter };
+enum class ScenarioFamily { kSquares, kGap, kClutter, kFloating };
 
 const char* family_name(ScenarioFamily family);
-// "squares", "gap" or "clutter"; throws std::invalid_argument otherwise.
+// "squares", "gap", "clutter" or "floating"; throws std::invalid_argument otherwise.
 ScenarioFamily family_from_name(const std::string& name);
 
 struct FamilyOptions {
   double length = 20.0;           // m, start-to-goal distance along x
   int square_count = 12;          // squares: number of cubes
   double clutter_density = 0.25;  // clutter: trunks per m^2 of floor between start and goal
+  double floating_density = 0.15;  // floating: obstacles per m^3 of the volume between start and goal
   double clearance = 0.3;         // m, of the hanging system at start and goal
 };
 
