@@ -109,6 +109,10 @@ std::vector<GuidePoint> hanging_guide_body(const KinodynamicAstarParams& search)
 
 namespace {
 
+// Largest whole-search-box guide grid (cells): about 0.2 s at the 107 ns per cell that both
+// guides together took on gap-1-0 (hanging body, then payload only).
+constexpr double kWholeBoxGuideCells = 2.0e6;
+
 // The fallback search's guide. It follows the hanging system where that reaches the start
 // (a payload-only guide leads under shelves the quadrotor cannot pass), else cells that fit
 // the quadrotor sphere (a slot only a swung cable passes); over the start-goal box grown
@@ -128,6 +132,8 @@ void build_seed_guide(GeodesicGuide& guide, const PlannerParams& params, const K
     guide.use_single_point(guide_params.min_clearance);
     if (std::isfinite(guide.distance(start))) return;
     if (lo == search.bounds_min && hi == search.bounds_max) return;
+    const Eigen::Vector3d cells = ((search.bounds_max - search.bounds_min) / guide_params.resolution).array().floor() + 1.0;
+    if (cells.prod() > kWholeBoxGuideCells) return;  // a building-sized box: keep the local guide
     lo = search.bounds_min;
     hi = search.bounds_max;
   }
