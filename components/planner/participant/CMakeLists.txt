@@ -25,7 +25,13 @@ target_compile_options(planner_map_publisher PRIVATE ${AUTOTRANS_WARNINGS})
 autotrans_unit_test(planner_participant_unit_tests
   SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp
           tests/trajectory_message_test.cpp src/trajectory_message.cpp
-  LIBS autotrans_planner_participant autotrans_runtime)
+  LIBS autotrans_planner_participant autotrans_runtime autotrans_scenario_families)
 if(TARGET planner_participant_unit_tests)
   target_include_directories(planner_participant_unit_tests PRIVATE src)
 endif()
+
+# Replanning along flown trajectories, search seed against continuation (not a test).
+add_executable(replan_bench bench/replan_bench.cpp)
+target_link_libraries(replan_bench PRIVATE autotrans_planner_participant autotrans_scenario_families)
+target_compile_options(replan_bench PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(replan_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

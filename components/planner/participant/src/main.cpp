@@ -119,9 +119,12 @@ class PlannerParticipant {
     if (!goal_) return;
     const auto state = states_->latest();
     const double t_now = current_ ? seconds_between(current_start_ns_, now) : 0.0;
+    bool current_clear = true;  // the current trajectory may seed the new one (plan_from_state)
     if (!why && current_ && map_changed &&
-        planner::min_surface_clearance(*current_, *esdf_, t_now) < params_.collision_clearance)
+        planner::min_surface_clearance(*current_, *esdf_, t_now) < params_.collision_clearance) {
       why = "the map shows the trajectory in collision";
+      current_clear = false;
+    }
     bool from_measurement = !current_;
     if (!why && current_ && state &&
         (vec(state->payload_position()) - current_->position(t_now)).norm() > params_.drift_threshold) {
@@ -130,7 +133,7 @@ class PlannerParticipant {
     }
     if (!why) return;
     if (!state && !current_) return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
-    replan(*why, now, from_measurement, state);
+    replan(*why, now, from_measurement, current_clear, state);
   }
 
  private:
@@ -168,7 +171,7 @@ class PlannerParticipant {
                " goal sample(s) with a non-finite or invalid field dropped so far; publish finite coordinates");
   }
 
-  void replan(const std::string& why, int64_t now, bool from_measurement,
+  void replan(const std::string& why, int64_t now, bool from_measurement, bool current_clear,
               const std::optional<msg::VehicleState>& state) {
     report(msg::PLANNER_PLANNING, "planning: " + why, goal_->header().seq());
     planner::ReplanRequest request;
@@ -177,7 +180,12 @@ class PlannerParticipant {
     int64_t switch_ns = now;
     if (current_) {
       switch_ns = now + static_cast<int64_t>(params_.look_ahead * 1e9);
-      request.head = planner::state_at(*current_, seconds_between(current_start_ns_, switch_ns));
+      const double switch_time = seconds_between(current_start_ns_, switch_ns);
+      request.head = planner::state_at(*current_, switch_time);
+      if (current_clear) {  // a drift or the same goal again: continue the swing under way
+        request.continuation = &*current_;
+        request.continuation_time = switch_time;
+      }
     }
     if (from_measurement && state) {  // position and velocity measured, the rest from the reference (or 0)
       request.head.col(0) = vec(state->payload_position());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 
 #include "autotrans/planner/whole_body_bubbles.hpp"
 
@@ -68,6 +70,23 @@ double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& es
   return worst;
 }
 
+// The continuation's remainder after `from` as a MINCO seed: pieces about
+// target_piece_duration long, points on the old trajectory, the head in place of its start.
+OptimizationSeed continuation_seed(const ReplanRequest& request, const PlannerParams& params) {
+  const PayloadTrajectory& old = *request.continuation;
+  const double from = std::clamp(request.continuation_time, 0.0, old.duration());
+  const double remaining = old.duration() - from;
+  const int pieces = std::clamp(static_cast<int>(std::ceil(remaining / params.target_piece_duration)),
+                                params.min_pieces, params.max_pieces);
+  OptimizationSeed seed;
+  seed.head = request.head;
+  seed.tail.col(0) = request.goal;
+  seed.points.resize(3, pieces - 1);
+  for (int k = 1; k < pieces; ++k) seed.points.col(k - 1) = old.position(from + remaining * k / pieces);
+  seed.durations = Eigen::VectorXd::Constant(pieces, std::max(remaining / pieces, params.shortest_piece_duration));
+  return seed;
+}
+
 ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World& world, const Esdf& esdf,
                              const PlannerParams& params) {
   const Clock::time_point start = Clock::now();
@@ -86,28 +105,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   if (!request.head.allFinite() || !request.goal.allFinite()) return fail("start or goal is not finite");
 
   PlannerSettings settings = planner_settings(params, problem);
-  // The search runs on the double integrator from (x_L, v_L); a head faster than its
-  // speed limit (the optimiser's limit is the same fraction) is slowed for the seed only.
   const Eigen::Vector3d head_position = request.head.col(0);
-  Eigen::Vector3d search_velocity = request.head.col(1);
-  const double speed = search_velocity.norm();
-  if (speed > 0.99 * settings.search.v_max) search_velocity *= 0.99 * settings.search.v_max / speed;
-  const SeedSearch seed_search =
-      search_seed(params, settings.search, head_position, search_velocity, request.goal, DistanceFieldRef<Esdf>(esdf));
-  const KinodynamicAstarResult& path = seed_search.search;
-  file.stats["time_ms.frontend"] = ms_since(start);
-  file.stats["expansions"] = path.expansions;
-  if (!path.ok()) return fail(std::string("no path from the current state: ") + to_string(path.status) + ": " + path.message);
-
-  const Clock::time_point backend_start = Clock::now();
-  const MincoSeed resampled = minco_seed_for(params, settings.search, seed_search, DistanceFieldRef<Esdf>(esdf));
-  const int pieces = static_cast<int>(resampled.durations.size());
-  OptimizationSeed seed;
-  seed.head = request.head;
-  seed.tail.col(0) = request.goal;
-  seed.points = resampled.intermediate_points;
-  seed.durations = resampled.durations;
-
   // The independent check sees the head position as the scenario start.
   scenario::Scenario check_problem = problem;
   check_problem.start.payload = head_position;
@@ -117,39 +115,87 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   limits.sample_step = params.check_sample_step;
   const bool moving_head = request.head.col(1).norm() > limits.start_tolerance ||
                            request.head.col(2).norm() > limits.start_tolerance;
-
   const ClearanceFieldRef<Esdf> field(esdf);
-  TrajectoryCostParams& cost = settings.optimizer.cost;
-  int iterations = 0, attempt = 0;
-  OptimizationResult optimum;
-  std::optional<std::string> failure;
-  OptimizationSeed current = seed;
-  for (;; ++attempt) {
-    TrajectoryOptimizer optimizer(settings.optimizer, field);
-    try {
-      optimum = optimizer.optimize(current);
-    } catch (const std::exception& error) {
-      return fail(std::string("optimiser did not reach feasibility: ") + error.what());
+  int iterations = 0;
+
+  // Optimises from `seed` with up to `retries` restarts at higher weights (retry_start).
+  struct Attempt {
+    OptimizationResult optimum;
+    std::optional<std::string> failure;
+    int retries = 0;
+  };
+  const auto optimise = [&](const OptimizationSeed& seed, int retries) {
+    TrajectoryOptimizerParams optimizer = settings.optimizer;
+    Attempt attempt;
+    OptimizationSeed current = seed;
+    for (;; ++attempt.retries) {
+      try {
+        attempt.optimum = TrajectoryOptimizer(optimizer, field).optimize(current);
+      } catch (const std::exception& error) {  // e.g. a singular MINCO system at extreme times
+        attempt.failure = error.what();
+        return attempt;
+      }
+      iterations += attempt.optimum.iterations;
+      result.min_clearance = min_surface_clearance(attempt.optimum.trajectory, esdf, 0.0);
+      const CheckReport report = check_trajectory(check_world, attempt.optimum.trajectory, limits);
+      attempt.failure = first_failure(report, moving_head, result.min_clearance);
+      if (!attempt.failure || attempt.retries >= retries) return attempt;
+      scale_penalties(optimizer.cost, params.retry_weight_factor);
+      optimizer.cost.samples_per_piece *= 2;
+      current = retry_start(seed, attempt.optimum, attempt.retries + 1);
     }
-    iterations += optimum.iterations;
-    result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
-    const CheckReport report = check_trajectory(check_world, optimum.trajectory, limits);
-    failure = first_failure(report, moving_head, result.min_clearance);
-    if (!failure || attempt >= params.retries) break;
-    scale_penalties(cost, params.retry_weight_factor);
-    cost.samples_per_piece *= 2;
-    current = retry_start(seed, optimum, attempt + 1);
+  };
+  const auto finish = [&](const Attempt& attempt, int pieces, Clock::time_point backend_start) -> ReplanResult& {
+    file.trajectory = attempt.optimum.trajectory;
+    file.stats["time_ms.backend"] = ms_since(backend_start);
+    file.stats["iterations"] = iterations;
+    file.stats["cost"] = attempt.optimum.cost;
+    file.stats["pieces"] = pieces;
+    file.stats["retries"] = attempt.retries;
+    if (attempt.failure) return fail("optimiser did not reach feasibility: " + *attempt.failure);
+    file.status = "ok";
+    file.stats["time_ms.total"] = ms_since(start);
+    return result;
+  };
+
+  // The flown trajectory first, when it still ends at the goal (one retry at most).
+  const PayloadTrajectory* old = request.continuation;
+  if (old != nullptr && !old->empty() && request.continuation_time < old->duration() &&
+      (old->position(old->duration()) - request.goal).norm() <= limits.goal_position_tolerance) {
+    const Clock::time_point backend_start = Clock::now();
+    const OptimizationSeed seed = continuation_seed(request, params);
+    const Attempt attempt = optimise(seed, 1);
+    if (!attempt.failure) {
+      file.stats["seed"] = 1.0;
+      file.stats["time_ms.frontend"] = 0.0;
+      file.stats["expansions"] = 0.0;
+      return finish(attempt, static_cast<int>(seed.durations.size()), backend_start);
+    }
   }
-  file.trajectory = optimum.trajectory;
-  file.stats["time_ms.backend"] = ms_since(backend_start);
-  file.stats["iterations"] = iterations;
-  file.stats["cost"] = optimum.cost;
-  file.stats["pieces"] = pieces;
-  file.stats["retries"] = attempt;
-  if (failure) return fail("optimiser did not reach feasibility: " + *failure);
-  file.status = "ok";
-  file.stats["time_ms.total"] = ms_since(start);
-  return result;
+  file.stats["seed"] = 0.0;
+
+  // The search runs on the double integrator from (x_L, v_L); a head faster than its
+  // speed limit (the optimiser's limit is the same fraction) is slowed for the seed only.
+  const Clock::time_point search_start = Clock::now();
+  Eigen::Vector3d search_velocity = request.head.col(1);
+  const double speed = search_velocity.norm();
+  if (speed > 0.99 * settings.search.v_max) search_velocity *= 0.99 * settings.search.v_max / speed;
+  const SeedSearch seed_search =
+      search_seed(params, settings.search, head_position, search_velocity, request.goal, DistanceFieldRef<Esdf>(esdf));
+  const KinodynamicAstarResult& path = seed_search.search;
+  file.stats["time_ms.frontend"] = ms_since(search_start);
+  file.stats["expansions"] = path.expansions;
+  if (!path.ok()) {
+    return fail(std::string("no path from the current state: ") + to_string(path.status) + ": " + path.message);
+  }
+  const Clock::time_point backend_start = Clock::now();
+  const MincoSeed resampled = minco_seed_for(params, settings.search, seed_search, DistanceFieldRef<Esdf>(esdf));
+  OptimizationSeed seed;
+  seed.head = request.head;
+  seed.tail.col(0) = request.goal;
+  seed.points = resampled.intermediate_points;
+  seed.durations = resampled.durations;
+  return finish(optimise(seed, params.retries), static_cast<int>(seed.durations.size()), backend_start);
 }
 
 }  // namespace autotrans::planner

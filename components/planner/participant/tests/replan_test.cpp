@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "autotrans/planner/replan.hpp"
+#include "autotrans/planner/scenario_families.hpp"
 
 namespace autotrans::planner {
 namespace {
@@ -75,6 +76,30 @@ TEST(PlanFromState, GoalAtTheRestingHeadIsAHold) {
   expect_continues_and_settles(result, request);
   const PayloadTrajectory& hold = result.file.trajectory;
   for (double t = 0.0; t <= hold.duration(); t += 0.01) EXPECT_LT((hold.position(t) - request.goal).norm(), 1e-6);
+}
+
+// Replanning along a flown gap-family trajectory with it as the continuation: before, in
+// and after the swing through the slot the replan continues it. From the state 6.5 s in
+// (quadrotor in the slot, payload below and behind it, |a_L| 6.2 m/s^2) the search's seed
+// led to "a body comes 0.202 m into a solid" after every retry.
+TEST(PlanFromState, ContinuationCarriesASwingThroughTheSlot) {
+  const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, 0);
+  const scenario::World world(problem);
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const PlanOutcome flown = Planner(world, params).plan();
+  ASSERT_EQ(flown.exit_code, 0) << flown.file.reason;
+  const Esdf esdf(world, problem.bounds.min, problem.bounds.max, params.esdf);
+  for (const double t : {2.0, 5.5, 6.5, 7.0}) {
+    ReplanRequest request;
+    request.head = state_at(flown.file.trajectory, t);
+    request.goal = problem.goal.payload;
+    request.continuation = &flown.file.trajectory;
+    request.continuation_time = t;
+    const ReplanResult result = plan_from_state(request, world, esdf, params);
+    expect_continues_and_settles(result, request);
+    EXPECT_EQ(result.file.stats.at("seed"), 1.0) << t;
+    EXPECT_GE(result.min_clearance, 0.0) << t;
+  }
 }
 
 TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {

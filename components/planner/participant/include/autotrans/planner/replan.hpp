@@ -27,6 +27,12 @@ struct ReplanRequest {
   BoundaryState head = BoundaryState::Zero();  // columns x_L, v_L, a_L, j_L at t = 0 (m, m/s, ...)
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // payload at rest, m
   double yaw = 0.0;                                // rad, constant yaw of the result
+  // The trajectory being flown and the time on it where the head is (nullptr: none). When
+  // it ends at the goal it is the first seed: its remainder cut into pieces, the head in
+  // place of its state there; only if that result fails the checks does the search run.
+  // A swing already under way (mid-slot) then continues instead of being planned anew.
+  const PayloadTrajectory* continuation = nullptr;
+  double continuation_time = 0.0;  // s on *continuation
 };
 
 struct ReplanResult {
@@ -36,6 +42,7 @@ struct ReplanResult {
 };
 
 // world: its scenario gives bounds, limits and name; its obstacles the exact check.
+// Stats add "seed": 1 when the continuation's seed gave the result, 0 when the search's did.
 ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World& world, const Esdf& esdf,
                              const PlannerParams& params);
 
