@@ -14,6 +14,8 @@
 //  - when the payload is more than drift_threshold from the reference: from the measured
 //    payload position and velocity (with the reference's acceleration and jerk), since a
 //    plan from the reference would keep the drift.
+// Unless the map put it in collision, the trajectory being flown is the first seed of the
+// replan (plan_from_state's continuation), so a swing under way is continued.
 // A failed plan keeps the current trajectory and says why in the status.
 //
 //   autotrans-planner [--scenario FILE] [--set KEY=VALUE ...] [runtime flags]
