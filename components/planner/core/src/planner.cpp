@@ -234,6 +234,28 @@ void scale_penalties(TrajectoryCostParams& cost, double factor) {
   }
 }
 
+RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
+                                          const OptimizationSeed& seed, int retries, double weight_factor,
+                                          const std::function<std::optional<std::string>(const OptimizationResult&)>& judge) {
+  RetriedOptimization run;
+  const OptimizationSeed* start = &seed;
+  for (;; ++run.retries) {
+    try {
+      run.result = TrajectoryOptimizer(params, field).optimize(*start);
+    } catch (const std::exception& error) {
+      run.failure = error.what();
+      return run;
+    }
+    run.iterations += run.result.iterations;
+    run.evaluations += run.result.evaluations;
+    run.failure = judge(run.result);
+    if (!run.failure || run.retries >= retries) return run;
+    scale_penalties(params.cost, weight_factor);
+    params.cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
+    start = &retry_start(seed, run.result, run.retries + 1);
+  }
+}
+
 Planner::Planner(const scenario::World& world, const PlannerParams& params)
     : world_(world), params_(params) {
   params_.validate();
@@ -316,42 +338,27 @@ PlanOutcome Planner::plan(Backend backend) {
   }
   const ClearanceFieldRef<Esdf> field(*esdf_);
   double check_ms = 0.0;
-  int iterations = 0, evaluations = 0, attempt = 0;
-  OptimizationResult result;
-  OptimizationSeed current = seed;
-  for (;; ++attempt) {
-    TrajectoryOptimizer optimizer(optimizer_params, field);
-    try {
-      result = optimizer.optimize(current);
-    } catch (const std::exception& error) {  // e.g. a singular MINCO system at extreme times
-      file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
-      return fail(std::string("optimiser did not reach feasibility: ") + error.what());
-    }
-    iterations += result.iterations;
-    evaluations += result.evaluations;
-    const Clock::time_point check_start = Clock::now();
-    outcome.check = check_trajectory(world_, result.trajectory, check_limits);
-    check_ms += milliseconds_since(check_start);
-    if (outcome.check.valid || attempt >= params_.retries) break;
-    scale_penalties(cost, params_.retry_weight_factor);
-    cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
-    current = retry_start(seed, result, attempt + 1);
-  }
+  const RetriedOptimization run = optimize_with_retries(
+      optimizer_params, field, seed, params_.retries, params_.retry_weight_factor,
+      [&](const OptimizationResult& result) -> std::optional<std::string> {
+        const Clock::time_point check_start = Clock::now();
+        outcome.check = check_trajectory(world_, result.trajectory, check_limits);
+        check_ms += milliseconds_since(check_start);
+        if (outcome.check.valid) return std::nullopt;
+        return outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front();
+      });
+  const OptimizationResult& result = run.result;
   file.trajectory = result.trajectory;
   file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
   file.stats["time_ms.check"] = check_ms;
-  file.stats["iterations"] = iterations;
-  file.stats["evaluations"] = evaluations;
+  file.stats["iterations"] = run.iterations;
+  file.stats["evaluations"] = run.evaluations;
   file.stats["cost"] = result.cost;
   // Energy + time alone: what both backends minimise (the Ipopt one has no penalties).
   file.stats["objective"] = result.breakdown.energy + result.breakdown.time;
   file.stats["pieces"] = pieces;
-  file.stats["retries"] = attempt;
-  if (!outcome.check.valid) {
-    const std::string first =
-        outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front();
-    return fail("optimiser did not reach feasibility: " + first);
-  }
+  file.stats["retries"] = run.retries;
+  if (run.failure) return fail("optimiser did not reach feasibility: " + *run.failure);
   file.status = "ok";
   file.stats["time_ms.total"] = milliseconds_since(start);
   outcome.exit_code = 0;

@@ -73,23 +73,6 @@ std::vector<PathWaypoint> KinodynamicPath::waypoints() const {
   return result;
 }
 
-MincoSeed resample_for_minco(const KinodynamicPath& path, int piece_count) {
-  if (path.empty()) throw std::invalid_argument("resample_for_minco: path is empty");
-  if (piece_count < 1) throw std::invalid_argument("resample_for_minco: piece_count must be >= 1");
-  const double piece = path.duration() / piece_count;
-  std::vector<double> boundaries(static_cast<std::size_t>(piece_count) + 1);
-  for (int k = 0; k < piece_count; ++k) boundaries[static_cast<std::size_t>(k)] = k * piece;
-  boundaries.back() = path.duration();
-  return seed_at_boundaries(path, boundaries);
-}
-
-int piece_count_for_duration(const KinodynamicPath& path, double target_piece_duration) {
-  if (!(target_piece_duration > 0.0)) {
-    throw std::invalid_argument("piece_count_for_duration: target_piece_duration must be > 0");
-  }
-  return std::max(1, static_cast<int>(std::ceil(path.duration() / target_piece_duration)));
-}
-
 void PieceAllocation::validate() const {
   const auto require = [](bool ok, const char* field, const char* rule) {
     if (!ok) throw std::invalid_argument(std::string("PieceAllocation.") + field + " must be " + rule);

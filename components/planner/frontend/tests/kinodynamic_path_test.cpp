@@ -38,24 +38,28 @@ TEST(KinodynamicPath, WaypointsCarryCumulativeTimesAndContinuousStates) {
   }
 }
 
+// Far from solids the density is 1 / free_duration everywhere: ceil(3.0 / 0.4) = 8 equal pieces.
 TEST(KinodynamicPath, MincoSeedSamplesEqualPiecesOnThePath) {
   const KinodynamicPath path = two_primitives_and_shot();
-  const int pieces = piece_count_for_duration(path, 0.4);
-  EXPECT_EQ(pieces, 8);  // ceil(3.0 / 0.4)
-  const MincoSeed seed = resample_for_minco(path, pieces);
+  const WholeBodyBubbles bubbles(0.668, 0.12, 0.18, 0.05);
+  test::AnalyticField far_away;
+  far_away.add_box({100, 100, 100}, {101, 101, 101});
+  const PieceAllocation equal{.near_duration = 0.4, .free_duration = 0.4, .near_clearance = 0.5,
+                              .min_pieces = 1, .max_pieces = 40};
+  const MincoSeed seed = allocate_minco_seed(path, equal, bubbles, 9.81, DistanceFieldRef(far_away));
   ASSERT_EQ(seed.durations.size(), 8);
   ASSERT_EQ(seed.intermediate_points.cols(), 7);
   EXPECT_NEAR(seed.durations.sum(), 3.0, 1e-12);
-  EXPECT_NEAR(seed.durations(3), 0.375, 1e-15);
+  EXPECT_NEAR(seed.durations(3), 0.375, 1e-12);
   for (int i = 0; i < 7; ++i) {
-    EXPECT_LT((seed.intermediate_points.col(i) - path.position(0.375 * (i + 1))).norm(), 1e-12);
+    EXPECT_LT((seed.intermediate_points.col(i) - path.position(0.375 * (i + 1))).norm(), 1e-11);
   }
   EXPECT_LT((seed.start_state.col(0) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-15);
   EXPECT_LT((seed.start_state.col(2) - Eigen::Vector3d(2, 0, 0)).norm(), 1e-15);
   EXPECT_LT((seed.end_state.col(0) - Eigen::Vector3d(3, 1, 1)).norm(), 1e-12);
   EXPECT_LT(seed.end_state.col(1).norm(), 1e-12);
-  EXPECT_THROW((void)resample_for_minco(path, 0), std::invalid_argument);
-  EXPECT_THROW((void)resample_for_minco(KinodynamicPath{}, 3), std::invalid_argument);
+  EXPECT_THROW((void)allocate_minco_seed(KinodynamicPath{}, equal, bubbles, 9.81, DistanceFieldRef(far_away)),
+               std::invalid_argument);
 }
 
 // A 20 m pass at 2 m/s through a wall across x = 10 (0.2 m thick). The cable hangs

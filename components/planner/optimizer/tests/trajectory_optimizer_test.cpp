@@ -55,7 +55,10 @@ Outcome plan(const scenario::Scenario& problem) {
   const KinodynamicAstarResult path =
       astar.search(problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload, esdf);
   EXPECT_TRUE(path.ok()) << path.message;
-  const MincoSeed resampled = resample_for_minco(path.path, piece_count_for_duration(path.path, 0.5));
+  const PieceAllocation equal{.near_duration = 0.5, .free_duration = 0.5, .near_clearance = 0.0,
+                              .min_pieces = 1, .max_pieces = 1000};
+  const MincoSeed resampled =
+      allocate_minco_seed(path.path, equal, astar.bubbles(), search.gravity, DistanceFieldRef<Esdf>(esdf));
 
   OptimizationSeed seed;
   seed.head.col(0) = problem.start.payload;  // at rest: velocity, acceleration, jerk zero

@@ -118,38 +118,25 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   const ClearanceFieldRef<Esdf> field(esdf);
   int iterations = 0;
 
-  // Optimises from `seed` with up to `retries` restarts at higher weights (retry_start).
-  struct Attempt {
-    OptimizationResult optimum;
-    std::optional<std::string> failure;
-    int retries = 0;
-  };
+  // The backend with retries; a result must keep the whole body clear in the ESDF and pass
+  // the independent check (see replan.hpp).
   const auto optimise = [&](const OptimizationSeed& seed, int retries) {
-    TrajectoryOptimizerParams optimizer = settings.optimizer;
-    Attempt attempt;
-    OptimizationSeed current = seed;
-    for (;; ++attempt.retries) {
-      try {
-        attempt.optimum = TrajectoryOptimizer(optimizer, field).optimize(current);
-      } catch (const std::exception& error) {  // e.g. a singular MINCO system at extreme times
-        attempt.failure = error.what();
-        return attempt;
-      }
-      iterations += attempt.optimum.iterations;
-      result.min_clearance = min_surface_clearance(attempt.optimum.trajectory, esdf, 0.0);
-      const CheckReport report = check_trajectory(check_world, attempt.optimum.trajectory, limits);
-      attempt.failure = first_failure(report, moving_head, result.min_clearance);
-      if (!attempt.failure || attempt.retries >= retries) return attempt;
-      scale_penalties(optimizer.cost, params.retry_weight_factor);
-      optimizer.cost.samples_per_piece *= 2;
-      current = retry_start(seed, attempt.optimum, attempt.retries + 1);
-    }
+    RetriedOptimization run = optimize_with_retries(
+        settings.optimizer, field, seed, retries, params.retry_weight_factor,
+        [&](const OptimizationResult& optimum) {
+          result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
+          return first_failure(check_trajectory(check_world, optimum.trajectory, limits), moving_head,
+                               result.min_clearance);
+        });
+    iterations += run.iterations;
+    return run;
   };
-  const auto finish = [&](const Attempt& attempt, int pieces, Clock::time_point backend_start) -> ReplanResult& {
-    file.trajectory = attempt.optimum.trajectory;
+  const auto finish = [&](const RetriedOptimization& attempt, int pieces,
+                          Clock::time_point backend_start) -> ReplanResult& {
+    file.trajectory = attempt.result.trajectory;
     file.stats["time_ms.backend"] = ms_since(backend_start);
     file.stats["iterations"] = iterations;
-    file.stats["cost"] = attempt.optimum.cost;
+    file.stats["cost"] = attempt.result.cost;
     file.stats["pieces"] = pieces;
     file.stats["retries"] = attempt.retries;
     if (attempt.failure) return fail("optimiser did not reach feasibility: " + *attempt.failure);
@@ -164,7 +151,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
       (old->position(old->duration()) - request.goal).norm() <= limits.goal_position_tolerance) {
     const Clock::time_point backend_start = Clock::now();
     const OptimizationSeed seed = continuation_seed(request, params);
-    const Attempt attempt = optimise(seed, 1);
+    const RetriedOptimization attempt = optimise(seed, 1);
     if (!attempt.failure) {
       file.stats["seed"] = 1.0;
       file.stats["time_ms.frontend"] = 0.0;

@@ -20,7 +20,9 @@
 // `retry_weight_factor` and the quadrature samples per piece doubled (a violation between
 // samples shows on the finer grid), at most `retries` times; then the plan fails with the
 // checker's first failure.
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -149,6 +151,22 @@ const OptimizationSeed& retry_start(const OptimizationSeed& seed, const Optimiza
 
 // Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
 void scale_penalties(TrajectoryCostParams& cost, double factor);
+
+// The L-BFGS backend with its retries (see Retries above), shared by Planner::plan and
+// replanning: optimises from `seed`; `judge` says why a result is not acceptable (nullopt:
+// accepted); up to `retries` restarts, each with every penalty weight x weight_factor,
+// the quadrature samples doubled and retry_start's start point. An optimiser exception
+// (e.g. a singular MINCO system at extreme times) ends the run with its message.
+struct RetriedOptimization {
+  OptimizationResult result;           // the last result
+  std::optional<std::string> failure;  // why the last result was not accepted
+  int retries = 0;                     // restarts made
+  int iterations = 0;                  // over all runs
+  int evaluations = 0;
+};
+RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
+                                          const OptimizationSeed& seed, int retries, double weight_factor,
+                                          const std::function<std::optional<std::string>(const OptimizationResult&)>& judge);
 
 class Planner {
  public:

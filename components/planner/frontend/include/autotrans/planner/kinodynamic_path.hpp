@@ -47,14 +47,6 @@ struct MincoSeed {
                                       ///< PieceAllocation::shortest_duration lengthened some)
 };
 
-/// Samples `piece_count` (>= 1) equal-duration pieces along the path; throws
-/// std::invalid_argument on an empty path or piece_count < 1.
-[[nodiscard]] MincoSeed resample_for_minco(const KinodynamicPath& path, int piece_count);
-
-/// ceil(duration / target_piece_duration), at least 1: a piece count for resample_for_minco.
-[[nodiscard]] int piece_count_for_duration(const KinodynamicPath& path,
-                                           double target_piece_duration);
-
 /// How many MINCO pieces a path gets, and where: pieces at most `near_duration` long
 /// where the hanging system passes within `near_clearance` of a solid, at most
 /// `free_duration` long elsewhere (free space needs few pieces; every piece costs the

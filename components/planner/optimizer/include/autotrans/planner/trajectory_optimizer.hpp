@@ -2,7 +2,7 @@
 // The AutoTrans spatio-temporal trajectory optimiser (paper section IV): minimises the
 // TrajectoryCost (trajectory_cost.hpp) over the MINCO interior points and virtual times
 // with L-BFGS (Lewis-Overton line search) from a seed (e.g. the kinodynamic A* path
-// resampled by resample_for_minco). World frame ENU, SI units.
+// cut by allocate_minco_seed). World frame ENU, SI units.
 #include <Eigen/Core>
 
 #include "autotrans/optim/lbfgs.hpp"
