@@ -7,3 +7,7 @@ target_compile_options(autotrans_trajectory_check PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(trajectory_check_unit_tests SOURCES tests/trajectory_check_test.cpp
                     LIBS autotrans_trajectory_check)
+
+add_executable(check_bench bench/check_bench.cpp)
+target_link_libraries(check_bench PRIVATE autotrans_trajectory_check)
+target_compile_options(check_bench PRIVATE ${AUTOTRANS_WARNINGS})

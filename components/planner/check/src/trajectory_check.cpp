@@ -14,10 +14,45 @@ namespace {
 
 using Eigen::Vector3d;
 
-// Finite-difference step for the quadrotor's acceleration. Truncation error
-// h^2/12 |x_Q''''| stays below 1e-4 m/s^2 for |x_Q''''| up to 1e3 m/s^4; rounding
-// error eps |x| / h^2 about 1e-9 m/s^2.
-constexpr double kDifferenceStep = 1e-3;
+// Payload position, velocity and acceleration at increasing times, read straight from
+// the trajectory's polynomials (one Horner pass gives all three) by a cursor that walks
+// the pieces forward instead of searching for each time. The piece of t is the last one
+// starting at or before t, as PayloadTrajectory::locate; before 0 the first piece and
+// after the end the last one are continued (PayloadTrajectory::derivative_extended),
+// which the finite differences at the ends need.
+class PieceCursor {
+ public:
+  explicit PieceCursor(const PayloadTrajectory& trajectory) : pieces_(trajectory.pieces()) {
+    starts_.reserve(pieces_.size());
+    double start = 0.0;
+    for (const PolynomialPiece& piece : pieces_) {
+      starts_.push_back(start);
+      start += piece.duration;
+    }
+  }
+
+  // Times must not decrease between calls (a cursor only moves forward).
+  void at(double t, Vector3d& position, Vector3d& velocity, Vector3d& acceleration) {
+    while (index_ + 1 < pieces_.size() && starts_[index_ + 1] <= t) ++index_;
+    const double tau = t - starts_[index_];
+    const Eigen::Matrix<double, 3, Eigen::Dynamic>& c = pieces_[index_].coefficients;
+    // Horner with derivatives: after the loop p = P(tau), v = P'(tau), a = P''(tau) / 2.
+    Vector3d p = Vector3d::Zero(), v = Vector3d::Zero(), a = Vector3d::Zero();
+    for (Eigen::Index j = c.cols() - 1; j >= 0; --j) {
+      a = a * tau + v;
+      v = v * tau + p;
+      p = p * tau + c.col(j);
+    }
+    position = p;
+    velocity = v;
+    acceleration = 2.0 * a;
+  }
+
+ private:
+  const std::vector<PolynomialPiece>& pieces_;
+  std::vector<double> starts_;
+  std::size_t index_ = 0;
+};
 
 // Keeps the worst value of one kind of failure and when it first happened.
 struct Tracker {
@@ -126,33 +161,55 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
   Tracker acceleration{"payload acceleration above a_max", "m/s^2", limits.a_max};
   Tracker taut{"cable not taut (payload falls too fast)", "m/s^2 a_L.z", -g + limits.taut_margin};
 
-  // x_Q(t) = x_L - l rho(a_L(t)); evaluated past the ends by continuing the end pieces.
-  const auto quadrotor_position = [&](double t) -> Vector3d {
-    const Vector3d lift = trajectory.derivative_extended(t, 2) + g * up;
-    return trajectory.derivative_extended(t, 0) + l * lift / lift.norm();
+  // x_Q = x_L - l rho(a_L) = x_L + l (a_L + g e_z) / |a_L + g e_z|.
+  const auto quadrotor_from = [&](const Vector3d& payload, const Vector3d& payload_acceleration) -> Vector3d {
+    const Vector3d lift = payload_acceleration + g * up;
+    return payload + l * lift / lift.norm();
   };
+  // The quadrotor's velocity and acceleration are central differences of its sampled
+  // position with step h = sample_step / 2: sample t_k = k sample_step has neighbours
+  // (2k -/+ 1) h, so the point ahead of one sample is the point behind the next and each
+  // is computed once. Truncation error h^2/12 |x_Q''''| stays below 1e-4 m/s^2 for
+  // |x_Q''''| up to 1e3 m/s^4 at the planner's 2 ms step; rounding error eps |x| / h^2
+  // is about 1e-8 m/s^2 at 1 ms. The last sample (t = duration) has its own neighbours.
+  const double h = 0.5 * limits.sample_step;
+  PieceCursor at_sample(trajectory), at_midpoint(trajectory);
+  const auto quadrotor_at_time = [&](PieceCursor& cursor, double t) -> Vector3d {
+    Vector3d position, unused_velocity, lift_acceleration;
+    cursor.at(t, position, unused_velocity, lift_acceleration);
+    return quadrotor_from(position, lift_acceleration);
+  };
+  Vector3d quadrotor_behind = quadrotor_at_time(at_midpoint, -h);
 
   constexpr double kInf = std::numeric_limits<double>::infinity();
   report.min_clearance_payload = report.min_clearance_cable = report.min_clearance_quadrotor = kInf;
   report.min_thrust = kInf;
-  report.max_thrust = report.max_tilt_deg = report.max_speed = report.max_acceleration = 0.0;
+  report.max_thrust = report.max_speed = report.max_acceleration = 0.0;
   report.min_vertical_acceleration = kInf;
+  // Tilt is compared as its cosine (acos is decreasing), so acos runs only for failures
+  // and the extreme.
+  const double min_cos_tilt = std::cos(std::min(limits.tilt_max_deg * slack, 180.0) * std::numbers::pi / 180.0);
+  double smallest_cos_tilt = kInf;
   const int steps = static_cast<int>(std::ceil(duration / limits.sample_step));
   std::vector<double> times(static_cast<size_t>(steps) + 1);
   std::vector<Vector3d> payload_at(times.size()), quadrotor_at(times.size());
   double quadrotor_speed_max = 0.0, quadrotor_acceleration_max = 0.0;
   // Dynamic limits at every sample.
   for (int k = 0; k <= steps; ++k) {
-    const double t = std::min(k * limits.sample_step, duration);
-    const Vector3d payload = trajectory.position(t);
-    const Vector3d velocity = trajectory.derivative(t, 1);
-    const Vector3d payload_acceleration = trajectory.derivative(t, 2);
-    const Vector3d quadrotor = quadrotor_position(t);
-    const double h = kDifferenceStep;
-    const Vector3d quadrotor_ahead = quadrotor_position(t + h), quadrotor_behind = quadrotor_position(t - h);
+    const bool last = k == steps;
+    const double t = last ? duration : k * limits.sample_step;
+    Vector3d payload, velocity, payload_acceleration;
+    at_sample.at(t, payload, velocity, payload_acceleration);
+    const Vector3d quadrotor = quadrotor_from(payload, payload_acceleration);
+    if (last) {  // duration - h may lie before the midpoint cursor: a fresh one
+      PieceCursor at_end(trajectory);
+      quadrotor_behind = quadrotor_at_time(at_end, duration - h);
+    }
+    const Vector3d quadrotor_ahead = quadrotor_at_time(at_midpoint, last ? duration + h : (2 * k + 1) * h);
     const Vector3d quadrotor_acceleration = (quadrotor_ahead - 2.0 * quadrotor + quadrotor_behind) / (h * h);
     quadrotor_speed_max = std::max(quadrotor_speed_max, ((quadrotor_ahead - quadrotor_behind) / (2.0 * h)).norm());
     quadrotor_acceleration_max = std::max(quadrotor_acceleration_max, quadrotor_acceleration.norm());
+    quadrotor_behind = quadrotor_ahead;
     times[static_cast<size_t>(k)] = t;
     payload_at[static_cast<size_t>(k)] = payload;
     quadrotor_at[static_cast<size_t>(k)] = quadrotor;
@@ -160,14 +217,17 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
     const Vector3d thrust = limits.quadrotor_mass * (quadrotor_acceleration + g * up) +
                             limits.payload_mass * (payload_acceleration + g * up);
     const double thrust_norm = thrust.norm();
-    const double tilt_deg = std::acos(std::clamp(thrust.z() / thrust_norm, -1.0, 1.0)) * 180.0 / std::numbers::pi;
+    const double cos_tilt = std::clamp(thrust.z() / thrust_norm, -1.0, 1.0);
+    const double speed_now = velocity.norm(), acceleration_now = payload_acceleration.norm();
 
     if (thrust_norm < limits.thrust_min / slack) thrust_low.violated(t, thrust_norm, thrust_norm < report.min_thrust);
     if (thrust_norm > limits.thrust_max * slack) thrust_high.violated(t, thrust_norm, thrust_norm > report.max_thrust);
-    if (tilt_deg > limits.tilt_max_deg * slack) tilt.violated(t, tilt_deg, tilt_deg > report.max_tilt_deg);
-    if (velocity.norm() > limits.v_max * slack) speed.violated(t, velocity.norm(), velocity.norm() > report.max_speed);
-    if (payload_acceleration.norm() > limits.a_max * slack) {
-      acceleration.violated(t, payload_acceleration.norm(), payload_acceleration.norm() > report.max_acceleration);
+    if (cos_tilt < min_cos_tilt) {
+      tilt.violated(t, std::acos(cos_tilt) * 180.0 / std::numbers::pi, cos_tilt < smallest_cos_tilt);
+    }
+    if (speed_now > limits.v_max * slack) speed.violated(t, speed_now, speed_now > report.max_speed);
+    if (acceleration_now > limits.a_max * slack) {
+      acceleration.violated(t, acceleration_now, acceleration_now > report.max_acceleration);
     }
     if (payload_acceleration.z() + g < limits.taut_margin / slack) {
       taut.violated(t, payload_acceleration.z(), payload_acceleration.z() < report.min_vertical_acceleration);
@@ -175,12 +235,13 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
 
     report.min_thrust = std::min(report.min_thrust, thrust_norm);
     report.max_thrust = std::max(report.max_thrust, thrust_norm);
-    report.max_tilt_deg = std::max(report.max_tilt_deg, tilt_deg);
-    report.max_speed = std::max(report.max_speed, velocity.norm());
-    report.max_acceleration = std::max(report.max_acceleration, payload_acceleration.norm());
+    smallest_cos_tilt = std::min(smallest_cos_tilt, cos_tilt);
+    report.max_speed = std::max(report.max_speed, speed_now);
+    report.max_acceleration = std::max(report.max_acceleration, acceleration_now);
     report.min_vertical_acceleration = std::min(report.min_vertical_acceleration, payload_acceleration.z());
     ++report.samples;
   }
+  report.max_tilt_deg = std::acos(smallest_cos_tilt) * 180.0 / std::numbers::pi;
 
   // Clearance of each body at the samples. A body whose points move at most `speed`
   // changes its distance to the solids by at most speed * dt (distance is 1-Lipschitz;

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "autotrans/planner/trajectory_check.hpp"
 
@@ -174,6 +176,101 @@ TEST(TrajectoryCheck, SkippingFarSamplesGivesTheSameReportAsQueryingEverySample)
   EXPECT_LT(queries_skipping, queries_all / 3);
   std::printf("clearance queries: %ld with skipping, %ld without; %d of 60 flights invalid\n", queries_skipping,
               queries_all, invalid);
+}
+
+}  // namespace
+}  // namespace autotrans::planner
+
+namespace autotrans::planner {
+namespace {
+
+// One global polynomial P(t) cut into pieces: piece i holds the Taylor coefficients
+// P^(j)(s_i) / j! about its start s_i, so the pieces join exactly in every derivative.
+PayloadTrajectory cut_polynomial(const Eigen::Matrix<double, 3, 8>& global, const std::vector<double>& durations) {
+  std::vector<PolynomialPiece> pieces;
+  double start = 0.0;
+  for (double duration : durations) {
+    PolynomialPiece piece;
+    piece.duration = duration;
+    piece.coefficients = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 8);
+    for (int j = 0; j < 8; ++j) {
+      for (int n = j; n < 8; ++n) {
+        double binomial = 1.0;  // C(n, j)
+        for (int m = 0; m < j; ++m) binomial = binomial * (n - m) / (m + 1);
+        piece.coefficients.col(j) += global.col(n) * binomial * std::pow(start, n - j);
+      }
+    }
+    pieces.push_back(piece);
+    start += duration;
+  }
+  return PayloadTrajectory(std::move(pieces));
+}
+
+// The check's sampled dynamics (forward piece cursor, shared half-step differences, tilt
+// by its cosine) against the plain definition: every sample t_k = min(k dt, T) read with
+// PayloadTrajectory::derivative, the quadrotor's acceleration as the central difference
+// of derivative_extended positions at t_k -/+ dt/2. Random flights of 1 to 9 pieces whose
+// duration is no multiple of dt, some fast enough to break limits, at dt = 2 and 1 ms.
+TEST(TrajectoryCheck, SampledDynamicsMatchThePlainDefinition) {
+  std::mt19937_64 rng(1214);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0), piece_duration(0.1037, 1.9);
+  std::uniform_int_distribution<int> piece_count(1, 9);
+  const scenario::World world(open_scene());
+  CheckLimits limits;
+  const double g = limits.gravity, l = limits.cable_length;
+  int with_failures = 0;
+  double max_thrust_seen = 0.0;
+  for (int flight = 0; flight < 40; ++flight) {
+    limits.sample_step = flight % 2 == 0 ? 0.002 : 0.001;  // the planner's step and the default
+    const double h = 0.5 * limits.sample_step;
+    std::vector<double> durations(static_cast<size_t>(piece_count(rng)));
+    double total = 0.0;
+    for (double& d : durations) total += (d = piece_duration(rng));
+    // P(t) = sum_j c_j (t / total)^j with |c_j| up to 0.8 m.
+    Eigen::Matrix<double, 3, 8> global;
+    for (int j = 0; j < 8; ++j) {
+      for (int a = 0; a < 3; ++a) global(a, j) = 0.8 * coefficient(rng) / std::pow(total, j);
+    }
+    global.col(0) += Vector3d(4.0, 0.0, 2.0);
+    const PayloadTrajectory trajectory = cut_polynomial(global, durations);
+    const CheckReport report = check_trajectory(world, trajectory, limits);
+    // The start and end are not at rest (not what is compared here); count the rest.
+    with_failures += std::any_of(report.failures.begin(), report.failures.end(),
+                                 [](const std::string& f) { return f.rfind("does not", 0) != 0; });
+
+    const auto quadrotor = [&](double t) {
+      const Vector3d lift = trajectory.derivative_extended(t, 2) + g * Vector3d::UnitZ();
+      return Vector3d(trajectory.derivative_extended(t, 0) + l * lift / lift.norm());
+    };
+    double max_speed = 0, max_acceleration = 0, min_thrust = 1e9, max_thrust = 0, max_tilt = 0, min_az = 1e9;
+    const double T = trajectory.duration();
+    const int steps = static_cast<int>(std::ceil(T / limits.sample_step));
+    for (int k = 0; k <= steps; ++k) {
+      const double t = std::min(k * limits.sample_step, T);
+      const Vector3d a_l = trajectory.derivative(t, 2);
+      const Vector3d a_q = (quadrotor(t + h) - 2.0 * quadrotor(t) + quadrotor(t - h)) / (h * h);
+      const Vector3d thrust = limits.quadrotor_mass * (a_q + g * Vector3d::UnitZ()) +
+                              limits.payload_mass * (a_l + g * Vector3d::UnitZ());
+      max_speed = std::max(max_speed, trajectory.derivative(t, 1).norm());
+      max_acceleration = std::max(max_acceleration, a_l.norm());
+      min_thrust = std::min(min_thrust, thrust.norm());
+      max_thrust = std::max(max_thrust, thrust.norm());
+      max_tilt = std::max(max_tilt, std::acos(std::clamp(thrust.z() / thrust.norm(), -1.0, 1.0)) * 180.0 / std::numbers::pi);
+      min_az = std::min(min_az, a_l.z());
+    }
+    EXPECT_EQ(report.samples, steps + 1);
+    EXPECT_NEAR(report.max_speed, max_speed, 1e-12 * (1.0 + max_speed)) << "flight " << flight;
+    EXPECT_NEAR(report.max_acceleration, max_acceleration, 1e-12 * (1.0 + max_acceleration));
+    EXPECT_NEAR(report.min_vertical_acceleration, min_az, 1e-12 * (1.0 + std::abs(min_az)));
+    // Differences of positions rounded differently: eps |x| / h^2 ~ 1e-8 m/s^2.
+    EXPECT_NEAR(report.min_thrust, min_thrust, 1e-6) << "flight " << flight;
+    EXPECT_NEAR(report.max_thrust, max_thrust, 1e-6) << "flight " << flight;
+    EXPECT_NEAR(report.max_tilt_deg, max_tilt, 1e-6) << "flight " << flight;
+    max_thrust_seen = std::max(max_thrust_seen, max_thrust);
+  }
+  std::printf("%d of 40 flights break a limit; largest thrust %.1f N\n", with_failures, max_thrust_seen);
+  EXPECT_GE(with_failures, 5);  // limits were broken in some flights ...
+  EXPECT_LE(with_failures, 35);  // ... and kept in others
 }
 
 }  // namespace
