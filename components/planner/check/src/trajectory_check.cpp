@@ -243,43 +243,51 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
   }
   report.max_tilt_deg = std::acos(smallest_cos_tilt) * 180.0 / std::numbers::pi;
 
-  // Clearance of each body at the samples. A body whose points move at most `speed`
-  // changes its distance to the solids by at most speed * dt (distance is 1-Lipschitz;
-  // for the cable, every point of the segment moves at most as fast as its faster end).
-  // So after a sample with clearance c, the next (c - floor) / speed seconds cannot go
-  // below floor and are not queried, where floor = max(0, the smallest clearance at every
-  // tenth sample). Every sample below floor, hence every contact and the smallest
-  // clearance of all samples, is still found exactly; with skip_far_samples off every
-  // sample is queried (what the tests compare against).
-  // Speed bounds: the sampled maxima, plus what the sampled maximum acceleration adds
-  // between two samples, plus 5 % and 1 mm/s.
-  const double dt = limits.sample_step;
-  const double payload_speed = 1.05 * (report.max_speed + report.max_acceleration * dt) + 1e-3;
-  const double quadrotor_speed = 1.05 * (quadrotor_speed_max + quadrotor_acceleration_max * dt) + 1e-3;
-  const double cable_speed = std::max(payload_speed, quadrotor_speed);
-  const auto clearances = [&](Tracker& contact, double& min_clearance, double body_speed, auto&& clearance) {
+  // Clearance of each body at the samples. Distance to the solids is 1-Lipschitz, and so
+  // is the cable's clearance in the larger displacement of its two ends (no point of the
+  // segment moves further). So once a sample shows clearance c, a later sample whose body
+  // has moved less than c - floor from it is provably above floor and is not queried,
+  // where floor = max(0, the smallest clearance at samples 0.1 s apart) >= the smallest
+  // clearance of all samples when that is positive (a floor from sparser samples costs
+  // fewer queries than it adds: 0.1 s against every tenth sample, 2.5x fewer on the
+  // planning benchmark's trajectories). Every sample at or below floor, hence
+  // every contact and the smallest clearance, is still found exactly; with
+  // skip_far_samples off every sample is queried (what the tests compare against).
+  const size_t coarse_stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / limits.sample_step)));
+  const auto clearances = [&](Tracker& contact, double& min_clearance, auto&& displacement, auto&& clearance) {
     double floor = 0.0;
     if (limits.skip_far_samples) {
       double coarse_min = kInf;
-      for (size_t k = 0; k < times.size(); k += 10) coarse_min = std::min(coarse_min, clearance(k));
+      for (size_t k = 0; k < times.size(); k += coarse_stride) {
+        coarse_min = std::min(coarse_min, clearance(k));
+        ++report.clearance_queries;
+      }
       floor = std::max(0.0, coarse_min);
     }
-    double skip_until = -kInf;
+    size_t anchor = 0;     // the last queried sample with clearance above floor
+    double reach = -kInf;  // its clearance minus floor
     for (size_t k = 0; k < times.size(); ++k) {
-      const double t = times[k];
-      if (t < skip_until) continue;
+      if (reach > 0.0 && displacement(k, anchor) < reach) continue;
       const double c = clearance(k);
       ++report.clearance_queries;
-      if (c < 0.0) contact.violated(t, c, c < min_clearance);
+      if (c < 0.0) contact.violated(times[k], c, c < min_clearance);
       min_clearance = std::min(min_clearance, c);
-      if (limits.skip_far_samples && c > floor) skip_until = t + (c - floor) / body_speed;
+      reach = limits.skip_far_samples ? c - floor : -kInf;
+      anchor = k;
     }
   };
-  clearances(payload_contact, report.min_clearance_payload, payload_speed,
+  const auto moved = [](const std::vector<Vector3d>& at) {
+    return [&at](size_t k, size_t anchor) { return (at[k] - at[anchor]).norm(); };
+  };
+  clearances(payload_contact, report.min_clearance_payload, moved(payload_at),
              [&](size_t k) { return world.signed_distance(payload_at[k]) - limits.payload_radius; });
-  clearances(cable_contact, report.min_clearance_cable, cable_speed,
+  clearances(cable_contact, report.min_clearance_cable,
+             [&](size_t k, size_t anchor) {
+               return std::max((payload_at[k] - payload_at[anchor]).norm(),
+                               (quadrotor_at[k] - quadrotor_at[anchor]).norm());
+             },
              [&](size_t k) { return world.segment_clearance(quadrotor_at[k], payload_at[k]); });
-  clearances(quadrotor_contact, report.min_clearance_quadrotor, quadrotor_speed,
+  clearances(quadrotor_contact, report.min_clearance_quadrotor, moved(quadrotor_at),
              [&](size_t k) { return world.signed_distance(quadrotor_at[k]) - limits.quadrotor_radius; });
   for (const Tracker* tracker : {&payload_contact, &cable_contact, &quadrotor_contact, &thrust_low, &thrust_high,
                                  &tilt, &speed, &acceleration, &taut}) {

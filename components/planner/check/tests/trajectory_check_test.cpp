@@ -173,7 +173,7 @@ TEST(TrajectoryCheck, SkippingFarSamplesGivesTheSameReportAsQueryingEverySample)
   }
   EXPECT_GE(invalid, 10);   // contacts were among the cases compared
   EXPECT_LE(invalid, 50);   // and so were valid flights
-  EXPECT_LT(queries_skipping, queries_all / 3);
+  EXPECT_LT(queries_skipping, queries_all / 10);
   std::printf("clearance queries: %ld with skipping, %ld without; %d of 60 flights invalid\n", queries_skipping,
               queries_all, invalid);
 }
