@@ -248,11 +248,12 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
   // segment moves further). So once a sample shows clearance c, a later sample whose body
   // has moved less than c - floor from it is provably above floor and is not queried,
   // where floor = max(0, the smallest clearance at samples 0.1 s apart) >= the smallest
-  // clearance of all samples when that is positive (a floor from sparser samples costs
-  // fewer queries than it adds: 0.1 s against every tenth sample, 2.5x fewer on the
-  // planning benchmark's trajectories). Every sample at or below floor, hence
-  // every contact and the smallest clearance, is still found exactly; with
-  // skip_far_samples off every sample is queried (what the tests compare against).
+  // clearance of all samples when that is positive. (Sparser floor samples save more
+  // queries than their looser floor costs: 0.1 s apart instead of every tenth sample
+  // makes 2.5x fewer queries on the planning benchmark's trajectories.) Every sample at
+  // or below floor, hence every contact and the smallest clearance, is still found
+  // exactly; with skip_far_samples off every sample is queried (what the tests compare
+  // against).
   const size_t coarse_stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / limits.sample_step)));
   const auto clearances = [&](Tracker& contact, double& min_clearance, auto&& displacement, auto&& clearance) {
     double floor = 0.0;
@@ -264,8 +265,8 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
       }
       floor = std::max(0.0, coarse_min);
     }
-    size_t anchor = 0;     // the last queried sample with clearance above floor
-    double reach = -kInf;  // its clearance minus floor
+    size_t anchor = 0;     // the last queried sample
+    double reach = -kInf;  // its clearance minus floor (no skipping unless > 0)
     for (size_t k = 0; k < times.size(); ++k) {
       if (reach > 0.0 && displacement(k, anchor) < reach) continue;
       const double c = clearance(k);
