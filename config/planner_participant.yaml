@@ -6,6 +6,9 @@ replan_period: 0.1          # period of the goal, map and drift checks, s
 look_ahead: 0.3             # the new trajectory starts this long after a replan begins, s
 collision_clearance: 0.0    # replan when the remaining trajectory's surface clearance in the map drops below, m
 goal_clearance: 0.1         # reject a goal whose hanging system has less surface clearance, m
+map_margin: 3.0             # without --scenario the ESDF covers the vehicle, the goal and the remaining trajectory
+                            # grown by this (clipped to bounds; beyond it counts as occupied), m; all of bounds
+                            # when a plan finds no path in it
 bounds:                     # planning region when the map comes from the mapper (no --scenario), m
   min: {x: -10.0, y: -10.0, z: 0.0}
   max: {x: 10.0, y: 10.0, z: 5.0}

@@ -4,7 +4,8 @@
 # occupancy grid, the participant's parameters.
 find_package(octomap REQUIRED)
 
-add_library(autotrans_planner_participant STATIC src/replan.cpp src/octomap_map.cpp src/participant_params.cpp)
+add_library(autotrans_planner_participant STATIC src/replan.cpp src/octomap_map.cpp src/map_field.cpp
+            src/participant_params.cpp)
 target_include_directories(autotrans_planner_participant PUBLIC include)
 target_include_directories(autotrans_planner_participant SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(autotrans_planner_participant PUBLIC autotrans_planner_core ${OCTOMAP_LIBRARIES})
@@ -35,3 +36,9 @@ add_executable(replan_bench bench/replan_bench.cpp)
 target_link_libraries(replan_bench PRIVATE autotrans_planner_participant autotrans_scenario_families)
 target_compile_options(replan_bench PRIVATE ${AUTOTRANS_WARNINGS})
 target_compile_definitions(replan_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
+
+# A map update's rasterisation + ESDF, whole bounds against the local region (not a test).
+add_executable(map_bench bench/map_bench.cpp)
+target_link_libraries(map_bench PRIVATE autotrans_planner_participant)
+target_compile_options(map_bench PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(map_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

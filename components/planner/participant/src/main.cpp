@@ -4,7 +4,8 @@
 // `<vehicle>/planner_status` (docs/contract.md).
 //
 // Every replan_period (config/planner_participant.yaml) it: applies a new map version
-// and rebuilds the ESDF; takes a new goal (rejected with a status, keeping the current
+// and keeps the ESDF over the local box of vehicle, goal and trajectory (MapField; the
+// whole bounds when a plan finds no path in it); takes a new goal (rejected with a status, keeping the current
 // trajectory, when outside the bounds or inside an obstacle; non-finite goals never
 // arrive: the runtime drops and counts them, the status reports the count); and replans
 //  - on a new goal or when the remaining trajectory touches a solid of the new map: from
@@ -25,6 +26,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "autotrans/planner/map_field.hpp"
 #include "autotrans/planner/octomap_map.hpp"
 #include "autotrans/planner/participant_params.hpp"
 #include "autotrans/planner/replan.hpp"
@@ -94,6 +96,7 @@ class PlannerParticipant {
       region.bounds = {params_.bounds_min, params_.bounds_max};
       region.start.payload = region.goal.payload = 0.5 * (params_.bounds_min + params_.bounds_max);
       world_ = std::make_unique<scenario::World>(region);
+      map_field_.emplace(region.bounds, params_.map_margin, planner_params_.esdf);
       maps_ = node.subscribe<msg::MapUpdate>(node.ns("map"), QosProfile::Latched);
     }
     goals_ = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
@@ -105,13 +108,16 @@ class PlannerParticipant {
   void step() {
     const int64_t now = node_.now_ns();
     const bool map_changed = update_map();
-    if (!esdf_) return report(msg::PLANNER_IDLE, "waiting for a map on " + node_.ns("map"));
+    if (maps_ && octomap_.empty()) return report(msg::PLANNER_IDLE, "waiting for a map on " + node_.ns("map"));
     count_rejected_goals();
+    const auto state = states_->latest();
+    const double t_now = current_ ? seconds_between(current_start_ns_, now) : 0.0;
     std::optional<std::string> why;
     if (auto goal = goals_->latest(); goal && is_new(*goal)) {
       handled_goal_ = {goal->header().stamp_ns(), goal->header().seq()};
       const Eigen::Vector3d target = vec(goal->payload_position());
-      if (auto rejection = planner::goal_rejection(target, world_->scenario().bounds, *esdf_, params_.goal_clearance)) {
+      ensure_field(needed_points(state, t_now, target.allFinite() ? std::optional(target) : std::nullopt));
+      if (auto rejection = planner::goal_rejection(target, world_->scenario().bounds, field(), params_.goal_clearance)) {
         ++goals_rejected_;
         return report(msg::PLANNER_GOAL_REJECTED, *rejection, goal->header().seq());
       }
@@ -119,11 +125,10 @@ class PlannerParticipant {
       why = "new goal";
     }
     if (!goal_) return;
-    const auto state = states_->latest();
-    const double t_now = current_ ? seconds_between(current_start_ns_, now) : 0.0;
+    ensure_field(needed_points(state, t_now, std::nullopt));
     bool current_clear = true;  // the current trajectory may seed the new one (plan_from_state)
     if (!why && current_ && map_changed &&
-        planner::min_surface_clearance(*current_, *esdf_, t_now) < params_.collision_clearance) {
+        planner::min_surface_clearance(*current_, field(), t_now) < params_.collision_clearance) {
       why = "the map shows the trajectory in collision";
       current_clear = false;
     }
@@ -146,22 +151,40 @@ class PlannerParticipant {
            handled_goal_->second != goal.header().seq();
   }
 
-  // Applies a newer map version; rebuilds the ESDF. True when the field changed.
+  // Applies a newer map version (the ESDF follows in ensure_field). True when it changed.
   bool update_map() {
     if (!maps_) return false;
     const auto update = maps_->latest();
     if (!update || (!octomap_.empty() && update->version() == octomap_.version())) return false;
     if (update->version() == refused_version_) return false;
-    const auto start = std::chrono::steady_clock::now();
     if (auto error = octomap_.apply(update->octomap_binary(), update->full(), update->version(), update->base_version())) {
       refused_version_ = update->version();
       spdlog::warn("{}", *error);
       return false;
     }
-    octomap_.rasterize(params_.bounds_min, params_.bounds_max, planner_params_.esdf.resolution, grid_);
-    esdf_ = std::make_unique<planner::Esdf>(grid_, planner_params_.esdf);
-    map_ms_ = ms_since(start);
+    map_field_->map_changed();
     return true;
+  }
+
+  // Map mode: the local field covers `points` (map_field.hpp). Scenario mode: nothing to do.
+  void ensure_field(const std::vector<Eigen::Vector3d>& points) {
+    if (map_field_ && map_field_->cover(octomap_, points)) map_ms_ = map_field_->build_ms();
+  }
+  void ensure_whole_field() {
+    if (map_field_ && map_field_->cover_whole(octomap_)) map_ms_ = map_field_->build_ms();
+  }
+  const planner::Esdf& field() const { return map_field_ ? map_field_->esdf() : *esdf_; }
+
+  // Payload positions the field must cover: the rest of the trajectory being flown, the
+  // vehicle, the accepted goal and a goal under consideration.
+  std::vector<Eigen::Vector3d> needed_points(const std::optional<msg::VehicleState>& state, double t_now,
+                                             const std::optional<Eigen::Vector3d>& new_goal) const {
+    std::vector<Eigen::Vector3d> points;
+    if (current_) points = planner::sampled_positions(*current_, t_now);
+    if (state) points.push_back(vec(state->payload_position()));
+    if (goal_) points.push_back(vec(goal_->payload_position()));
+    if (new_goal) points.push_back(*new_goal);
+    return points;
   }
 
   void count_rejected_goals() {
@@ -193,12 +216,11 @@ class PlannerParticipant {
       request.head.col(0) = vec(state->payload_position());
       request.head.col(1) = vec(state->payload_velocity());
     }
-    planner::ReplanResult result;
-    try {
-      result = planner::plan_from_state(request, *world_, *esdf_, planner_params_);
-    } catch (const std::exception& error) {  // e.g. a head outside the bounds of the check's scenario
-      result.file.status = "failed";
-      result.file.reason = std::string("cannot plan from the current state: ") + error.what();
+    planner::ReplanResult result = plan(request);
+    if (!result.ok() && map_field_ && !map_field_->whole() && result.file.reason.rfind("no path", 0) == 0) {
+      // The way may leave the local field (a door further off than map_margin): the whole bounds.
+      ensure_whole_field();
+      result = plan(request);
     }
     const auto stat = [&](const char* key) {
       const auto it = result.file.stats.find(key);
@@ -222,6 +244,17 @@ class PlannerParticipant {
     if (switch_ns > now && node_.now_ns() > switch_ns)
       spdlog::warn("planning took longer than look_ahead ({} s): the trajectory starts in the past", params_.look_ahead);
     report(msg::PLANNER_TRACKING, "tracking (" + why + ")", goal_->header().seq());
+  }
+
+  planner::ReplanResult plan(const planner::ReplanRequest& request) const {
+    planner::ReplanResult result;
+    try {
+      result = planner::plan_from_state(request, *world_, field(), planner_params_);
+    } catch (const std::exception& error) {  // e.g. a head outside the bounds of the check's scenario
+      result.file.status = "failed";
+      result.file.reason = std::string("cannot plan from the current state: ") + error.what();
+    }
+    return result;
   }
 
   void report(msg::PlannerState state, const std::string& reason, uint64_t goal_seq = 0) {
@@ -251,7 +284,7 @@ class PlannerParticipant {
   std::unique_ptr<scenario::World> world_;
   std::unique_ptr<planner::Esdf> esdf_;
   planner::OctomapMap octomap_;
-  planner::OccupancyGrid grid_;
+  std::optional<planner::MapField> map_field_;  // map mode only
   uint64_t refused_version_ = ~uint64_t{0};
   double map_ms_ = 0.0;
   std::shared_ptr<runtime::Subscription<msg::MapUpdate>> maps_;

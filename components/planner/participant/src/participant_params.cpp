@@ -25,6 +25,7 @@ void ParticipantParams::validate() const {
   require(std::isfinite(goal_clearance) && goal_clearance >= 0.0, "goal_clearance", "finite and >= 0");
   require(bounds_min.allFinite() && bounds_max.allFinite(), "bounds_min", "finite (and bounds_max too)");
   require((bounds_min.array() < bounds_max.array()).all(), "bounds_min", "below bounds_max on every axis");
+  require(std::isfinite(map_margin) && map_margin > 0.0, "map_margin", "finite and > 0");
 }
 
 runtime::ParamSchema ParticipantParams::schema() {
@@ -36,7 +37,9 @@ runtime::ParamSchema ParticipantParams::schema() {
       .number("collision_clearance", d.collision_clearance, -1.0, 10.0,
               "replan when the remaining trajectory's surface clearance in the map is below this, m")
       .number("goal_clearance", d.goal_clearance, 0.0, 10.0,
-              "reject a goal whose hanging system has less surface clearance, m");
+              "reject a goal whose hanging system has less surface clearance, m")
+      .number("map_margin", d.map_margin, 1e-3, kBig,
+              "without --scenario the ESDF covers vehicle, goal and trajectory grown by this, m");
   for (int k = 0; k < 3; ++k) {
     s.number(std::string("bounds.min.") + kAxes[k], d.bounds_min[k], -kBig, kBig,
              "planning region without --scenario, lowest corner, m");
@@ -56,6 +59,7 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   out.look_ahead = values.number("look_ahead");
   out.collision_clearance = values.number("collision_clearance");
   out.goal_clearance = values.number("goal_clearance");
+  out.map_margin = values.number("map_margin");
   for (int k = 0; k < 3; ++k) {
     out.bounds_min[k] = values.number(std::string("bounds.min.") + kAxes[k]);
     out.bounds_max[k] = values.number(std::string("bounds.max.") + kAxes[k]);

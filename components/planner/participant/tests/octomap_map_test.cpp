@@ -1,8 +1,15 @@
-// OctoMap blobs (full and incremental) to an occupancy grid.
+// OctoMap blobs (full and incremental) to an occupancy grid, and the planner participant's
+// local field over them (map_region, MapField).
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <cmath>
+#include <stdexcept>
+
+#include "autotrans/planner/esdf.hpp"
+#include "autotrans/planner/map_field.hpp"
 #include "autotrans/planner/octomap_map.hpp"
+#include "autotrans/planner/replan.hpp"
 
 namespace autotrans::planner {
 namespace {
@@ -74,6 +81,100 @@ TEST(OctomapMap, UnreadableBlobIsRefusedAndLeavesTheMap) {
   ASSERT_TRUE(error);
   EXPECT_NE(error->find("cannot be read"), std::string::npos);
   EXPECT_EQ(map.version(), 1u);
+}
+
+}  // namespace
+}  // namespace autotrans::planner
+
+namespace autotrans::planner {
+namespace {
+
+// The participant's local field (map_region): the box of the points raised by the hanging
+// system and grown by the margin, clipped to the bounds.
+TEST(MapRegion, GrowsThePointsBoxByTheMarginAndTheHangingHeightWithinTheBounds) {
+  const scenario::Bounds bounds{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 5)};
+  const scenario::Bounds region =
+      map_region({Eigen::Vector3d(1, 2, 1), Eigen::Vector3d(4, -1, 1.5)}, 1.0, bounds);
+  EXPECT_TRUE(region.min.isApprox(Eigen::Vector3d(0, -2, 0)));
+  const double hanging = scenario::DefaultVehicle::cable_length + scenario::DefaultVehicle::quadrotor_radius;
+  EXPECT_TRUE(region.max.isApprox(Eigen::Vector3d(5, 3, 2.5 + hanging)));
+  EXPECT_TRUE(contains(bounds, region));
+  EXPECT_FALSE(contains(region, bounds));
+  EXPECT_EQ(map_region({Eigen::Vector3d(0, 0, 1)}, 50.0, bounds), bounds);
+  EXPECT_THROW((void)map_region({}, 1.0, bounds), std::invalid_argument);
+  EXPECT_THROW((void)map_region({Eigen::Vector3d(0, 0, std::nan(""))}, 1.0, bounds), std::invalid_argument);
+}
+
+// The local field is conservative: the region's faces are walls, so wherever both fields
+// exist the local one never reads more clearance than the one over the whole bounds,
+// also next to a face with an obstacle just beyond it; and deep inside, away from that
+// wall, it reads the same.
+TEST(MapRegion, ALocalFieldNeverReadsMoreClearanceThanTheWholeOne) {
+  OctomapMap map;
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
+  const scenario::Bounds bounds{Eigen::Vector3d(-4, -2, 0), Eigen::Vector3d(4, 2, 3)};
+  const scenario::Bounds region = map_region({Eigen::Vector3d(-0.8, 0, 1)}, 1.5, bounds);  // x <= 0.7: the block 0.3 m beyond
+  ASSERT_LT(region.max.x(), 1.0);
+  OccupancyGrid whole_grid, local_grid;
+  map.rasterize(bounds.min, bounds.max, 0.1, whole_grid);
+  map.rasterize(region.min, region.max, 0.1, local_grid);
+  const Esdf whole(whole_grid, EsdfParams{}), local(local_grid, EsdfParams{});
+  int compared = 0, equal_deep_inside = 0;
+  for (double x = region.min.x(); x <= region.max.x(); x += 0.05)
+    for (double y = region.min.y(); y <= region.max.y(); y += 0.1)
+      for (double z = 0.05; z <= region.max.z(); z += 0.1) {
+        const Eigen::Vector3d p(x, y, z);
+        ASSERT_LE(local.distance(p), whole.distance(p) + 1e-6) << p.transpose();
+        ++compared;
+        // Faces of the region that are not faces of the bounds: x and y here.
+        const double to_own_face = std::min({x - region.min.x(), region.max.x() - x, y - region.min.y(), region.max.y() - y});
+        if (to_own_face > whole.distance(p) + 0.2) {
+          EXPECT_NEAR(local.distance(p), whole.distance(p), 1e-6) << p.transpose();
+          ++equal_deep_inside;
+        }
+      }
+  EXPECT_GT(compared, 10000);
+  EXPECT_GT(equal_deep_inside, 100);
+}
+
+}  // namespace
+}  // namespace autotrans::planner
+
+namespace autotrans::planner {
+namespace {
+
+// The participant's local field rebuilds only when it must: the map changed, or the box
+// needed is not inside the one built; a box inside it reuses it; cover_whole spans the
+// bounds. The field is the rasterised map's ESDF over that box.
+TEST(MapField, RebuildsOnlyForANewMapOrABoxItDoesNotHold) {
+  OctomapMap map;
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
+  const scenario::Bounds bounds{Eigen::Vector3d(-6, -3, 0), Eigen::Vector3d(6, 3, 3)};
+  MapField field(bounds, 1.0, EsdfParams{});
+  EXPECT_FALSE(field.ready());
+  EXPECT_THROW((void)field.esdf(), std::logic_error);
+  EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(2.5, 0, 1)}));
+  EXPECT_TRUE(field.ready());
+  EXPECT_FALSE(field.whole());
+  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(2.5, 0, 1)}, 1.0, bounds));
+  // The block lies inside: the field sees it like a whole-bounds one.
+  EXPECT_LT(field.esdf().distance(Eigen::Vector3d(1.25, 0, 1)), 0.0);
+  EXPECT_NEAR(field.esdf().distance(Eigen::Vector3d(0.5, 0, 1)), 0.5, 0.06);
+  // A smaller box (the vehicle moved on): no rebuild.
+  EXPECT_FALSE(field.cover(map, {Eigen::Vector3d(2.0, 0, 1)}));
+  EXPECT_EQ(field.builds(), 1);
+  // A new map version: rebuilt, over the box now needed.
+  field.map_changed();
+  EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(2.0, 0, 1)}));
+  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(2.0, 0, 1)}, 1.0, bounds));
+  // A goal beyond the box: rebuilt larger.
+  EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(2.0, 0, 1), Eigen::Vector3d(-4, 0, 1)}));
+  EXPECT_EQ(field.builds(), 3);
+  EXPECT_TRUE(field.cover_whole(map));
+  EXPECT_TRUE(field.whole());
+  EXPECT_FALSE(field.cover(map, {Eigen::Vector3d(5, 2, 1)}));  // inside the whole bounds
+  EXPECT_THROW(MapField(bounds, 0.0, EsdfParams{}), std::invalid_argument);
+  EXPECT_THROW((void)field.cover(OctomapMap{}, {}), std::logic_error);
 }
 
 }  // namespace

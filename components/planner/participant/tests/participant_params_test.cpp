@@ -18,6 +18,7 @@ TEST(ParticipantParams, ConfigFileRepeatsTheDefaults) {
   EXPECT_EQ(file.goal_clearance, defaults.goal_clearance);
   EXPECT_EQ(file.bounds_min, defaults.bounds_min);
   EXPECT_EQ(file.bounds_max, defaults.bounds_max);
+  EXPECT_EQ(file.map_margin, defaults.map_margin);
 }
 
 TEST(ParticipantParams, OverridesAndErrorsNameTheKey) {

@@ -30,6 +30,10 @@ struct ParticipantParams {
   // Without --scenario (map from the mapper): the region the planner may use, m.
   Eigen::Vector3d bounds_min{-10.0, -10.0, 0.0};
   Eigen::Vector3d bounds_max{10.0, 10.0, 5.0};
+  // m, > 0: without --scenario the ESDF covers only the box of the vehicle, the goal and
+  // the remaining trajectory grown by this (map_region), not all of the bounds; the
+  // whole bounds when a plan finds no path in it.
+  double map_margin = 3.0;
 
   // Throws std::invalid_argument naming the field ("ParticipantParams.look_ahead").
   void validate() const;
