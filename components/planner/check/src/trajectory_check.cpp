@@ -118,19 +118,24 @@ void CheckLimits::validate() const {
 
 CheckReport check_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
                              const CheckLimits& limits) {
+  return check_trajectory(world, trajectory, limits, world.scenario().start.payload, world.scenario().goal.payload);
+}
+
+CheckReport check_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
+                             const CheckLimits& limits, const Eigen::Vector3d& start_payload,
+                             const Eigen::Vector3d& goal_payload) {
   limits.validate();
   CheckReport report;
   if (trajectory.empty()) {
     report.failures.emplace_back("the trajectory has no pieces");
     return report;
   }
-  const scenario::Scenario& problem = world.scenario();
   const double g = limits.gravity, l = limits.cable_length, slack = 1.0 + limits.tolerance;
   const Vector3d up = Vector3d::UnitZ();
 
   // 1. Start at rest at start.payload, end at rest near goal.payload.
   const double duration = trajectory.duration();
-  const double start_error = (trajectory.position(0.0) - problem.start.payload).norm();
+  const double start_error = (trajectory.position(0.0) - start_payload).norm();
   const double start_speed = trajectory.derivative(0.0, 1).norm();
   const double start_acceleration = trajectory.derivative(0.0, 2).norm();
   char line[256];
@@ -140,7 +145,7 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
                   start_error, start_speed, start_acceleration);
     report.failures.emplace_back(line);
   }
-  const double goal_error = (trajectory.position(duration) - problem.goal.payload).norm();
+  const double goal_error = (trajectory.position(duration) - goal_payload).norm();
   const double goal_speed = trajectory.derivative(duration, 1).norm();
   const double goal_acceleration = trajectory.derivative(duration, 2).norm();
   if (goal_error > limits.goal_position_tolerance || goal_speed > limits.goal_speed_tolerance ||

@@ -275,3 +275,31 @@ TEST(TrajectoryCheck, SampledDynamicsMatchThePlainDefinition) {
 
 }  // namespace
 }  // namespace autotrans::planner
+
+namespace autotrans::planner {
+namespace {
+
+// Start and goal given explicitly (replanning from the vehicle): the same report as a
+// world whose scenario holds those endpoints, without building that world.
+TEST(TrajectoryCheck, ExplicitEndpointsReplaceTheScenarios) {
+  const scenario::World world(open_scene());  // start (0, 0, 1), goal (8, 0, 1)
+  const Vector3d from(2, 1, 1.5), to(6, -1, 2);
+  const PayloadTrajectory flight = rest_to_rest(from, to, 6.0);
+  const CheckReport plain = check_trajectory(world, flight, CheckLimits{});
+  EXPECT_FALSE(plain.valid);
+  ASSERT_EQ(plain.failures.size(), 2u);  // neither starts nor ends where the scenario says
+  EXPECT_NE(plain.failures[0].find("does not start at rest"), std::string::npos);
+  EXPECT_NE(plain.failures[1].find("does not end at rest"), std::string::npos);
+  const CheckReport explicit_ends = check_trajectory(world, flight, CheckLimits{}, from, to);
+  scenario::Scenario moved = open_scene();
+  moved.start.payload = from;
+  moved.goal.payload = to;
+  const CheckReport reference = check_trajectory(scenario::World(moved), flight, CheckLimits{});
+  EXPECT_TRUE(explicit_ends.valid) << (explicit_ends.failures.empty() ? "" : explicit_ends.failures.front());
+  EXPECT_EQ(explicit_ends.failures, reference.failures);
+  EXPECT_EQ(explicit_ends.min_clearance_cable, reference.min_clearance_cable);
+  EXPECT_EQ(explicit_ends.max_thrust, reference.max_thrust);
+}
+
+}  // namespace
+}  // namespace autotrans::planner

@@ -5,7 +5,8 @@
 // (../shared/data/geb079.bt, skipped with a message when absent), the trips are the six
 // config/scenarios/geb079 start-goal pairs, the bounds are theirs. Then each trip is
 // planned as the participant plans it (plan_from_state, the check world holding only the
-// bounds) on the local field, and on the whole one when the local one has no path.
+// bounds) on the local field, and on the whole one when the local one has no path; and
+// once more in scenario mode, with the exact geb079 world for the check (wall time).
 //
 //   map_bench [--repeats N] [--margin M]
 #include <octomap/OcTree.h>
@@ -114,6 +115,20 @@ int main(int argc, char** argv) {
       if (plan.rfind("failed: no path", 0) == 0) {
         map.rasterize(trip.bounds.min, trip.bounds.max, params.esdf.resolution, grid);
         plan = "local: no path; whole: " + plan_on(grid, trip, params);
+      }
+      // Scenario mode (the exact octomap world for the check) on the local field.
+      {
+        const scenario::World exact(trip);
+        const planner::Esdf esdf(grid, params.esdf);
+        planner::ReplanRequest request;
+        request.head.col(0) = trip.start.payload;
+        request.goal = trip.goal.payload;
+        const auto start = std::chrono::steady_clock::now();
+        const planner::ReplanResult result = planner::plan_from_state(request, exact, esdf, params);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+        char line[96];
+        std::snprintf(line, sizeof line, "; exact-world check: %s, %.1f ms wall", result.ok() ? "ok" : "failed", ms);
+        plan += line;
       }
       std::printf("%-14s %10.1f (%9ld) %10.1f (%9ld) %7.1fx  %s\n", std::filesystem::path(file).stem().c_str(), whole,
                   whole_voxels, local, local_voxels, whole / local, plan.c_str());

@@ -134,11 +134,6 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
 
   PlannerSettings settings = planner_settings(params, problem);
   const Eigen::Vector3d head_position = request.head.col(0);
-  // The independent check sees the head position as the scenario start.
-  scenario::Scenario check_problem = problem;
-  check_problem.start.payload = head_position;
-  check_problem.goal.payload = request.goal;
-  const scenario::World check_world(check_problem);
   CheckLimits limits = CheckLimits::for_scenario(problem);
   limits.sample_step = params.check_sample_step;
   const bool moving_head = request.head.col(1).norm() > limits.start_tolerance ||
@@ -153,8 +148,9 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
         settings.optimizer, field, seed, retries, params.retry_weight_factor,
         [&](const OptimizationResult& optimum) {
           result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
-          return first_failure(check_trajectory(check_world, optimum.trajectory, limits), moving_head,
-                               result.min_clearance);
+          // The independent check, with the head position as the start.
+          const CheckReport report = check_trajectory(world, optimum.trajectory, limits, head_position, request.goal);
+          return first_failure(report, moving_head, result.min_clearance);
         });
     iterations += run.iterations;
     return run;

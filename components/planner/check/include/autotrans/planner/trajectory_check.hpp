@@ -66,4 +66,10 @@ struct CheckReport {
 CheckReport check_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
                              const CheckLimits& limits);
 
+// The same with the start and goal payload positions given instead of the scenario's
+// (replanning from a moving vehicle: the world's geometry stays, its endpoints do not).
+CheckReport check_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
+                             const CheckLimits& limits, const Eigen::Vector3d& start_payload,
+                             const Eigen::Vector3d& goal_payload);
+
 }  // namespace autotrans::planner
