@@ -1,12 +1,14 @@
-// map_bench: what a map update costs the planner participant without --scenario: the
-// OctoMap rasterised and turned into an ESDF over the whole planning bounds (before
-// session 6) against over map_region of a trip (the vehicle and the goal grown by
-// map_margin, what the participant builds now). The map is the real geb079 building
-// (../shared/data/geb079.bt, skipped with a message when absent), the trips are the six
-// config/scenarios/geb079 start-goal pairs, the bounds are theirs. Then each trip is
-// planned as the participant plans it (plan_from_state, the check world holding only the
-// bounds) on the local field, and on the whole one when the local one has no path; and
-// once more in scenario mode, with the exact geb079 world for the check (wall time).
+// map_bench: what a map update costs the planner participant without --scenario, and how
+// its plans go. The map is the real geb079 building (../shared/data/geb079.bt, skipped
+// with a message when absent); the trips are the six config/scenarios/geb079 start-goal
+// pairs, the planning bounds are theirs. Per trip:
+//  - whole: the OctoMap rasterised and turned into an ESDF over the whole bounds (what
+//    every map update cost before session 6);
+//  - local: MapField::cover for the start and goal (map_margin): the ESDF of the local
+//    box, what the participant builds now;
+//  - the plan as the participant makes it (plan_from_state on the local field, its world
+//    only the bounds; on the whole bounds when the box has no path), then checked against
+//    the exact leaves of the map, which the participant does not have.
 //
 //   map_bench [--repeats N] [--margin M]
 #include <octomap/OcTree.h>
@@ -20,51 +22,56 @@
 #include <vector>
 
 #include "autotrans/planner/esdf.hpp"
+#include "autotrans/planner/map_field.hpp"
 #include "autotrans/planner/octomap_map.hpp"
 #include "autotrans/planner/replan.hpp"
+#include "autotrans/planner/trajectory_check.hpp"
 #include "autotrans/scenario/scenario.hpp"
 #include "autotrans/scenario/world.hpp"
 
 namespace {
 
 using namespace autotrans;
+using Clock = std::chrono::steady_clock;
 
-// Plans the trip on `grid`'s ESDF as the participant does; "ok 12.3 ms" or the reason.
-std::string plan_on(const planner::OccupancyGrid& grid, const scenario::Scenario& trip,
-                    const planner::PlannerParams& params) {
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+// Plans the trip as the participant does in map mode (its world holds only the bounds,
+// collisions come from the field) and checks the result against the exact leaves of the
+// map (the trip's octomap scenario): "ok 12.3 ms, exact check valid (clearance 0.081 m)".
+std::string plan_on(const planner::MapField& field, const scenario::Scenario& trip, const scenario::World& exact,
+                    const planner::PlannerParams& params, bool& no_path) {
   scenario::Scenario bounds_only;
   bounds_only.name = trip.name;
   bounds_only.bounds = trip.bounds;
   bounds_only.start = trip.start;
   bounds_only.goal = trip.goal;
   const scenario::World world(bounds_only);
-  const planner::Esdf esdf(grid, params.esdf);
   planner::ReplanRequest request;
   request.head.col(0) = trip.start.payload;
   request.goal = trip.goal.payload;
-  const planner::ReplanResult result = planner::plan_from_state(request, world, esdf, params);
-  char line[160];
-  if (result.ok()) {
-    std::snprintf(line, sizeof line, "ok %.1f ms", result.file.stats.at("time_ms.total"));
-  } else {
+  const planner::ReplanResult result = planner::plan_from_state(request, world, field.esdf(), params);
+  no_path = !result.ok() && result.file.reason.rfind("no path", 0) == 0;
+  char line[200];
+  if (!result.ok()) {
     std::snprintf(line, sizeof line, "failed: %.60s", result.file.reason.c_str());
+    return line;
   }
+  planner::CheckLimits limits = planner::CheckLimits::for_scenario(trip);
+  limits.sample_step = params.check_sample_step;
+  const planner::CheckReport report = planner::check_trajectory(exact, result.file.trajectory, limits);
+  const double clearance =
+      std::min({report.min_clearance_payload, report.min_clearance_cable, report.min_clearance_quadrotor});
+  std::snprintf(line, sizeof line, "ok %.1f ms, exact check %s (clearance %.3f m)",
+                result.file.stats.at("time_ms.total"), report.valid ? "valid" : "INVALID", clearance);
   return line;
-}
-
-// Median wall time (ms) of rasterising `map` over `region` and building its ESDF.
-double build_ms(const planner::OctomapMap& map, const scenario::Bounds& region, int repeats, long& voxels) {
-  std::vector<double> times;
-  planner::OccupancyGrid grid;
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = std::chrono::steady_clock::now();
-    map.rasterize(region.min, region.max, 0.1, grid);
-    const planner::Esdf esdf(grid, planner::EsdfParams{});
-    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-    voxels = static_cast<long>(grid.size.prod());
-  }
-  std::sort(times.begin(), times.end());
-  return times[times.size() / 2];
 }
 
 }  // namespace
@@ -96,42 +103,37 @@ int main(int argc, char** argv) {
     }
     const planner::PlannerParams params =
         planner::PlannerParams::from_file(AUTOTRANS_SOURCE_DIR "/config/planner.yaml", {});
-    std::printf("%-14s %22s %22s %8s  %s\n", "trip", "whole bounds ms (vox)", "local region ms (vox)", "ratio",
-                "plan on the local field (else on the whole one)");
+    std::printf("%-14s %16s %16s %7s  %s\n", "trip", "whole ESDF ms", "local field ms", "ratio",
+                "participant's plan (local field, else whole bounds)");
     const std::string dir = AUTOTRANS_SOURCE_DIR "/config/scenarios/geb079";
     std::vector<std::string> files;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) files.push_back(entry.path().string());
     std::sort(files.begin(), files.end());
     for (const std::string& file : files) {
       const scenario::Scenario trip = scenario::load_scenario(file);
-      const scenario::Bounds region =
-          planner::map_region({trip.start.payload, trip.goal.payload}, margin, trip.bounds);
-      long whole_voxels = 0, local_voxels = 0;
-      const double whole = build_ms(map, trip.bounds, repeats, whole_voxels);
-      const double local = build_ms(map, region, repeats, local_voxels);
+      std::vector<double> whole, local;
       planner::OccupancyGrid grid;
-      map.rasterize(region.min, region.max, params.esdf.resolution, grid);
-      std::string plan = plan_on(grid, trip, params);
-      if (plan.rfind("failed: no path", 0) == 0) {
+      planner::MapField field(trip.bounds, margin, params.esdf);
+      for (int r = 0; r < repeats; ++r) {
+        Clock::time_point start = Clock::now();
         map.rasterize(trip.bounds.min, trip.bounds.max, params.esdf.resolution, grid);
-        plan = "local: no path; whole: " + plan_on(grid, trip, params);
-      }
-      // Scenario mode (the exact octomap world for the check) on the local field.
-      {
-        const scenario::World exact(trip);
         const planner::Esdf esdf(grid, params.esdf);
-        planner::ReplanRequest request;
-        request.head.col(0) = trip.start.payload;
-        request.goal = trip.goal.payload;
-        const auto start = std::chrono::steady_clock::now();
-        const planner::ReplanResult result = planner::plan_from_state(request, exact, esdf, params);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        char line[96];
-        std::snprintf(line, sizeof line, "; exact-world check: %s, %.1f ms wall", result.ok() ? "ok" : "failed", ms);
-        plan += line;
+        whole.push_back(ms_since(start));
+        field.map_changed();
+        start = Clock::now();
+        field.cover(map, {trip.start.payload, trip.goal.payload});
+        local.push_back(ms_since(start));
       }
-      std::printf("%-14s %10.1f (%9ld) %10.1f (%9ld) %7.1fx  %s\n", std::filesystem::path(file).stem().c_str(), whole,
-                  whole_voxels, local, local_voxels, whole / local, plan.c_str());
+      const scenario::World exact(trip);
+      bool no_path = false;
+      std::string plan = plan_on(field, trip, exact, params, no_path);
+      if (no_path) {
+        field.cover_whole(map);
+        plan = "box: no path; whole bounds (" + std::to_string(field.build_ms()).substr(0, 5) +
+               " ms to build): " + plan_on(field, trip, exact, params, no_path);
+      }
+      std::printf("%-14s %16.1f %16.1f %6.1fx  %s\n", std::filesystem::path(file).stem().c_str(), median(whole),
+                  median(local), median(whole) / median(local), plan.c_str());
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "map_bench: %s\n", error.what());
