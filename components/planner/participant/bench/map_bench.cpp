@@ -8,7 +8,9 @@
 //    box, what the participant builds now;
 //  - the plan as the participant makes it (plan_from_state on the local field, its world
 //    only the bounds; on the whole bounds when the box has no path), then checked against
-//    the exact leaves of the map, which the participant does not have.
+//    the exact leaves of the map, which the participant does not have;
+//  - the plan in scenario mode: plan_from_state with the exact world for its check, on the
+//    same field (wall time).
 //
 //   map_bench [--repeats N] [--margin M]
 #include <octomap/OcTree.h>
@@ -131,6 +133,16 @@ int main(int argc, char** argv) {
         field.cover_whole(map);
         plan = "box: no path; whole bounds (" + std::to_string(field.build_ms()).substr(0, 5) +
                " ms to build): " + plan_on(field, trip, exact, params, no_path);
+      }
+      {  // Scenario mode: the exact world is the check's (wall time of plan_from_state).
+        planner::ReplanRequest request;
+        request.head.col(0) = trip.start.payload;
+        request.goal = trip.goal.payload;
+        const Clock::time_point start = Clock::now();
+        const planner::ReplanResult result = planner::plan_from_state(request, exact, field.esdf(), params);
+        char line[96];
+        std::snprintf(line, sizeof line, "; scenario mode %s %.1f ms wall", result.ok() ? "ok" : "failed", ms_since(start));
+        plan += line;
       }
       std::printf("%-14s %16.1f %16.1f %6.1fx  %s\n", std::filesystem::path(file).stem().c_str(), median(whole),
                   median(local), median(whole) / median(local), plan.c_str());
