@@ -3,7 +3,9 @@
 # that starts at the payload and ends at the goal; a new goal mid-flight gives one that
 # continues the reference; a goal inside an obstacle and a NaN goal are rejected (status,
 # counters) without a new trajectory; SIGTERM ends the planner cleanly (exit 0, nothing
-# left in /dev/shm).
+# left in /dev/shm). In map mode (a mapper's OctoMap), a wall that appears across the
+# trajectory makes it replan around it, and a way that leaves the local field (an opening
+# beyond map_margin) is found over the whole bounds.
 source "$(dirname "$0")/lib.sh"
 SCENARIO="$(dirname "$0")/scenarios/low_ceiling.yaml"  # ceiling box [-1,1]^2 x [2.3,2.5]
 
@@ -190,10 +192,57 @@ check "map mode: SIGTERM exits 0 (got $status)" test $status -eq 0
 kill -INT $state_pub1 $echo_status1 2>/dev/null || true
 wait $state_pub1 $echo_status1 2>/dev/null || true
 
+# Map mode, a way outside the local field (uav2): a wall across the whole straight line,
+# its only opening 5 to 10 m to the side, beyond map_margin (3 m) of the start-goal box.
+# The local field has no path; the planner plans again over the whole bounds and goes
+# through the opening.
+cat > "$WORK/check_opening.py" <<'PY'
+# check_opening.py FILE: the trajectory ends at (8, 0, 1) and its payload crosses x = 0
+# (the wall's plane) at y > 5.12 (in the opening, which starts at y = 5, by its radius).
+import math, sys, yaml
+docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d]
+if not docs: sys.exit("no trajectory")
+trajectory = docs[-1]
+def position(t):
+    for i, piece in enumerate(trajectory["pieces"]):
+        if t <= piece["duration"] or i == len(trajectory["pieces"]) - 1:
+            tau = min(max(t, 0.0), piece["duration"]); break
+        t -= piece["duration"]
+    n = piece["degree"] + 1
+    return [sum(piece["coeffs"][k * n + j] * tau ** j for j in range(n)) for k in range(3)]
+total = sum(p["duration"] for p in trajectory["pieces"])
+points = [position(i * 0.01) for i in range(int(total / 0.01) + 1)]
+crossing = [p[1] for a, p in zip(points, points[1:]) if a[0] < 0.0 <= p[0]]
+end_error = math.dist(points[-1], [8.0, 0.0, 1.0])
+print(f"crosses x = 0 at y = {crossing}, ends {end_error:.3g} m from the goal")
+sys.exit(0 if crossing and all(y > 5.12 for y in crossing) and end_error <= 0.05 else 1)
+PY
+"$AUTOTRANS" topic echo planner_status --vehicle uav2 > "$WORK/status2.yaml" 2> /dev/null &
+echo_status2=$!
+"$AUTOTRANS" topic pub state --vehicle uav2 '{quad_position: {x: -8.0, y: 0.0, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: -8.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub2=$!
+sleep 0.3
+"$BIN/autotrans-planner" --vehicle uav2 --set participant.drift_threshold=1000 --set participant.bounds.max.z=4 \
+  > "$WORK/planner2.log" 2>&1 &
+planner2=$!
+check "opening map published" "$BIN/planner_map_publisher" 1 -0.2 -10 0 0.2 5 4 --vehicle uav2
+check "opening: goal published" "$AUTOTRANS" topic pub goal --vehicle uav2 '{payload_position: {x: 8.0, y: 0.0, z: 1.0}, yaw: 0.0}'
+check "opening: a trajectory arrives" fetch_trajectory uav2 1 "$WORK/trajectory2.yaml"
+check "opening: it passes the wall through the far opening and ends at the goal" \
+  python3 "$WORK/check_opening.py" "$WORK/trajectory2.yaml"
+check "opening: the local field had no path, the whole bounds had one" \
+  grep -q "no path in the local map field" "$WORK/planner2.log"
+kill -TERM $planner2
+status=0; wait $planner2 || status=$?
+check "opening: SIGTERM exits 0 (got $status)" test $status -eq 0
+kill -INT $state_pub2 $echo_status2 2>/dev/null || true
+wait $state_pub2 $echo_status2 2>/dev/null || true
+
 kill -TERM $planner
 status=0; wait $planner || status=$?
 check "UDP: SIGTERM: the planner exits 0 (got $status)" test $status -eq 0
 kill -INT $state_pub $echo_status $echo_health 2>/dev/null || true
 wait $state_pub $echo_status $echo_health 2>/dev/null || true
-if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log" "$WORK/planner1.log"; cat "$WORK/status.yaml" "$WORK/status1.yaml"; head -c 300 "$WORK/trajectory.yaml" "$WORK/trajectory1.yaml"; fi
+if [ "$FAILED" -ne 0 ]; then tail -n 30 "$WORK/planner.log" "$WORK/planner1.log" "$WORK/planner2.log"; cat "$WORK/status.yaml" "$WORK/status1.yaml" "$WORK/status2.yaml"; head -c 300 "$WORK/trajectory.yaml" "$WORK/trajectory1.yaml"; fi
 finish

@@ -219,6 +219,7 @@ class PlannerParticipant {
     planner::ReplanResult result = plan(request);
     if (!result.ok() && map_field_ && !map_field_->whole() && result.file.reason.rfind("no path", 0) == 0) {
       // The way may leave the local field (a door further off than map_margin): the whole bounds.
+      spdlog::info("no path in the local map field ({}); planning again over the whole bounds", result.file.reason);
       ensure_whole_field();
       result = plan(request);
     }
