@@ -260,22 +260,22 @@ CheckReport check_trajectory(const scenario::World& world, const PayloadTrajecto
   // exactly; with skip_far_samples off every sample is queried (what the tests compare
   // against).
   const size_t coarse_stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / limits.sample_step)));
+  std::vector<double> coarse;  // the floor samples' clearances, reused by the main pass
   const auto clearances = [&](Tracker& contact, double& min_clearance, auto&& displacement, auto&& clearance) {
     double floor = 0.0;
+    coarse.clear();
     if (limits.skip_far_samples) {
-      double coarse_min = kInf;
-      for (size_t k = 0; k < times.size(); k += coarse_stride) {
-        coarse_min = std::min(coarse_min, clearance(k));
-        ++report.clearance_queries;
-      }
-      floor = std::max(0.0, coarse_min);
+      for (size_t k = 0; k < times.size(); k += coarse_stride) coarse.push_back(clearance(k));
+      report.clearance_queries += static_cast<int>(coarse.size());
+      floor = std::max(0.0, *std::min_element(coarse.begin(), coarse.end()));
     }
     size_t anchor = 0;     // the last queried sample
     double reach = -kInf;  // its clearance minus floor (no skipping unless > 0)
     for (size_t k = 0; k < times.size(); ++k) {
       if (reach > 0.0 && displacement(k, anchor) < reach) continue;
-      const double c = clearance(k);
-      ++report.clearance_queries;
+      const bool known = !coarse.empty() && k % coarse_stride == 0;
+      const double c = known ? coarse[k / coarse_stride] : clearance(k);
+      report.clearance_queries += known ? 0 : 1;
       if (c < 0.0) contact.violated(times[k], c, c < min_clearance);
       min_clearance = std::min(min_clearance, c);
       reach = limits.skip_far_samples ? c - floor : -kInf;

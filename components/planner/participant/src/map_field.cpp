@@ -1,12 +1,40 @@
 #include "autotrans/planner/map_field.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-#include "autotrans/planner/replan.hpp"
 
 namespace autotrans::planner {
+
+scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, const scenario::Bounds& bounds) {
+  if (points.empty()) throw std::invalid_argument("map_region: no points");
+  Eigen::Vector3d lo = points.front(), hi = points.front();
+  for (const Eigen::Vector3d& p : points) {
+    if (!p.allFinite()) throw std::invalid_argument("map_region: a point is not finite");
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  hi.z() += scenario::DefaultVehicle::cable_length + scenario::DefaultVehicle::quadrotor_radius;
+  const Eigen::Vector3d grow = Eigen::Vector3d::Constant(margin);
+  scenario::Bounds region{(lo - grow).cwiseMax(bounds.min), (hi + grow).cwiseMin(bounds.max)};
+  region.min = region.min.cwiseMin(bounds.max);  // points beyond the bounds: a face of them
+  region.max = region.max.cwiseMax(bounds.min);
+  return region;
+}
+
+bool contains(const scenario::Bounds& outer, const scenario::Bounds& inner) {
+  return (outer.min.array() <= inner.min.array()).all() && (inner.max.array() <= outer.max.array()).all();
+}
+
+std::vector<Eigen::Vector3d> sampled_positions(const PayloadTrajectory& trajectory, double from_time, double step) {
+  std::vector<Eigen::Vector3d> out;
+  const double end = trajectory.duration();
+  for (double t = std::max(0.0, from_time); t < end; t += step) out.push_back(trajectory.position(t));
+  out.push_back(trajectory.position(end));
+  return out;
+}
 
 MapField::MapField(const scenario::Bounds& bounds, double margin, const EsdfParams& esdf)
     : bounds_(bounds), margin_(margin), esdf_params_(esdf) {

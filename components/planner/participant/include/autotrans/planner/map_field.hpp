@@ -14,9 +14,27 @@
 
 #include "autotrans/planner/esdf.hpp"
 #include "autotrans/planner/octomap_map.hpp"
+#include "autotrans/planner/trajectory.hpp"
 #include "autotrans/scenario/scenario.hpp"
 
 namespace autotrans::planner {
+
+// The part of `bounds` the participant's ESDF covers when the map comes from the mapper:
+// the box of the payload positions `points` (the vehicle, the goal, samples of the
+// remaining trajectory), raised by the hanging system's height above the payload (cable
+// and quadrotor sphere) and grown by `margin` on every side, clipped to `bounds`. The
+// rasterised map counts everything outside it as occupied (OctomapMap::rasterize), so a
+// trajectory planned in it stays in it, and an obstacle beyond it is never missed near
+// it: conservative. Throws std::invalid_argument for no points or a non-finite one.
+scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, const scenario::Bounds& bounds);
+
+// True when `inner` lies in `outer` (closed boxes).
+bool contains(const scenario::Bounds& outer, const scenario::Bounds& inner);
+
+// The payload positions of `trajectory` from `from_time` to its end, every `step` s and
+// at the end (what map_region needs of it).
+std::vector<Eigen::Vector3d> sampled_positions(const PayloadTrajectory& trajectory, double from_time,
+                                               double step = 0.1);
 
 class MapField {
  public:
