@@ -66,6 +66,17 @@ PolynomialBasis Minco::basis(int order, double t) {
   return values;
 }
 
+void Minco::bases(double t, int orders, PolynomialBasis* out) {
+  double powers[kN];  // t^k by repeated products, the same rounding as basis()
+  powers[0] = 1.0;
+  for (int k = 1; k < kN; ++k) powers[k] = powers[k - 1] * t;
+  for (int order = 0; order < orders; ++order) {
+    PolynomialBasis& values = out[order];
+    for (int j = 0; j < order; ++j) values(j) = 0.0;
+    for (int j = order; j < kN; ++j) values(j) = kFalling[order][j] * powers[j - order];
+  }
+}
+
 void Minco::set_conditions(const BoundaryState& head, const BoundaryState& tail, int pieces) {
   if (pieces <= 0) reject("pieces", "must be > 0 (got " + std::to_string(pieces) + ")");
   if (!head.allFinite()) reject("head", "must be finite");

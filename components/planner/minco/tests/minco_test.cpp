@@ -41,6 +41,20 @@ TEST(Minco, BasisIsMonomialDerivatives) {
   }
 }
 
+// The cost's quadrature reads every order from one table of powers; its trajectories are
+// the same only if those values are the same bits as basis() (docs/benchmarks.md).
+TEST(Minco, AllOrdersAtOnceEqualBasisBitForBit) {
+  for (const double t : {0.0, 0.013, 0.37, 1.0, 2.9, 41.0}) {
+    PolynomialBasis all[8];
+    for (PolynomialBasis& b : all) b.setConstant(-1.0);  // every entry must be written
+    Minco::bases(t, 8, all);
+    for (int order = 0; order < 8; ++order) {
+      const PolynomialBasis one = Minco::basis(order, t);
+      for (int j = 0; j < 8; ++j) EXPECT_EQ(all[order](j), one(j)) << "t " << t << " order " << order << " j " << j;
+    }
+  }
+}
+
 TEST(Minco, MeetsBoundaryStatesAndPoints) {
   for (int pieces : {1, 2, 5, 20}) {
     const test::Problem p = random_problem(pieces, 3u + pieces);

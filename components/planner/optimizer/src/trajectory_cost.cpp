@@ -134,10 +134,8 @@ void TrajectoryCost::accumulate_penalties() {
       const double trapezoid = (j == 0 || j == samples) ? 0.5 : 1.0;
       const double fraction = double(j) / samples;
       const double t = fraction * durations_(i);
-      for (int r = 0; r <= kOrders; ++r) {
-        basis[r] = Minco::basis(r, t);
-        z[r].noalias() = coefficients.transpose() * basis[r];
-      }
+      Minco::bases(t, kOrders + 1, basis);
+      for (int r = 0; r < kOrders; ++r) z[r].noalias() = coefficients.transpose() * basis[r];
       for (int r = 0; r < kOrders; ++r) grad[r].setZero();
       double collision = 0.0;
       const double g = sample_penalty(z, grad, collision);
@@ -145,8 +143,12 @@ void TrajectoryCost::accumulate_penalties() {
       breakdown_.collision += weight * collision;
       breakdown_.feasibility += weight * (g - collision);
 
+      // Most samples have no active penalty in some (often all) orders; a zero dg/dz_r
+      // adds exactly nothing below, so it is skipped (crackle z_5 is read only for snap).
       double rate = 0.0;  // dg/dt at fixed coefficients
       for (int r = 0; r < kOrders; ++r) {
+        if (grad[r].isZero(0.0)) continue;
+        if (r + 1 == kOrders) z[kOrders].noalias() = coefficients.transpose() * basis[kOrders];
         cost_by_piece.noalias() += (weight * basis[r]) * grad[r].transpose();
         rate += grad[r].dot(z[r + 1]);
       }

@@ -50,6 +50,9 @@ class Minco {
 
   // d^order/dt^order of (1, t, ..., t^7) at t; order 0..8 (zero from 8 on).
   static PolynomialBasis basis(int order, double t);
+  // basis(r, t) for r = 0 .. orders - 1 into out[0 .. orders) (orders 1..8), from one
+  // table of powers of t; bit for bit the same values as basis(r, t).
+  static void bases(double t, int orders, PolynomialBasis* out);
 
   // pieces > 0 ("pieces"), head and tail finite ("head", "tail"); std::invalid_argument.
   void set_conditions(const BoundaryState& head, const BoundaryState& tail, int pieces);
