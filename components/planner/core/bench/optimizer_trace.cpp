@@ -5,7 +5,12 @@
 // iteration, and of the result, then the independent check of the result.
 //
 //   optimizer_trace [--family gap|squares|clutter] [--scene N] [--seed S] [--every K]
-//                   [--set key=value]...
+//                   [--perturb A] [--set key=value]...
+//
+// --perturb A: afterwards, restart L-BFGS (fresh memory) from the result with every
+// decision variable moved by a uniform random amount in [-A, A] (points in m, virtual
+// times unitless; fixed random seed) and print how many iterations it takes to settle
+// again: how close a seed must be to the optimum for a short optimisation.
 //
 // Columns: iteration, accepted step, total cost J and its weighted terms (energy, time,
 // collision, feasibility; trajectory_cost.hpp), |gradient|_inf, total duration (s).
@@ -13,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -28,7 +34,7 @@ namespace bench = autotrans::planner::bench;
 int usage() {
   std::fprintf(stderr,
                "usage: optimizer_trace [--family gap|squares|clutter] [--scene N] [--seed S] [--every K] "
-               "[--set key=value]...\n");
+               "[--perturb A] [--set key=value]...\n");
   return 2;
 }
 
@@ -46,6 +52,7 @@ void print_terms(const char* label, double cost, const CostBreakdown& b, double 
 int main(int argc, char** argv) {
   std::string family = "gap";
   int scene = 0, every = 10;
+  double perturb = 0.0;
   unsigned long seed = 1;
   std::vector<std::string> overrides;
   for (int i = 1; i < argc; ++i) {
@@ -56,10 +63,11 @@ int main(int argc, char** argv) {
     else if (arg == "--scene") scene = std::atoi(value);
     else if (arg == "--seed") seed = std::strtoul(value, nullptr, 10);
     else if (arg == "--every") every = std::atoi(value);
+    else if (arg == "--perturb") perturb = std::atof(value);
     else if (arg == "--set") overrides.emplace_back(value);
     else return usage();
   }
-  if (scene < 0 || every < 1) return usage();
+  if (scene < 0 || every < 1 || !(perturb >= 0.0)) return usage();
   try {
     const PlannerParams params = PlannerParams::from_file(AUTOTRANS_SOURCE_DIR "/config/planner.yaml", overrides);
     const bench::FamilySeed at(params, family, seed, scene);
@@ -94,6 +102,19 @@ int main(int argc, char** argv) {
                 autotrans::optim::to_string(run.status), run.iterations, run.evaluations, optimise_ms,
                 1e3 * optimise_ms / std::max(1, run.evaluations));
 
+    if (perturb > 0.0) {
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> shift(-perturb, perturb);
+      Eigen::VectorXd moved = x;
+      for (Eigen::Index i = 0; i < moved.size(); ++i) moved(i) += shift(rng);
+      const double moved_cost = cost(moved, gradient);
+      autotrans::optim::Lbfgs restart(cost.dimension(), at.settings.optimizer.lbfgs);
+      const auto again = restart.minimize(
+          [&](const Eigen::VectorXd& point, Eigen::VectorXd& g) { return cost(point, g); }, moved);
+      std::printf("perturbed by up to %g: J %.2f -> %.2f (optimum %.2f) after %d iterations: %s\n", perturb,
+                  moved_cost, again.cost, final_cost, again.iterations, autotrans::optim::to_string(again.status));
+      cost(x, gradient);  // the check below reads the optimum's trajectory
+    }
     const CheckReport report =
         check_trajectory(*at.world, to_payload_trajectory(cost.minco()), CheckLimits::for_scenario(at.problem));
     std::printf("check: %s; clearance payload %.3f cable %.3f quadrotor %.3f m, tilt max %.1f deg, speed max %.2f m/s\n",
