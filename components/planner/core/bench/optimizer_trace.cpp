@@ -5,12 +5,15 @@
 // iteration, and of the result, then the independent check of the result.
 //
 //   optimizer_trace [--family gap|squares|clutter] [--scene N] [--seed S] [--every K]
-//                   [--perturb A] [--set key=value]...
+//                   [--perturb A [--near D | --far D]] [--set key=value]...
 //
 // --perturb A: afterwards, restart L-BFGS (fresh memory) from the result with every
 // decision variable moved by a uniform random amount in [-A, A] (points in m, virtual
 // times unitless; fixed random seed) and print how many iterations it takes to settle
-// again: how close a seed must be to the optimum for a short optimisation.
+// again: how close a seed must be to the optimum for a short optimisation. With --near D
+// only the interior points whose payload clearance (the planner's ESDF) is below D m move,
+// with --far D only the others, and the virtual times stay: which part of a seed's error
+// costs the iterations.
 //
 // Columns: iteration, accepted step, total cost J and its weighted terms (energy, time,
 // collision, feasibility; trajectory_cost.hpp), |gradient|_inf, total duration (s).
@@ -34,7 +37,7 @@ namespace bench = autotrans::planner::bench;
 int usage() {
   std::fprintf(stderr,
                "usage: optimizer_trace [--family gap|squares|clutter] [--scene N] [--seed S] [--every K] "
-               "[--perturb A] [--set key=value]...\n");
+               "[--perturb A [--near D | --far D]] [--set key=value]...\n");
   return 2;
 }
 
@@ -53,6 +56,8 @@ int main(int argc, char** argv) {
   std::string family = "gap";
   int scene = 0, every = 10;
   double perturb = 0.0;
+  enum class Moved { kAll, kNear, kFar } moved_part = Moved::kAll;
+  double part_clearance = 0.0;
   unsigned long seed = 1;
   std::vector<std::string> overrides;
   for (int i = 1; i < argc; ++i) {
@@ -64,10 +69,14 @@ int main(int argc, char** argv) {
     else if (arg == "--seed") seed = std::strtoul(value, nullptr, 10);
     else if (arg == "--every") every = std::atoi(value);
     else if (arg == "--perturb") perturb = std::atof(value);
+    else if (arg == "--near" || arg == "--far") {
+      moved_part = arg == "--near" ? Moved::kNear : Moved::kFar;
+      part_clearance = std::atof(value);
+    }
     else if (arg == "--set") overrides.emplace_back(value);
     else return usage();
   }
-  if (scene < 0 || every < 1 || !(perturb >= 0.0)) return usage();
+  if (scene < 0 || every < 1 || !(perturb >= 0.0) || !(part_clearance >= 0.0)) return usage();
   try {
     const PlannerParams params = PlannerParams::from_file(AUTOTRANS_SOURCE_DIR "/config/planner.yaml", overrides);
     const bench::FamilySeed at(params, family, seed, scene);
@@ -106,13 +115,28 @@ int main(int argc, char** argv) {
       std::mt19937_64 rng(7);
       std::uniform_real_distribution<double> shift(-perturb, perturb);
       Eigen::VectorXd moved = x;
-      for (Eigen::Index i = 0; i < moved.size(); ++i) moved(i) += shift(rng);
+      const int interior = 3 * (cost.pieces() - 1);
+      int moved_points = 0;
+      for (int k = 0; k < interior / 3; ++k) {
+        Eigen::Vector3d unused;
+        const bool near = at.esdf->distance(x.segment<3>(3 * k), unused) < part_clearance;
+        const bool move = moved_part == Moved::kAll || (moved_part == Moved::kNear) == near;
+        for (int a = 0; a < 3; ++a) {
+          const double amount = shift(rng);  // drawn for every variable: the same stream in every mode
+          if (move) moved(3 * k + a) += amount;
+        }
+        moved_points += move ? 1 : 0;
+      }
+      for (Eigen::Index i = interior; i < moved.size(); ++i) {
+        const double amount = shift(rng);
+        if (moved_part == Moved::kAll) moved(i) += amount;
+      }
       const double moved_cost = cost(moved, gradient);
       autotrans::optim::Lbfgs restart(cost.dimension(), at.settings.optimizer.lbfgs);
       const auto again = restart.minimize(
           [&](const Eigen::VectorXd& point, Eigen::VectorXd& g) { return cost(point, g); }, moved);
-      std::printf("perturbed by up to %g: J %.2f -> %.2f (optimum %.2f) after %d iterations: %s\n", perturb,
-                  moved_cost, again.cost, final_cost, again.iterations, autotrans::optim::to_string(again.status));
+      std::printf("perturbed by up to %g (%d of %d points%s): J %.2f -> %.2f (optimum %.2f) after %d iterations: %s\n",
+                  perturb, moved_points, interior / 3, moved_part == Moved::kAll ? " and the times" : "", moved_cost, again.cost, final_cost, again.iterations, autotrans::optim::to_string(again.status));
       cost(x, gradient);  // the check below reads the optimum's trajectory
     }
     const CheckReport report =
