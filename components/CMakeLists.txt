@@ -1,3 +1,4 @@
+add_subdirectory(testing)
 add_subdirectory(scenario)
 add_subdirectory(runtime)
 add_subdirectory(optim)

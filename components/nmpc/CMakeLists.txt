@@ -16,7 +16,7 @@ target_compile_options(nmpc_bench PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(nmpc_unit_tests
   SOURCES tests/model_test.cpp tests/riccati_qp_test.cpp tests/nmpc_test.cpp
-  LIBS autotrans_nmpc)
+  LIBS autotrans_nmpc autotrans_heap_counter)  # counting operator new (riccati_qp_test)
 # Cross-check of the model against the simulator's physics (same system, independent code).
 autotrans_unit_test(nmpc_sim_check_tests
   SOURCES tests/model_vs_sim_test.cpp

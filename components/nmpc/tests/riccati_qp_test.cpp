@@ -6,22 +6,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
-// Counts heap allocations so a test can assert that solve() makes none.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The executable links the counting operator new, so a test can assert that solve()
+// makes no allocation.
+#include "autotrans/testing/heap_counter.hpp"
 
 using namespace autotrans::nmpc;
 
@@ -241,9 +230,9 @@ TEST(RiccatiQp, ReachesComplementarityAndFeasibilityAtHorizon20WithoutAllocating
   }
   RiccatiQpSolver solver(n);
   QpSolution s(n);
-  const long before = g_allocations.load();
+  const long before = autotrans::testing::heap_allocations();
   const QpResult result = solver.solve(p, s);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(autotrans::testing::heap_allocations() - before, 0);
   ASSERT_TRUE(result.converged) << result.residual << " " << result.complementarity;
   EXPECT_LT(result.iterations, 30);
   int active = 0;

@@ -26,8 +26,14 @@ autotrans_unit_test(esdf_unit_tests
     tests/esdf_world_test.cpp
     tests/esdf_query_test.cpp
     tests/esdf_octomap_test.cpp
+    tests/esdf_rebuild_test.cpp
   LIBS autotrans_esdf ${OCTOMAP_LIBRARIES})
 if(TARGET esdf_unit_tests)
   target_include_directories(esdf_unit_tests PRIVATE src)
   target_include_directories(esdf_unit_tests SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 endif()
+
+# Own executable: it links the counting operator new (autotrans_heap_counter).
+autotrans_unit_test(esdf_allocation_test
+  SOURCES tests/esdf_allocation_test.cpp
+  LIBS autotrans_esdf autotrans_heap_counter)

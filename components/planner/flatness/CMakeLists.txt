@@ -16,10 +16,10 @@ autotrans_unit_test(flatness_unit_tests
     tests/flatness_gradient_test.cpp
     tests/penalties_test.cpp
   LIBS autotrans_flatness)
-# Separate executable: it replaces global operator new to count allocations.
+# Separate executable: it links the counting operator new (autotrans_heap_counter).
 autotrans_unit_test(flatness_allocation_tests
   SOURCES tests/allocation_test.cpp
-  LIBS autotrans_flatness)
+  LIBS autotrans_flatness autotrans_heap_counter)
 
 add_executable(flatness_bench bench/flatness_bench.cpp)
 target_link_libraries(flatness_bench PRIVATE autotrans_flatness)

@@ -21,10 +21,10 @@ autotrans_unit_test(frontend_unit_tests
     tests/joint_swing_test.cpp
     tests/geodesic_guide_test.cpp
   LIBS autotrans_frontend)
-# Own executable: it replaces the global operator new to count allocations.
+# Own executable: it links the counting operator new (autotrans_heap_counter).
 autotrans_unit_test(frontend_allocation_test
   SOURCES tests/allocation_test.cpp
-  LIBS autotrans_frontend)
+  LIBS autotrans_frontend autotrans_heap_counter)
 
 add_executable(frontend_bench bench/frontend_bench.cpp)
 target_link_libraries(frontend_bench PRIVATE autotrans_frontend)

@@ -1,7 +1,10 @@
 // Times ESDF builds of a local region and distance + gradient queries (not a test).
 //   esdf_bench [repetitions] [max_distance_m]
 // Times are median wall-clock and median thread CPU time (the latter is what one core
-// spends, less sensitive to other processes on a shared machine).
+// spends, less sensitive to other processes on a shared machine). Each repetition times a
+// fresh Esdf and, right after it, Esdf::rebuild of one kept field over the same region
+// (the region moves by a voxel between repetitions, as a local field does with the
+// vehicle): the in-place figure and the ratio come from the same run.
 // Scenes: a cluttered 20 x 20 x 3 m box/cylinder/turned-box/sphere world (fixed seed)
 // and, when present, the geb079 laser map (../shared/data/geb079.bt from the source).
 #include <algorithm>
@@ -74,20 +77,34 @@ void time_builds(const char* scene, const WorldOccupancy& solids, const Vector3d
                  double max_distance) {
   const Vector3d half(4.0, 4.0, 1.5);
   const EsdfParams params{0.1, max_distance};
-  std::vector<double> wall, cpu;
+  std::vector<double> wall, cpu, rebuild_wall, rebuild_cpu;
   Eigen::Vector3i size = Eigen::Vector3i::Zero();
+  Esdf kept(solids, center - half, center + half, params);
+  double checksum = 0.0;
   for (int r = 0; r < repetitions; ++r) {
-    const auto start = Clock::now();
-    const double cpu_start = thread_cpu_milliseconds();
-    const Esdf esdf(solids, center - half, center + half, params);
+    const Vector3d moved = center + Vector3d((r % 2 == 0 ? 0.1 : -0.1), 0.0, 0.0);
+    auto start = Clock::now();
+    double cpu_start = thread_cpu_milliseconds();
+    const Esdf esdf(solids, moved - half, moved + half, params);
     cpu.push_back(thread_cpu_milliseconds() - cpu_start);
     wall.push_back(milliseconds_since(start));
     size = esdf.size();
+    start = Clock::now();
+    cpu_start = thread_cpu_milliseconds();
+    kept.rebuild(solids, moved - half, moved + half, params);
+    rebuild_cpu.push_back(thread_cpu_milliseconds() - cpu_start);
+    rebuild_wall.push_back(milliseconds_since(start));
+    checksum += esdf.voxel_value(size.x() / 2, size.y() / 2, size.z() / 2) -
+                kept.voxel_value(size.x() / 2, size.y() / 2, size.z() / 2);
   }
   std::printf("%-10s build 8x8x3 m at 0.1 m, max_distance %.1f m (%dx%dx%d = %d voxels): median %.3f ms wall, "
               "%.3f ms CPU; fastest %.3f ms wall\n",
               scene, max_distance, size.x(), size.y(), size.z(), size.prod(), median(wall), median(cpu),
               *std::min_element(wall.begin(), wall.end()));
+  std::printf("%-10s rebuild in place, same runs: median %.3f ms wall, %.3f ms CPU; fastest %.3f ms wall; "
+              "fresh / in place CPU %.2fx (fields differ by %g)\n",
+              scene, median(rebuild_wall), median(rebuild_cpu), *std::min_element(rebuild_wall.begin(), rebuild_wall.end()),
+              median(cpu) / median(rebuild_cpu), checksum);
 
   const Esdf esdf(solids, center - half, center + half, params);
   std::mt19937 rng(1);

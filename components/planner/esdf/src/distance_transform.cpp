@@ -1,4 +1,4 @@
-#include "distance_transform.hpp"
+#include "autotrans/planner/distance_transform.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,16 @@
 
 namespace autotrans::planner {
 
-EnvelopeWorkspace::EnvelopeWorkspace(int length)
-    : apex(static_cast<std::size_t>(length)),
-      apex_height(static_cast<std::size_t>(length)),
-      boundary_numerator(static_cast<std::size_t>(length)),
-      boundary_denominator(static_cast<std::size_t>(length)) {}
+EnvelopeWorkspace::EnvelopeWorkspace(int length) { reserve(length); }
+
+void EnvelopeWorkspace::reserve(int length) {
+  const auto n = static_cast<std::size_t>(std::max(length, 0));
+  if (apex.size() >= n) return;
+  apex.resize(n);
+  apex_height.resize(n);
+  boundary_numerator.resize(n);
+  boundary_denominator.resize(n);
+}
 
 void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorkspace& workspace, float cap) {
   int* apex = workspace.apex.data();
@@ -85,17 +90,26 @@ void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorks
 
 void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sites_nonzero,
                                 const std::array<int, 3>& size, std::vector<float>& out, float cap) {
+  DistanceTransformScratch scratch;
+  squared_distance_transform(flags, sites_nonzero, size, out, cap, scratch);
+}
+
+void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sites_nonzero,
+                                const std::array<int, 3>& size, std::vector<float>& out, float cap,
+                                DistanceTransformScratch& scratch) {
   const int nx = size[0], ny = size[1], nz = size[2];
   const std::size_t stride_y = static_cast<std::size_t>(nx);
   const std::size_t stride_z = stride_y * static_cast<std::size_t>(ny);
-  out.resize(stride_z * static_cast<std::size_t>(nz));
+  out.resize(stride_z * static_cast<std::size_t>(nz));  // every value is written below
 
   // Along z the input is binary, so two scans give the distance to the nearest site
   // of each column directly (Rosenfeld & Pfaltz), plane by plane so that the inner
   // loops run over contiguous memory; it is squared for the parabola passes. (z first:
   // floors and ceilings are thin along z, so the later passes skip most of them.)
   const std::size_t plane = stride_z;
-  std::vector<int> last_site(plane, -1);
+  std::vector<int>& last_site = scratch.column_site;
+  last_site.resize(std::max(last_site.size(), plane));
+  std::fill_n(last_site.begin(), plane, -1);
   for (int k = 0; k < nz; ++k) {
     const std::uint8_t* flag = flags.data() + plane * static_cast<std::size_t>(k);
     float* distance = out.data() + plane * static_cast<std::size_t>(k);
@@ -104,7 +118,7 @@ void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sit
       distance[n] = last_site[n] < 0 ? kNoSite : static_cast<float>(k - last_site[n]);
     }
   }
-  std::fill(last_site.begin(), last_site.end(), -1);  // now: the next site above
+  std::fill_n(last_site.begin(), plane, -1);  // now: the next site above
   for (int k = nz - 1; k >= 0; --k) {
     const std::uint8_t* flag = flags.data() + plane * static_cast<std::size_t>(k);
     float* distance = out.data() + plane * static_cast<std::size_t>(k);
@@ -116,7 +130,8 @@ void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sit
     }
   }
 
-  EnvelopeWorkspace workspace(std::max({nx, ny, nz}));
+  EnvelopeWorkspace& workspace = scratch.envelope;
+  workspace.reserve(std::max({nx, ny, nz}));
   for (int k = 0; k < nz; ++k) {
     for (int i = 0; i < nx; ++i) {
       squared_distance_1d(out.data() + stride_z * static_cast<std::size_t>(k) + static_cast<std::size_t>(i), ny,

@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "distance_transform.hpp"
 
 namespace autotrans::planner {
 
@@ -16,11 +15,15 @@ namespace {
 // Grids above this many voxels are refused (a typo in a region must not eat the RAM).
 constexpr double kMaxVoxels = 256.0 * 1024.0 * 1024.0;
 
+struct Region {
+  Vector3d origin;
+  Eigen::Vector3i size;
+};
+
 // The grid on the global lattice (corners at integer multiples of h) whose centres
 // cover [lo, hi] clipped to the bounds grown by one voxel (and grown to them where
-// [lo, hi] reaches a face), rasterised.
-OccupancyGrid region_grid(const WorldOccupancy& solids, const Vector3d& lo, const Vector3d& hi,
-                          const EsdfParams& params) {
+// [lo, hi] reaches a face). Throws std::invalid_argument; changes nothing.
+Region region_of(const WorldOccupancy& solids, const Vector3d& lo, const Vector3d& hi, const EsdfParams& params) {
   params.validate();
   if (!lo.allFinite() || !hi.allFinite()) throw std::invalid_argument("Esdf region: lo and hi must be finite");
   if ((lo.array() > hi.array()).any()) throw std::invalid_argument("Esdf region: lo above hi");
@@ -46,10 +49,13 @@ OccupancyGrid region_grid(const WorldOccupancy& solids, const Vector3d& lo, cons
     throw std::invalid_argument("Esdf region: " + std::to_string(count.prod()) + " voxels, more than " +
                                 std::to_string(kMaxVoxels));
   }
-  OccupancyGrid grid;
-  grid.reset(first_index * h, h, count.cast<int>());
-  solids.rasterize(grid);
-  return grid;
+  return {first_index * h, count.cast<int>()};
+}
+
+void validate_grid(const OccupancyGrid& grid, const EsdfParams& params) {
+  params.validate();
+  grid.validate();
+  if (grid.size.minCoeff() < 2) throw std::invalid_argument("OccupancyGrid.size: Esdf needs >= 2 voxels per axis");
 }
 
 }  // namespace
@@ -67,13 +73,20 @@ Esdf::Esdf(const scenario::World& world, const Vector3d& lo, const Vector3d& hi,
     : Esdf(WorldOccupancy(world), lo, hi, params) {}
 
 Esdf::Esdf(const WorldOccupancy& solids, const Vector3d& lo, const Vector3d& hi, const EsdfParams& params) {
-  build(region_grid(solids, lo, hi, params), params.max_distance);
+  rebuild(solids, lo, hi, params);
 }
 
-Esdf::Esdf(const OccupancyGrid& grid, const EsdfParams& params) {
-  params.validate();
-  grid.validate();
-  if (grid.size.minCoeff() < 2) throw std::invalid_argument("OccupancyGrid.size: Esdf needs >= 2 voxels per axis");
+Esdf::Esdf(const OccupancyGrid& grid, const EsdfParams& params) { rebuild(grid, params); }
+
+void Esdf::rebuild(const WorldOccupancy& solids, const Vector3d& lo, const Vector3d& hi, const EsdfParams& params) {
+  const Region region = region_of(solids, lo, hi, params);
+  region_.reset(region.origin, params.resolution, region.size);
+  solids.rasterize(region_);
+  build(region_, params.max_distance);
+}
+
+void Esdf::rebuild(const OccupancyGrid& grid, const EsdfParams& params) {
+  validate_grid(grid, params);
   build(grid, params.max_distance);
 }
 
@@ -92,9 +105,10 @@ void Esdf::build(const OccupancyGrid& grid, double max_distance) {
   // need to be exact.
   const double clamped_from = (max_distance + 0.5 * resolution_) * inv_resolution_;
   const auto cap = static_cast<float>(clamped_from * clamped_from);
-  std::vector<float> to_free;
-  squared_distance_transform(grid.occupied, true, dims, values_, cap);  // to the nearest occupied centre
-  squared_distance_transform(grid.occupied, false, dims, to_free, cap);  // to the nearest free centre
+  std::vector<float>& to_free = to_free_;
+  // to the nearest occupied centre, then to the nearest free centre
+  squared_distance_transform(grid.occupied, true, dims, values_, cap, transform_scratch_);
+  squared_distance_transform(grid.occupied, false, dims, to_free, cap, transform_scratch_);
   // v = D_occ - h/2 on free centres, -(D_free - h/2) on occupied ones (see the header),
   // clamped; D = sqrt(squared voxel distance) * h, infinite when the set is empty.
   const float h = static_cast<float>(resolution_), half = 0.5f * h, limit = static_cast<float>(max_distance);

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <random>
 
-#include "distance_transform.hpp"
+#include "autotrans/planner/distance_transform.hpp"
 
 namespace autotrans::planner {
 namespace {

@@ -1,28 +1,11 @@
-// The inner functions (forward, backward, penalty evaluation) allocate nothing:
-// global operator new is replaced in this test executable to count calls while a
-// window is open.
+// The inner functions (forward, backward, penalty evaluation) allocate nothing: the
+// executable links the counting operator new (autotrans/testing/heap_counter.hpp).
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
 #include "autotrans/planner/flatness.hpp"
 #include "autotrans/planner/penalties.hpp"
+#include "autotrans/testing/heap_counter.hpp"
 #include "random_trajectory.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (counting.load()) allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace autotrans::planner {
 namespace {
@@ -38,23 +21,21 @@ TEST(FlatnessAllocation, InnerFunctionsAllocateNothing) {
   Eigen::Vector3d gv = Eigen::Vector3d::Zero(), ga = gv, gj = gv, gs = gv;
   double sink = 0.0;
 
-  allocations = 0;
-  counting = true;
+  const long before = autotrans::testing::heap_allocations();
   for (int i = 0; i < 100; ++i) {
     sink += map.forward(d).collective_thrust;
     map.backward(d, upstream, gradient);
     sink += penalty.evaluate(d, gv, ga, gj, gs);
     sink += map.cable_point_jacobian(d.acceleration, 0.5).trace();
   }
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(autotrans::testing::heap_allocations() - before, 0);
   EXPECT_GT(sink, 0.0);
-  // The counter works: a heap allocation inside the window is seen.
-  counting = true;
-  auto* probe = new double(1.0);
-  counting = false;
+  // The counter works: a heap allocation is seen.
+  const long probe_before = autotrans::testing::heap_allocations();
+  double* volatile probe = new double(1.0);  // volatile: the allocation cannot be elided
+  const long probe_count = autotrans::testing::heap_allocations() - probe_before;
   delete probe;
-  EXPECT_EQ(allocations.load(), 1);
+  EXPECT_EQ(probe_count, 1);
 }
 
 }  // namespace

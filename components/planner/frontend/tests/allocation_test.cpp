@@ -3,24 +3,9 @@
 // grown, so a second identical search allocates only its output (message, path segments).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "analytic_fields.hpp"
 #include "autotrans/planner/kinodynamic_astar.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* pointer = std::malloc(size == 0 ? 1 : size)) return pointer;
-  throw std::bad_alloc();
-}
-void operator delete(void* pointer) noexcept { std::free(pointer); }
-void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
+#include "autotrans/testing/heap_counter.hpp"
 
 namespace autotrans::planner {
 namespace {
@@ -37,9 +22,9 @@ TEST(KinodynamicAstarAllocation, RepeatedSearchAllocatesOnlyItsOutput) {
   const KinodynamicAstarResult warm = planner.search(start, Eigen::Vector3d::Zero(), goal, field);
   ASSERT_TRUE(warm.ok()) << warm.message;
   ASSERT_GE(warm.expansions, 20);
-  const long before = g_allocations.load();
+  const long before = autotrans::testing::heap_allocations();
   const KinodynamicAstarResult again = planner.search(start, Eigen::Vector3d::Zero(), goal, field);
-  const long allocations = g_allocations.load() - before;
+  const long allocations = autotrans::testing::heap_allocations() - before;
   ASSERT_TRUE(again.ok());
   // Output only: the path's segment vector grows by doubling (log2 of its size + 1 times)
   // plus the reversal-free build; far fewer than one allocation per expansion.

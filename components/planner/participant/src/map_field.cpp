@@ -48,7 +48,11 @@ bool MapField::cover(const OctomapMap& map, const std::vector<Eigen::Vector3d>& 
   if (esdf_ && !stale_ && contains(region_, wanted)) return false;
   const auto start = std::chrono::steady_clock::now();
   map.rasterize(wanted.min, wanted.max, esdf_params_.resolution, grid_);
-  esdf_ = std::make_unique<Esdf>(grid_, esdf_params_);
+  if (esdf_) {
+    esdf_->rebuild(grid_, esdf_params_);  // in place: no fresh pages for a box no larger than before
+  } else {
+    esdf_ = std::make_unique<Esdf>(grid_, esdf_params_);
+  }
   region_ = wanted;
   stale_ = false;
   ++builds_;

@@ -42,13 +42,15 @@
 // extension: conservative, and continuous), gradient = the in-box components of
 // grad distance(q) minus (p - q)/|p - q|.
 //
-// Queries are const, allocate nothing and may run concurrently.
+// Queries are const, allocate nothing and may run concurrently. rebuild() replaces the
+// field in place, reusing its storage (a same-sized or smaller region allocates nothing).
 #pragma once
 
 #include <Eigen/Core>
 
 #include <vector>
 
+#include "autotrans/planner/distance_transform.hpp"
 #include "autotrans/planner/occupancy_grid.hpp"
 #include "autotrans/planner/world_occupancy.hpp"
 #include "autotrans/scenario/world.hpp"
@@ -90,6 +92,16 @@ class Esdf {
   // voxels along every axis. Throws std::invalid_argument.
   Esdf(const OccupancyGrid& grid, const EsdfParams& params);
 
+  // The field the matching constructor would build, built into this object's storage:
+  // the values, the rasterised region and the transform's scratch are reused, so a
+  // rebuild no larger than an earlier one allocates nothing and touches no fresh pages
+  // (that cost is a large part of a fresh build: docs/benchmarks.md, session 7). The same
+  // exceptions as the constructors, thrown before anything changes: on bad input the
+  // field stays as it was.
+  void rebuild(const WorldOccupancy& solids, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+               const EsdfParams& params);
+  void rebuild(const OccupancyGrid& grid, const EsdfParams& params);
+
   // Signed distance, m: > 0 free, < 0 inside a solid; trilinear interpolation of the
   // voxel-centre values (see above).
   double distance(const Eigen::Vector3d& p) const;
@@ -127,6 +139,11 @@ class Esdf {
   Eigen::Vector3d first_center_ = Eigen::Vector3d::Zero();  // centre of voxel (0, 0, 0)
   Eigen::Vector3d last_center_ = Eigen::Vector3d::Zero();   // centre of the last voxel
   std::vector<float> values_;  // m, x fastest
+
+  // Storage kept for rebuild(), not part of the field.
+  OccupancyGrid region_;                  // the last region rasterised from a WorldOccupancy
+  std::vector<float> to_free_;            // squared voxel distances to the nearest free centre
+  DistanceTransformScratch transform_scratch_;
 };
 
 }  // namespace autotrans::planner

@@ -18,7 +18,9 @@ inline constexpr float kNoSite = std::numeric_limits<float>::infinity();
 // lowest from p = boundary_numerator[k] / boundary_denominator[k] on (k > 0); the
 // boundaries stay fractions of integers so that every comparison is exact.
 struct EnvelopeWorkspace {
-  explicit EnvelopeWorkspace(int length);
+  explicit EnvelopeWorkspace(int length = 0);
+  // Grows the buffers to `length` samples if they are shorter (never shrinks them).
+  void reserve(int length);
   std::vector<int> apex;
   std::vector<double> apex_height;
   std::vector<double> boundary_numerator;
@@ -44,5 +46,18 @@ void squared_distance_1d(float* values, int n, std::size_t stride, EnvelopeWorks
 void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sites_nonzero,
                                 const std::array<int, 3>& size, std::vector<float>& out,
                                 float cap = kNoSite);
+
+// The buffers squared_distance_transform needs besides `out`: kept by a caller that
+// transforms grids again and again (the planner's ESDF rebuilds), so that a grid no
+// larger than an earlier one allocates nothing and touches no fresh pages.
+struct DistanceTransformScratch {
+  std::vector<int> column_site;  // per (i, j) column: the last site seen along k
+  EnvelopeWorkspace envelope;
+};
+
+// The same transform with the caller's scratch (grown when needed, never shrunk).
+void squared_distance_transform(const std::vector<std::uint8_t>& flags, bool sites_nonzero,
+                                const std::array<int, 3>& size, std::vector<float>& out, float cap,
+                                DistanceTransformScratch& scratch);
 
 }  // namespace autotrans::planner

@@ -1,0 +1,26 @@
+#include "autotrans/testing/heap_counter.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// The standard library's array and nothrow forms call these. Not counted: the aligned
+// forms (libstdc++ calls aligned_alloc) and Eigen's heap, which uses malloc (Eigen's own
+// EIGEN_RUNTIME_NO_MALLOC guard covers that).
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* pointer = std::malloc(size == 0 ? 1 : size)) return pointer;
+  throw std::bad_alloc();
+}
+void operator delete(void* pointer) noexcept { std::free(pointer); }
+void operator delete(void* pointer, std::size_t) noexcept { std::free(pointer); }
+
+namespace autotrans::testing {
+
+long heap_allocations() { return g_allocations.load(std::memory_order_relaxed); }
+
+}  // namespace autotrans::testing
