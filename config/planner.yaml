@@ -16,6 +16,8 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   guide_margin: 3.0           # m, the guide covers the start-goal box grown by this
   guide_weight: 8.0           # factor of the detour time lambda_T (G - |goal - p|) / v_max in the heuristic
   guided_expansions: 30000    # budget of the guided fallback search; an unguided one gets the rest of max_expansions
+  guided_first_expansions: 2000   # the guided fallback in stages: fine inputs this long (a slot's swing) ...
+  guided_coarse_expansions: 5000  # ... then the coarse inputs, guided (a far door), then fine for guided_expansions (0: one stage)
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
   heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"

@@ -160,17 +160,28 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
     // whole body needs a run-up for, so the plain one gets the rest of the budget.
     GeodesicGuide guide;
     build_seed_guide(guide, params, search, start_position, goal, field);
-    KinodynamicAstarParams guided = fine;
-    guided.max_expansions = std::min(fine.max_expansions, params.guided_expansions);
-    KinodynamicAstar guided_search(guided);
-    guided_search.set_guide(&guide);
-    seed.search = guided_search.search(start_position, start_velocity, goal, field);
-    expansions += seed.search.expansions;
-    if (seed.search.status != SearchStatus::kNoPathFound || guided.max_expansions >= fine.max_expansions) {
+    const int guided_budget = std::min(fine.max_expansions, params.guided_expansions);
+    // One guided search with `inputs`' grid and at most `budget` expansions; true when it
+    // settled the seed (a path, or a failure other than "no path").
+    const auto guided = [&](const KinodynamicAstarParams& inputs, int budget) {
+      KinodynamicAstarParams p = inputs;
+      p.max_expansions = budget;
+      KinodynamicAstar guided_search(p);
+      guided_search.set_guide(&guide);
+      seed.search = guided_search.search(start_position, start_velocity, goal, field);
+      expansions += seed.search.expansions;
       seed.search.expansions = expansions;
-      return seed;
+      return seed.search.status != SearchStatus::kNoPathFound;
+    };
+    // The stages (planner.hpp, guided_first_expansions): short fine, coarse, then full fine.
+    const bool staged = params.guided_first_expansions > 0 && params.guided_coarse_expansions > 0 &&
+                        params.guided_first_expansions < guided_budget;
+    if (staged) {
+      if (guided(fine, params.guided_first_expansions)) return seed;
+      if (guided(search, params.guided_coarse_expansions)) return seed;
     }
-    fine.max_expansions -= guided.max_expansions;
+    if (guided(fine, guided_budget) || guided_budget >= fine.max_expansions) return seed;
+    fine.max_expansions -= guided_budget;
   }
   seed.search = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
   seed.search.expansions += expansions;

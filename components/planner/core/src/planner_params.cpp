@@ -55,6 +55,8 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   out.guide.resolution = p.number("search.guide_resolution");
   out.guide.margin = p.number("search.guide_margin");
   out.guided_expansions = integer(p, "search.guided_expansions");
+  out.guided_first_expansions = integer(p, "search.guided_first_expansions");
+  out.guided_coarse_expansions = integer(p, "search.guided_coarse_expansions");
   if (!(a.check_spacing < 2.0 * a.safety_margin)) {
     throw runtime::ConfigError(p.origin("search.check_spacing"), 0, "search.check_spacing",
                                "must be below 2 * search.safety_margin");
@@ -138,6 +140,10 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.guide_weight", 8.0, 0.0, 1000.0, "factor of the guide's detour term in the heuristic, 1")
       .integer("search.guided_expansions", 30000, 0, 100000000,
                "budget of the guided fallback search; an unguided one gets the rest")
+      .integer("search.guided_first_expansions", 2000, 0, 100000000,
+               "a first, short guided search with the fine inputs (0: no stages)")
+      .integer("search.guided_coarse_expansions", 5000, 0, 100000000,
+               "then a guided search with the coarse inputs (0: no stages)")
       .number("search.guide_margin", 3.0, 0.0, 1000.0, "the guide covers the start-goal box grown by this, m")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
@@ -223,6 +229,8 @@ void PlannerParams::validate() const {
           "near_clearance_after_fallback", "finite and >= 0");
   require(fallback_after_expansions >= 1, "fallback_after_expansions", ">= 1");
   require(guided_expansions >= 0, "guided_expansions", ">= 0");
+  require(guided_first_expansions >= 0, "guided_first_expansions", ">= 0");
+  require(guided_coarse_expansions >= 0, "guided_coarse_expansions", ">= 0");
   require(guide.resolution == 0.0 || (std::isfinite(guide.resolution) && guide.resolution > 0.0), "guide.resolution",
           "0 or finite and > 0");
   require(std::isfinite(guide.margin) && guide.margin >= 0.0, "guide.margin", "finite and >= 0");

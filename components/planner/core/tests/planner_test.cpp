@@ -135,6 +135,56 @@ TEST(Planner, GapFamilyScenesThatNeedTheFallbackPlanAndPassTheCheck) {
   }
 }
 
+// The staged guided fallback (PlannerParams::guided_first_expansions) on geb079's
+// north_room trip, whose way goes round through a door off the straight line. The fine
+// guided search alone needs about 14,500 expansions (125 children each); in stages the
+// short fine stage gives up and the guided coarse stage finds the way, so the seed's
+// primitives are the coarse grid's inputs. Skipped when the shared data folder is absent.
+TEST(Planner, StagedGuidedFallbackFindsAFarDoorOnTheCoarseGrid) {
+  if (!std::filesystem::exists(kSource + "/../shared/data/geb079.bt")) {
+    GTEST_SKIP() << "no " << kSource << "/../shared/data/geb079.bt (shared data absent)";
+  }
+  const scenario::Scenario problem = scenario::load_scenario(kSource + "/config/scenarios/geb079/north_room.yaml");
+  const scenario::World world(problem);
+  const PlannerParams staged = config();
+  PlannerParams single = config();
+  single.guided_coarse_expansions = 0;
+  const Esdf esdf(world, problem.bounds.min, problem.bounds.max, staged.esdf);
+  const PlannerSettings settings = planner_settings(staged, problem);
+  const auto seed_with = [&](const PlannerParams& params) {
+    return search_seed(params, settings.search, problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload,
+                       DistanceFieldRef<Esdf>(esdf));
+  };
+  const SeedSearch by_stages = seed_with(staged), by_one = seed_with(single);
+  ASSERT_TRUE(by_stages.search.ok()) << by_stages.search.message;
+  ASSERT_TRUE(by_one.search.ok()) << by_one.search.message;
+  std::printf("north_room: %d expansions in stages, %d in one fine guided search\n", by_stages.search.expansions,
+              by_one.search.expansions);
+  EXPECT_TRUE(by_stages.used_fallback);
+  // Past the short fine stage, within the coarse one.
+  EXPECT_GT(by_stages.search.expansions, staged.fallback_after_expansions + staged.guided_first_expansions);
+  EXPECT_LE(by_stages.search.expansions,
+            staged.fallback_after_expansions + staged.guided_first_expansions + staged.guided_coarse_expansions);
+  EXPECT_GT(by_one.search.expansions, 2 * by_stages.search.expansions);
+  // Coarse inputs: one axis at +-a or none (the fine grid also has +-a/2 and diagonals).
+  const double a = settings.search.a_max;
+  int primitives = 0;
+  for (const CubicSegment& segment : by_stages.search.path.segments) {
+    if (!segment.c3.isZero(0.0)) continue;  // the analytic shot to the goal
+    ++primitives;
+    const Eigen::Vector3d u = 2.0 * segment.c2;
+    int nonzero = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(u[axis]) < 1e-9) continue;
+      ++nonzero;
+      EXPECT_NEAR(std::abs(u[axis]), a, 1e-9) << u.transpose();
+    }
+    EXPECT_LE(nonzero, 1) << u.transpose();
+  }
+  EXPECT_GT(primitives, 5);
+  expect_success(problem);
+}
+
 void expect_failure(const scenario::Scenario& problem, const std::string& reason_prefix,
                     Backend backend = Backend::kLbfgs) {
   const scenario::World world(problem);

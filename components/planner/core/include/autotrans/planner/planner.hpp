@@ -65,6 +65,15 @@ struct PlannerParams {
   // Budget of the guided fallback search; if it finds nothing, an unguided one runs with
   // the rest of astar.max_expansions (0: no guided search).
   int guided_expansions = 30000;
+  // The guided fallback runs in stages. First the fine inputs for at most
+  // guided_first_expansions: a slot's swing needs them, but few expansions (gap scenes 100
+  // to 5,000). Then the configured coarse inputs, guided, for at most
+  // guided_coarse_expansions: a long way round to a far door, where every fine expansion
+  // costs 125 children against 27 (geb079 north_room: 14,500 fine expansions, or about
+  // 4,000 coarse ones). Then the fine inputs again for all of guided_expansions. Either 0:
+  // one fine guided search, as before the stages.
+  int guided_first_expansions = 2000;
+  int guided_coarse_expansions = 5000;
   // MINCO pieces of a seed (allocate_minco_seed): at most target_piece_duration long where
   // the hanging system is within near_clearance of a solid, at most free_piece_duration
   // elsewhere; count clamped to [min_pieces, max_pieces].
@@ -121,9 +130,10 @@ PlannerSettings planner_settings(const PlannerParams& params, const scenario::Sc
 
 // The front end's seed: the search with the configured input grid (at most
 // fallback_after_expansions expansions when a fallback follows), then, after "no path",
-// the search with fallback_input_samples_per_axis: guided (geodesic guide, at most
-// guided_expansions), then, if that finds nothing, unguided with the rest of
-// max_expansions (`expansions` counts them all).
+// the search with fallback_input_samples_per_axis: guided (geodesic guide; in the stages
+// of guided_first_expansions, guided_coarse_expansions and guided_expansions), then, if
+// that finds nothing, unguided with max_expansions - guided_expansions (`expansions`
+// counts them all).
 // The hanging system as the geodesic guide's body: the payload sphere, three points up the
 // cable (clearance l / 8, so every cable point is covered) and the quadrotor sphere, each
 // with the search's safety margin.
