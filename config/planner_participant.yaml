@@ -9,6 +9,8 @@ goal_clearance: 0.1         # reject a goal whose hanging system has less surfac
 map_margin: 3.0             # without --scenario the ESDF covers the vehicle, the goal and the remaining trajectory
                             # grown by this (clipped to bounds; beyond it counts as occupied), m; all of bounds
                             # when a plan finds no path in it
+map_clearance: 0.05         # without --scenario a plan keeps this whole-body clearance in the ESDF (it reads up to
+                            # 0.037 m more than the distance to the occupied voxels' faces at h = 0.1 m), m
 bounds:                     # planning region when the map comes from the mapper (no --scenario), m
   min: {x: -10.0, y: -10.0, z: 0.0}
   max: {x: 10.0, y: 10.0, z: 5.0}

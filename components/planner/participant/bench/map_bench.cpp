@@ -26,6 +26,7 @@
 #include "autotrans/planner/esdf.hpp"
 #include "autotrans/planner/map_field.hpp"
 #include "autotrans/planner/octomap_map.hpp"
+#include "autotrans/planner/participant_params.hpp"
 #include "autotrans/planner/replan.hpp"
 #include "autotrans/planner/trajectory_check.hpp"
 #include "autotrans/scenario/scenario.hpp"
@@ -59,6 +60,7 @@ std::string plan_on(const planner::MapField& field, const scenario::Scenario& tr
   planner::ReplanRequest request;
   request.head.col(0) = trip.start.payload;
   request.goal = trip.goal.payload;
+  request.min_field_clearance = planner::ParticipantParams{}.map_clearance;  // as the participant's map mode
   const planner::ReplanResult result = planner::plan_from_state(request, world, field.esdf(), params);
   no_path = !result.ok() && result.file.reason.rfind("no path", 0) == 0;
   char line[200];

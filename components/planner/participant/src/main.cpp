@@ -202,6 +202,7 @@ class PlannerParticipant {
     planner::ReplanRequest request;
     request.goal = vec(goal_->payload_position());
     request.yaw = goal_->yaw();
+    if (map_field_) request.min_field_clearance = params_.map_clearance;  // the field is all it knows
     int64_t switch_ns = now;
     if (current_) {
       switch_ns = now + static_cast<int64_t>(params_.look_ahead * 1e9);

@@ -26,6 +26,7 @@ void ParticipantParams::validate() const {
   require(bounds_min.allFinite() && bounds_max.allFinite(), "bounds_min", "finite (and bounds_max too)");
   require((bounds_min.array() < bounds_max.array()).all(), "bounds_min", "below bounds_max on every axis");
   require(std::isfinite(map_margin) && map_margin > 0.0, "map_margin", "finite and > 0");
+  require(std::isfinite(map_clearance) && map_clearance >= 0.0, "map_clearance", "finite and >= 0");
 }
 
 runtime::ParamSchema ParticipantParams::schema() {
@@ -39,7 +40,9 @@ runtime::ParamSchema ParticipantParams::schema() {
       .number("goal_clearance", d.goal_clearance, 0.0, 10.0,
               "reject a goal whose hanging system has less surface clearance, m")
       .number("map_margin", d.map_margin, 1e-3, kBig,
-              "without --scenario the ESDF covers vehicle, goal and trajectory grown by this, m");
+              "without --scenario the ESDF covers vehicle, goal and trajectory grown by this, m")
+      .number("map_clearance", d.map_clearance, 0.0, 10.0,
+              "without --scenario a plan keeps this whole-body clearance in the ESDF, m");
   for (int k = 0; k < 3; ++k) {
     s.number(std::string("bounds.min.") + kAxes[k], d.bounds_min[k], -kBig, kBig,
              "planning region without --scenario, lowest corner, m");
@@ -60,6 +63,7 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   out.collision_clearance = values.number("collision_clearance");
   out.goal_clearance = values.number("goal_clearance");
   out.map_margin = values.number("map_margin");
+  out.map_clearance = values.number("map_clearance");
   for (int k = 0; k < 3; ++k) {
     out.bounds_min[k] = values.number(std::string("bounds.min.") + kAxes[k]);
     out.bounds_max[k] = values.number(std::string("bounds.max.") + kAxes[k]);

@@ -28,10 +28,16 @@ const WholeBodyBubbles& vehicle_bubbles() {
 }
 
 // The first reason the result is not valid (see replan.hpp), or nullopt.
-std::optional<std::string> first_failure(const CheckReport& report, bool moving_head, double clearance) {
-  if (clearance < 0.0) {
+std::optional<std::string> first_failure(const CheckReport& report, bool moving_head, double clearance,
+                                         double required) {
+  if (clearance < required) {
     char line[160];
-    std::snprintf(line, sizeof line, "a body comes %.3f m into a solid of the map", -clearance);
+    if (clearance < 0.0) {
+      std::snprintf(line, sizeof line, "a body comes %.3f m into a solid of the map", -clearance);
+    } else {
+      std::snprintf(line, sizeof line, "a body comes within %.3f m of a solid of the map (%.3f m required)",
+                    clearance, required);
+    }
     return std::string(line);
   }
   for (const std::string& failure : report.failures) {
@@ -103,6 +109,9 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     return result;
   };
   if (!request.head.allFinite() || !request.goal.allFinite()) return fail("start or goal is not finite");
+  if (!(std::isfinite(request.min_field_clearance) && request.min_field_clearance >= 0.0)) {
+    return fail("min_field_clearance must be finite and >= 0");
+  }
 
   PlannerSettings settings = planner_settings(params, problem);
   const Eigen::Vector3d head_position = request.head.col(0);
@@ -122,7 +131,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
           result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
           // The independent check, with the head position as the start.
           const CheckReport report = check_trajectory(world, optimum.trajectory, limits, head_position, request.goal);
-          return first_failure(report, moving_head, result.min_clearance);
+          return first_failure(report, moving_head, result.min_clearance, request.min_field_clearance);
         });
     iterations += run.iterations;
     return run;

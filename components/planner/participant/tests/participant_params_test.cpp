@@ -19,6 +19,7 @@ TEST(ParticipantParams, ConfigFileRepeatsTheDefaults) {
   EXPECT_EQ(file.bounds_min, defaults.bounds_min);
   EXPECT_EQ(file.bounds_max, defaults.bounds_max);
   EXPECT_EQ(file.map_margin, defaults.map_margin);
+  EXPECT_EQ(file.map_clearance, defaults.map_clearance);
 }
 
 TEST(ParticipantParams, OverridesAndErrorsNameTheKey) {

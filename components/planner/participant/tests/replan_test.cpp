@@ -1,6 +1,8 @@
 // Planning from a moving start, trajectory clearance in an ESDF, goal rejection.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "autotrans/planner/replan.hpp"
 #include "autotrans/planner/scenario_families.hpp"
 
@@ -114,6 +116,33 @@ TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {
   const ReplanResult result = plan_from_state(request, world, esdf, params);
   EXPECT_FALSE(result.ok());
   EXPECT_NE(result.file.reason.find("no path from the current state"), std::string::npos) << result.file.reason;
+}
+
+// Map mode: the check's world holds only the bounds and the field holds the solids, so
+// the field clearance a result must keep (request.min_field_clearance) decides. A pillar
+// beside the way: accepted at 0 (and its field clearance reported), refused with a
+// reason naming both figures when more is asked than any way past it keeps.
+TEST(PlanFromState, MapModeResultsKeepTheRequiredFieldClearance) {
+  const scenario::World solids(room({box({0.8, 0.3, 0.0}, {1.2, 0.8, 4.0})}));
+  scenario::Scenario bounds_only = room();
+  const scenario::World world(bounds_only);
+  const PlannerParams params;
+  const Esdf esdf(solids, solids.scenario().bounds.min, solids.scenario().bounds.max, params.esdf);
+  ReplanRequest request;
+  request.head.col(0) << 0.0, 0.0, 1.0;
+  request.goal << 2.0, 0.0, 1.0;
+  const ReplanResult free_to_touch = plan_from_state(request, world, esdf, params);
+  ASSERT_TRUE(free_to_touch.ok()) << free_to_touch.file.reason;
+  EXPECT_GE(free_to_touch.min_clearance, 0.0);
+  EXPECT_LT(free_to_touch.min_clearance, 0.5);  // it passes the pillar
+
+  request.min_field_clearance = 1.0;
+  const ReplanResult refused = plan_from_state(request, world, esdf, params);
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.file.reason.find("(1.000 m required)"), std::string::npos) << refused.file.reason;
+
+  request.min_field_clearance = std::nan("");
+  EXPECT_NE(plan_from_state(request, world, esdf, params).file.reason.find("min_field_clearance"), std::string::npos);
 }
 
 // x_L(t) = (t, 0, 1) for t in [0, 2] as one degree-5 piece.

@@ -34,6 +34,14 @@ struct ParticipantParams {
   // the remaining trajectory grown by this (map_region), not all of the bounds; the
   // whole bounds when a plan finds no path in it.
   double map_margin = 3.0;
+  // m, >= 0: without --scenario a plan must keep this whole-body surface clearance in the
+  // ESDF, which is all the participant knows of the solids. The field reads up to
+  // (sqrt(3) - 1) h / 2 = 0.037 m (h = 0.1 m) more than the distance to the faces of the
+  // occupied voxels (a free centre's value is the distance to the nearest occupied centre
+  // minus h / 2; that voxel's corner is sqrt(3) h / 2 from it), and interpolation adds
+  // more between centres. At 0 the geb079 north_room trip came 3 mm into the map's
+  // leaves; at 0.05 all six trips keep 8 mm or more (docs/benchmarks.md, session 7).
+  double map_clearance = 0.05;
 
   // Throws std::invalid_argument naming the field ("ParticipantParams.look_ahead").
   void validate() const;

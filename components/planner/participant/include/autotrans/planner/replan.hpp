@@ -7,7 +7,8 @@
 // rest. The distance field is any ESDF (scenario or mapper map). World frame ENU, SI.
 //
 // Validity of a result: (1) every whole-body bubble (payload, cable, quadrotor) keeps a
-// surface clearance >= 0 in the ESDF at samples every `clearance_step`, and (2) the
+// surface clearance >= request.min_field_clearance in the ESDF at samples every
+// `clearance_step`, and (2) the
 // independent check (check_trajectory) against `world` passes, except for its "does not
 // start at rest" line when the head is moving (the check knows only starts at rest;
 // `world`'s scenario start is set to the head position, so the position part of that
@@ -33,6 +34,11 @@ struct ReplanRequest {
   // A swing already under way (mid-slot) then continues instead of being planned anew.
   const PayloadTrajectory* continuation = nullptr;
   double continuation_time = 0.0;  // s on *continuation
+  // m, >= 0: the whole-body surface clearance a result must keep in the ESDF. 0 where
+  // `world` holds the exact solids (its check decides); in map mode the field is all the
+  // planner knows of the solids, and it reads more than the distance to the occupied
+  // voxels' faces by up to (sqrt(3) - 1) h / 2 (ParticipantParams::map_clearance).
+  double min_field_clearance = 0.0;
 };
 
 struct ReplanResult {
