@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-
 namespace autotrans::planner {
 
 using Eigen::Vector3d;
