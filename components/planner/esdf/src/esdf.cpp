@@ -104,15 +104,14 @@ void Esdf::build(const OccupancyGrid& grid, double max_distance) {
   // need to be exact.
   const double clamped_from = (max_distance + 0.5 * resolution_) * inv_resolution_;
   const auto cap = static_cast<float>(clamped_from * clamped_from);
-  std::vector<float>& to_free = to_free_;
   // to the nearest occupied centre, then to the nearest free centre
   squared_distance_transform(grid.occupied, true, dims, values_, cap, transform_scratch_);
-  squared_distance_transform(grid.occupied, false, dims, to_free, cap, transform_scratch_);
+  squared_distance_transform(grid.occupied, false, dims, to_free_, cap, transform_scratch_);
   // v = D_occ - h/2 on free centres, -(D_free - h/2) on occupied ones (see the header),
   // clamped; D = sqrt(squared voxel distance) * h, infinite when the set is empty.
   const float h = static_cast<float>(resolution_), half = 0.5f * h, limit = static_cast<float>(max_distance);
   for (std::size_t n = 0; n < values_.size(); ++n) {
-    const float value = grid.occupied[n] != 0 ? half - std::sqrt(to_free[n]) * h : std::sqrt(values_[n]) * h - half;
+    const float value = grid.occupied[n] != 0 ? half - std::sqrt(to_free_[n]) * h : std::sqrt(values_[n]) * h - half;
     values_[n] = std::clamp(value, -limit, limit);
   }
 }

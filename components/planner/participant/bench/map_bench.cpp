@@ -50,7 +50,7 @@ double median(std::vector<double> values) {
 // collisions come from the field) and checks the result against the exact leaves of the
 // map (the trip's octomap scenario): "ok 12.3 ms, exact check valid (clearance 0.081 m)".
 std::string plan_on(const planner::MapField& field, const scenario::Scenario& trip, const scenario::World& exact,
-                    const planner::PlannerParams& params, bool& no_path) {
+                    const planner::PlannerParams& params, double map_clearance, bool& no_path) {
   scenario::Scenario bounds_only;
   bounds_only.name = trip.name;
   bounds_only.bounds = trip.bounds;
@@ -60,7 +60,7 @@ std::string plan_on(const planner::MapField& field, const scenario::Scenario& tr
   planner::ReplanRequest request;
   request.head.col(0) = trip.start.payload;
   request.goal = trip.goal.payload;
-  request.min_field_clearance = planner::ParticipantParams{}.map_clearance;  // as the participant's map mode
+  request.min_field_clearance = map_clearance;  // as the participant's map mode
   const planner::ReplanResult result = planner::plan_from_state(request, world, field.esdf(), params);
   no_path = !result.ok() && result.file.reason.rfind("no path", 0) == 0;
   char line[200];
@@ -81,8 +81,16 @@ std::string plan_on(const planner::MapField& field, const scenario::Scenario& tr
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The participant's own parameters (map_margin, map_clearance): one source of truth.
+  planner::ParticipantParams participant;
+  try {
+    participant = planner::ParticipantParams::from_file(AUTOTRANS_SOURCE_DIR "/config/planner_participant.yaml", {});
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "map_bench: %s\n", error.what());
+    return 2;
+  }
   int repeats = 5;
-  double margin = 3.0;
+  double margin = participant.map_margin;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string arg = argv[i];
     if (arg == "--repeats") repeats = std::atoi(argv[i + 1]);
@@ -130,11 +138,11 @@ int main(int argc, char** argv) {
       }
       const scenario::World exact(trip);
       bool no_path = false;
-      std::string plan = plan_on(field, trip, exact, params, no_path);
+      std::string plan = plan_on(field, trip, exact, params, participant.map_clearance, no_path);
       if (no_path) {
         field.cover_whole(map);
         plan = "box: no path; whole bounds (" + std::to_string(field.build_ms()).substr(0, 5) +
-               " ms to build): " + plan_on(field, trip, exact, params, no_path);
+               " ms to build): " + plan_on(field, trip, exact, params, participant.map_clearance, no_path);
       }
       {  // Scenario mode: the exact world is the check's (wall time of plan_from_state).
         planner::ReplanRequest request;
