@@ -70,3 +70,5 @@ ipopt:                        # the offline-checking backend (--backend ipopt): 
   acceptable_tolerance: 1.0e-2        # stop "acceptable" after acceptable_iterations iterates below this error ...
   acceptable_iterations: 10
   acceptable_objective_change: 1.0e-6 # ... whose relative objective change is below this
+  samples_per_piece: 0        # constraint samples per piece (0: cost.samples_per_piece, the same problem)
+  start: seed                 # seed: the front end's seed (as L-BFGS); lbfgs: the L-BFGS answer (checks its optimality)

@@ -46,7 +46,7 @@ std::optional<std::string> hanging_contact(const scenario::World& world,
 // cost as the real-time one, with the limits as explicit constraints at the sample
 // points (Ipopt). Fills the trajectory, check and stats; returns why it failed.
 std::optional<std::string> solve_offline(const scenario::World& world, const Esdf& esdf, const IpoptOptions& options,
-                                         const OptimizationSeed& seed, const TrajectoryCostParams& cost,
+                                         int samples_per_piece, const OptimizationSeed& seed, const TrajectoryCostParams& cost,
                                          const CheckLimits& check_limits, PlanOutcome& outcome) {
   IpoptProblem problem;
   problem.head = seed.head;
@@ -64,7 +64,7 @@ std::optional<std::string> solve_offline(const scenario::World& world, const Esd
   // Ipopt minimises energy + time_weight T; ours is energy_weight energy + time_weight T.
   const double energy_weight = std::max(cost.energy_weight, 1e-12);
   problem.time_weight = cost.time_weight / energy_weight;
-  problem.samples_per_piece = cost.samples_per_piece;
+  problem.samples_per_piece = samples_per_piece > 0 ? samples_per_piece : cost.samples_per_piece;
   problem.esdf = &esdf;
   const IpoptResult result = solve_with_ipopt(problem, options);
 
@@ -336,17 +336,21 @@ PlanOutcome Planner::plan(Backend backend) {
 
   CheckLimits check_limits = CheckLimits::for_scenario(problem);
   check_limits.sample_step = params_.check_sample_step;
-  if (backend == Backend::kIpopt) {
+  const bool ipopt_from_seed = params_.ipopt_start == PlannerParams::IpoptStart::kSeed;
+  const auto solve_ipopt = [&](const OptimizationSeed& start_point) -> PlanOutcome& {
     file.stats["pieces"] = pieces;
+    // Ipopt's own time (from the seed: with the seed's resampling, as for L-BFGS).
+    const Clock::time_point ipopt_start = ipopt_from_seed ? backend_start : Clock::now();
     const std::optional<std::string> failure =
-        solve_offline(world_, *esdf_, params_.ipopt, seed, cost, check_limits, outcome);
-    file.stats["time_ms.backend"] = milliseconds_since(backend_start) - file.stats["time_ms.check"];
+        solve_offline(world_, *esdf_, params_.ipopt, params_.ipopt_samples_per_piece, start_point, cost, check_limits, outcome);
+    file.stats["time_ms.backend"] = milliseconds_since(ipopt_start) - file.stats["time_ms.check"];
     if (failure) return fail(*failure);
     file.status = "ok";
     file.stats["time_ms.total"] = milliseconds_since(start);
     outcome.exit_code = 0;
     return outcome;
-  }
+  };
+  if (backend == Backend::kIpopt && ipopt_from_seed) return solve_ipopt(seed);
   const ClearanceFieldRef<Esdf> field(*esdf_);
   double check_ms = 0.0;
   const RetriedOptimization run = optimize_with_retries(
@@ -359,6 +363,13 @@ PlanOutcome Planner::plan(Backend backend) {
         return outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front();
       });
   const OptimizationResult& result = run.result;
+  if (backend == Backend::kIpopt) {
+    // Ipopt from the real-time answer: a check that it is close to a local optimum.
+    if (run.failure) return fail("the L-BFGS answer Ipopt was to start from failed: " + *run.failure);
+    file.stats["lbfgs.objective"] = result.breakdown.energy + result.breakdown.time;
+    file.stats["lbfgs.time_ms"] = milliseconds_since(backend_start);
+    return solve_ipopt(result.solution);
+  }
   file.trajectory = result.trajectory;
   file.stats["time_ms.backend"] = milliseconds_since(backend_start) - check_ms;
   file.stats["time_ms.check"] = check_ms;

@@ -115,6 +115,8 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   out.ipopt.acceptable_tolerance = p.number("ipopt.acceptable_tolerance");
   out.ipopt.acceptable_iterations = integer(p, "ipopt.acceptable_iterations");
   out.ipopt.acceptable_objective_change = p.number("ipopt.acceptable_objective_change");
+  out.ipopt_samples_per_piece = integer(p, "ipopt.samples_per_piece");
+  out.ipopt_start = p.text("ipopt.start") == "lbfgs" ? PlannerParams::IpoptStart::kLbfgs : PlannerParams::IpoptStart::kSeed;
 }
 
 void require(bool ok, const std::string& field, const std::string& rule) {
@@ -195,7 +197,11 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("ipopt.acceptable_tolerance", 1e-2, 1e-12, 1e6, "Ipopt backend: acceptable_tol")
       .integer("ipopt.acceptable_iterations", 10, 0, 100000, "Ipopt backend: acceptable_iter")
       .number("ipopt.acceptable_objective_change", 1e-6, 1e-16, 1e20,
-              "Ipopt backend: acceptable_obj_change_tol (relative)");
+              "Ipopt backend: acceptable_obj_change_tol (relative)")
+      .integer("ipopt.samples_per_piece", 0, 0, 1000,
+               "Ipopt backend: constraint samples per piece (0: cost.samples_per_piece)")
+      .text("ipopt.start", "seed", {"seed", "lbfgs"},
+            "Ipopt backend: start from the front end's seed or from the L-BFGS answer");
   return s;
 }
 

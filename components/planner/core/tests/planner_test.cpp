@@ -288,20 +288,22 @@ TEST(Planner, WeakPenaltiesFailWithoutRetriesAndSucceedWithThem) {
 // passes the independent check, and the real-time cost (energy + time) is within
 // a few percent of Ipopt's local optimum, never far below it (Ipopt's is a
 // constrained optimum of the same objective; L-BFGS approaches it from penalties).
-TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
+// A 4 m flight past a sphere just off the straight line: the Ipopt tests' scene.
+scenario::Scenario sphere_beside_the_line() {
   scenario::Scenario s;
   s.name = "ipopt-agreement";
   s.bounds = {{-1.0, -2.0, 0.0}, {5.0, 2.0, 3.0}};
   s.start.payload = {0.0, 0.0, 1.0};
   s.goal.payload = {4.0, 0.5, 1.2};
   s.obstacles.push_back(scenario::Sphere{{2.0, 0.1, 1.1}, 0.35});
+  return s;
+}
+
+TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
+  const scenario::Scenario s = sphere_beside_the_line();
   const scenario::World world(s);
-  // Both backends start from the same seed. With the configured search.heuristic_weight
-  // (8) the seed here is one from which Ipopt reaches its 500-iteration cap at a valid
-  // point 0.3 % above L-BFGS's objective without declaring convergence; with the
-  // admissible-leaning weight 3 it converges (498 iterations). The agreement asked here
-  // is that of a converged Ipopt, so the seed is the weight-3 one.
-  Planner planner(world, PlannerParams::from_file(kSource + "/config/planner.yaml", {"search.heuristic_weight=3"}));
+  // Both backends start from the same seed.
+  Planner planner(world, PlannerParams::from_file(kSource + "/config/planner.yaml", {}));
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome ipopt = planner.plan(Backend::kIpopt);
   ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
@@ -314,6 +316,29 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   EXPECT_GT(ratio, 0.9);
   EXPECT_LT(ratio, 1.1);
   EXPECT_LT((ipopt.file.trajectory.position(ipopt.file.trajectory.duration()) - s.goal.payload).norm(), 1e-6);
+}
+
+// ipopt.start = lbfgs: Ipopt starts from the real-time answer (a check of its local
+// optimality). The outcome carries that answer's objective, and Ipopt converges from it to
+// the local optimum it reaches from the front end's seed. (Not in fewer iterations: the
+// answer sits inside the penalties' smoothing, outside Ipopt's hard constraints.)
+TEST(Planner, IpoptFromTheLbfgsAnswerChecksItsLocalOptimality) {
+  const scenario::World world(sphere_beside_the_line());
+  const std::string config = kSource + "/config/planner.yaml";
+  Planner planner(world, PlannerParams::from_file(config, {}));
+  Planner checker(world, PlannerParams::from_file(config, {"ipopt.start=lbfgs"}));
+  const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
+  const PlanOutcome from_seed = planner.plan(Backend::kIpopt);
+  const PlanOutcome from_answer = checker.plan(Backend::kIpopt);
+  ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
+  ASSERT_EQ(from_seed.exit_code, 0) << from_seed.file.reason;
+  ASSERT_EQ(from_answer.exit_code, 0) << from_answer.file.reason;
+  EXPECT_TRUE(from_answer.check.valid) << failures(from_answer);
+  EXPECT_EQ(from_answer.file.stats.at("converged"), 1.0);
+  EXPECT_DOUBLE_EQ(from_answer.file.stats.at("lbfgs.objective"), lbfgs.file.stats.at("objective"));
+  EXPECT_GT(from_answer.file.stats.at("lbfgs.time_ms"), 0.0);
+  const double objective = from_answer.file.stats.at("objective");
+  EXPECT_NEAR(objective, from_seed.file.stats.at("objective"), 1e-3 * objective);
 }
 
 // The scanned building (real data): every configured trip through its corridors and

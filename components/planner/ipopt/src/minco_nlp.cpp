@@ -9,6 +9,9 @@ namespace autotrans::planner {
 namespace {
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using CoefficientBlock = Eigen::Matrix<double, 8, 3, Eigen::RowMajor>;  // flat index 3 j + a
+// A chord's length is read as sqrt(|c_1 - c_0|^2 + eps^2), m: differentiable where two
+// samples' centres coincide, and at most eps / 2 more conservative.
+constexpr double kChordLengthSmoothing = 1e-4;
 }  // namespace
 
 MincoNlp::MincoNlp(const IpoptProblem& problem)
@@ -30,6 +33,11 @@ MincoNlp::MincoNlp(const IpoptProblem& problem)
   zero_durations_ = Eigen::VectorXd::Zero(pieces_);
   sample_gradients_.resize(static_cast<std::size_t>(constraints_per_sample()));
   sample_values_.resize(static_cast<std::size_t>(constraints()));
+  const std::size_t centres = static_cast<std::size_t>(samples()) * bubbles_.size();
+  chord_centres_.resize(centres);
+  chord_distances_.resize(centres);
+  chord_by_centre_.resize(centres);
+  chord_jacobians_.resize(3 * static_cast<Eigen::Index>(centres), variables());
 }
 
 Eigen::VectorXd MincoNlp::pack(const Eigen::Matrix3Xd& points,
@@ -139,6 +147,53 @@ void MincoNlp::evaluate_sample(const Eigen::Matrix<double, 3, 6>& derivatives, d
   gradients[5].col(2) = -Eigen::Vector3d::UnitZ();
 }
 
+void MincoNlp::evaluate_chord_points(bool jacobians) {
+  const std::size_t bubble_count = bubbles_.size();
+  const int interior = 3 * (pieces_ - 1);
+  for (int piece = 0; piece < pieces_; ++piece) {
+    const auto piece_sensitivity = sensitivity_.middleRows(24 * piece, 24);
+    for (int j = 0; j < samples_per_piece_; ++j) {
+      const double tau = sample_tau(j);
+      const double t = tau * durations_(piece);
+      const Eigen::Matrix<double, 3, 6> z = sample_derivatives(piece, t);
+      const std::size_t first = static_cast<std::size_t>(piece * samples_per_piece_ + j) * bubble_count;
+      for (std::size_t b = 0; b < bubble_count; ++b) {
+        const double fraction = bubbles_[b].cable_fraction;
+        const std::size_t k = first + b;
+        chord_centres_[k] = flatness_.cable_point(z.col(0), z.col(2), fraction);
+        chord_distances_[k] = distance_.distance(chord_centres_[k], chord_by_centre_[k]);
+        if (!jacobians) continue;
+        // centre = x_L - s l rho(a_L): d centre / d z_0 = I, d centre / d z_2 = E (cable point
+        // Jacobian), so d centre_r / d C_{j, a} = beta_0,j delta_ra + beta_2,j E_ra, and through
+        // t = tau T_i, d centre / d T_i = tau (z_1 + E z_3).
+        const Eigen::Matrix3d by_acceleration = flatness_.cable_point_jacobian(z.col(2), fraction);
+        const Eigen::Matrix<double, 8, 1> beta_0 = Minco::basis(0, t), beta_2 = Minco::basis(2, t);
+        Eigen::Matrix<double, 3, 24> by_coefficients;
+        for (int row = 0; row < 8; ++row) {
+          by_coefficients.middleCols<3>(3 * row) =
+              beta_0(row) * Eigen::Matrix3d::Identity() + beta_2(row) * by_acceleration;
+        }
+        auto jacobian = chord_jacobians_.middleRows(3 * static_cast<Eigen::Index>(k), 3);
+        jacobian.noalias() = by_coefficients * piece_sensitivity;
+        jacobian.col(interior + piece) += tau * (z.col(1) + by_acceleration * z.col(3));
+      }
+    }
+  }
+}
+
+void MincoNlp::chord_values(double* values) const {
+  const std::size_t bubble_count = bubbles_.size();
+  for (int k = 0; k + 1 < samples(); ++k) {
+    for (std::size_t b = 0; b < bubble_count; ++b) {
+      const std::size_t here = static_cast<std::size_t>(k) * bubble_count + b, next = here + bubble_count;
+      const double length = std::sqrt((chord_centres_[next] - chord_centres_[here]).squaredNorm() +
+                                      kChordLengthSmoothing * kChordLengthSmoothing);
+      values[here] = bubbles_[b].radius + safety_margin_ -
+                     0.5 * (chord_distances_[here] + chord_distances_[next] - length);
+    }
+  }
+}
+
 bool MincoNlp::objective(const double* x, double& value) {
   if (!load(x)) return false;
   value = minco_.energy() + time_weight_ * durations_.sum();
@@ -168,6 +223,8 @@ bool MincoNlp::constraint_values(const double* x, double* values) {
       evaluate_sample(sample_derivatives(piece, t), values + sample * per_sample, nullptr);
     }
   }
+  evaluate_chord_points(false);
+  chord_values(values + sample_constraints());
   return Eigen::Map<const Eigen::VectorXd>(values, constraints()).allFinite();
 }
 
@@ -198,6 +255,23 @@ bool MincoNlp::constraint_jacobian(const double* x, double* jacobian) {
         // Explicit dependence through t = tau T_i: d z_k / dT_i = tau z_{k+1}.
         row(3 * (pieces_ - 1) + piece) += tau * g.cwiseProduct(derivatives.rightCols<5>()).sum();
       }
+    }
+  }
+  // Chord rows: d/dx of r + m - (d_0 + d_1 - |c_1 - c_0|) / 2 with d d_k / dx = grad d_k^T J_k
+  // and d |c_1 - c_0| / dx = u^T (J_1 - J_0), u the unit chord.
+  evaluate_chord_points(true);
+  const std::size_t bubble_count = bubbles_.size();
+  for (int k = 0; k + 1 < samples(); ++k) {
+    for (std::size_t b = 0; b < bubble_count; ++b) {
+      const std::size_t here = static_cast<std::size_t>(k) * bubble_count + b, next = here + bubble_count;
+      const Eigen::Vector3d chord = chord_centres_[next] - chord_centres_[here];
+      const Eigen::Vector3d unit =
+          chord / std::sqrt(chord.squaredNorm() + kChordLengthSmoothing * kChordLengthSmoothing);
+      const auto jacobian_here = chord_jacobians_.middleRows(3 * static_cast<Eigen::Index>(here), 3);
+      const auto jacobian_next = chord_jacobians_.middleRows(3 * static_cast<Eigen::Index>(next), 3);
+      out.row(sample_constraints() + static_cast<int>(here)).noalias() =
+          0.5 * ((-unit - chord_by_centre_[here]).transpose() * jacobian_here +
+                 (unit - chord_by_centre_[next]).transpose() * jacobian_next);
     }
   }
   return out.allFinite();

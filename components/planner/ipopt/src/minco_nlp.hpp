@@ -4,7 +4,9 @@
 // vector
 //   x = [q_0.x, q_0.y, q_0.z, ..., q_{M-2}.z, T_0, ..., T_{M-1}]      (n = 4M - 3)
 // Constraint index ((i K + j) P + c): piece i, sample j, constraint c of the list in
-// ipopt_backend.hpp, P = 6 + number of bubbles.
+// ipopt_backend.hpp, P = 6 + number of bubbles. Then the chord constraints of
+// ipopt_backend.hpp: index S P + (k B + b) for bubble b (B bubbles) and the chord from
+// sample k to sample k + 1 in time order, k = 0..S-2 (S = M K samples).
 //
 // Jacobian: a sample of piece i at t = tau T_i (tau = (j + 1/2) / K) depends on x only
 // through the piece's coefficients C_i (8 x 3) and T_i. With z_k = p_i^(k)(t) =
@@ -34,7 +36,9 @@ class MincoNlp {
   int variables() const { return 4 * pieces_ - 3; }
   int constraints_per_sample() const { return kLimitConstraints + static_cast<int>(bubbles_.size()); }
   int samples() const { return pieces_ * samples_per_piece_; }
-  int constraints() const { return samples() * constraints_per_sample(); }
+  int sample_constraints() const { return samples() * constraints_per_sample(); }
+  int chords() const { return (samples() - 1) * static_cast<int>(bubbles_.size()); }
+  int constraints() const { return sample_constraints() + chords(); }
   double min_duration() const { return min_duration_; }
 
   // x from points (3 x (M-1)) and durations (M), and back.
@@ -69,6 +73,12 @@ class MincoNlp {
   // p_i^(k)(t), k = 0..5, as columns.
   Eigen::Matrix<double, 3, 6> sample_derivatives(int piece, double t) const;
   double sample_tau(int sample) const { return (sample + 0.5) / samples_per_piece_; }
+  // Bubble centres, distances and distance gradients at every sample k into
+  // chord_centres_ / chord_distances_ / chord_by_centre_ (k B + b), and with `jacobians`
+  // each centre's 3 x n Jacobian d centre / dx into chord_jacobians_ (rows 3 (k B + b) ..).
+  void evaluate_chord_points(bool jacobians);
+  // Chord constraint values into values[0..chords()) (evaluate_chord_points first).
+  void chord_values(double* values) const;
 
   int pieces_;
   int samples_per_piece_;
@@ -94,6 +104,10 @@ class MincoNlp {
   Eigen::Matrix3Xd point_gradient_;
   std::vector<SampleGradient> sample_gradients_;
   std::vector<double> sample_values_;
+  std::vector<Eigen::Vector3d> chord_centres_;
+  std::vector<double> chord_distances_;
+  std::vector<Eigen::Vector3d> chord_by_centre_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> chord_jacobians_;
 };
 
 }  // namespace autotrans::planner

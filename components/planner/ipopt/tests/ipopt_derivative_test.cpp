@@ -104,7 +104,8 @@ TEST(IpoptDerivatives, ConstraintJacobianMatchesCentralDifferences) {
   const auto esdf = room_esdf({kBesideLine});
   MincoTnlp tnlp(generic_problem(*esdf));
   const auto [n, m] = sizes(tnlp);
-  ASSERT_EQ(m, 3 * 3 * (MincoNlp::kLimitConstraints + 2));
+  // 9 samples of 6 limits and 2 bubbles, then 8 chords per bubble.
+  ASSERT_EQ(m, 3 * 3 * (MincoNlp::kLimitConstraints + 2) + (3 * 3 - 1) * 2);
   const Eigen::VectorXd x = start_point(tnlp, n);
 
   std::vector<Ipopt::Index> rows(static_cast<std::size_t>(n * m)), cols(rows.size());
@@ -157,6 +158,8 @@ TEST(IpoptDerivatives, ConstraintValuesMatchIndependentEvaluation) {
   const SmoothDistance smooth(*esdf);
   const FeasibilityLimits& limits = problem.limits;
   const int per_sample = MincoNlp::kLimitConstraints + 2;
+  std::vector<Eigen::Vector3d> centres;  // sample k, bubble b at 2 k + b
+  std::vector<double> distances;
   for (int piece = 0; piece < 3; ++piece) {
     for (int j = 0; j < 3; ++j) {
       const double t = problem.initial_durations(piece) * (j + 0.5) / 3.0;
@@ -179,7 +182,23 @@ TEST(IpoptDerivatives, ConstraintValuesMatchIndependentEvaluation) {
         EXPECT_NEAR(c[6 + b],
                     bubble.radius + problem.safety_margin - smooth.distance(centre, gradient),
                     1e-9);
+        centres.push_back(centre);
+        distances.push_back(smooth.distance(centre, gradient));
       }
+    }
+  }
+  // Chords: the sphere swept along the straight chord between consecutive samples keeps the
+  // margin when (d_k + d_k+1 - |c_k+1 - c_k|) / 2 >= radius + margin (1-Lipschitz field).
+  const double* chord = g.data() + 9 * per_sample;
+  for (int k = 0; k < 8; ++k) {
+    for (int b = 0; b < 2; ++b) {
+      const BubbleSpec& bubble = problem.bubbles[static_cast<std::size_t>(b)];
+      const std::size_t here = static_cast<std::size_t>(2 * k + b), next = here + 2;
+      const double length = (centres[next] - centres[here]).norm();
+      EXPECT_NEAR(chord[2 * k + b],
+                  bubble.radius + problem.safety_margin - 0.5 * (distances[here] + distances[next] - length),
+                  1e-6)  // the length is read as sqrt(length^2 + (1e-4 m)^2): ~1e-8 m here
+          << "chord " << k << " bubble " << b;
     }
   }
 }

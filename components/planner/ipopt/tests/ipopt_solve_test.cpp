@@ -1,6 +1,6 @@
 // Ipopt solves: an unconstrained optimum (stationary, equal to the L-BFGS minimum of the
-// same cost), a bubble constraint that bends the path around a box, a speed limit that
-// the initial guess violates.
+// same cost), a bubble constraint that bends the path around a box, chords that keep a
+// thin wall from passing between two samples, a speed limit that the initial guess violates.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -164,6 +164,52 @@ TEST(IpoptSolve, BubblesBendThePathAroundABoxBesideTheLine) {
   // Bent away from the box (which lies at y > 2.6): the interior point beside the box
   // (x = 3) moved to y < 2.5.
   EXPECT_LT(result.points(1, 1), testing::kStart.y() - 0.05);
+}
+
+// A thin wall across the straight line, with the samples of the straight guess on either
+// side of it: every sample constraint holds there (so without the chord constraints the
+// straight line, the optimum of energy + time, would be Ipopt's answer, through the wall).
+// The chords make the path go round the wall's end, and densely sampled the bodies keep
+// clear of it.
+TEST(IpoptSolve, ChordsKeepTheBodiesOutOfAThinWallBetweenSamples) {
+  const scenario::AxisAlignedBox wall{Eigen::Vector3d(2.95, 0.0, 0.0), Eigen::Vector3d(3.05, 2.7, 3.0)};
+  const auto esdf = room_esdf({wall});
+  IpoptProblem problem = straight_problem(2, 2.0, 2, *esdf);
+  problem.limits = kGenerousLimits;
+  problem.bubbles = {{0.0, 0.1}, {1.0, 0.1}};  // payload and quadrotor
+  MincoNlp nlp(problem);
+  const Eigen::VectorXd guess = nlp.pack(problem.initial_points, problem.initial_durations);
+  Eigen::VectorXd g(nlp.constraints());
+  ASSERT_TRUE(nlp.constraint_values(guess.data(), g.data()));
+  ASSERT_LT(g.head(nlp.sample_constraints()).maxCoeff(), -0.05);  // the samples clear the wall
+  ASSERT_GT(g.tail(nlp.chords()).maxCoeff(), 0.05);                // a chord crosses it
+
+  const IpoptResult result = solve_with_ipopt(problem);
+  ASSERT_TRUE(result.success) << result.status;
+  EXPECT_LE(result.max_violation, 1e-6);
+  Minco minco;
+  minco.set_conditions(problem.head, problem.tail, 2);
+  minco.set_parameters(result.points, result.durations);
+  const FlatnessMap flatness(problem.system);
+  const auto wall_distance = [&](const Eigen::Vector3d& p) {  // exact, outside the box
+    const Eigen::Vector3d nearest = p.cwiseMax(wall.min).cwiseMin(wall.max);
+    return (p - nearest).norm();
+  };
+  double worst = 1e300, widest = 0.0;
+  for (int piece = 0; piece < 2; ++piece) {
+    for (int n = 0; n <= 1000; ++n) {
+      const double t = result.durations(piece) * n / 1000.0;
+      const Eigen::Vector3d position = minco.position(piece, t);
+      widest = std::max(widest, position.y());
+      for (const BubbleSpec& bubble : problem.bubbles) {
+        const Eigen::Vector3d centre =
+            flatness.cable_point(position, minco.acceleration(piece, t), bubble.cable_fraction);
+        worst = std::min(worst, wall_distance(centre) - bubble.radius);
+      }
+    }
+  }
+  EXPECT_GT(worst, 0.0);  // m, no body touches the wall between samples
+  EXPECT_GT(widest, wall.max.y() + 0.15);  // round the wall's end, beyond the payload's radius
 }
 
 TEST(IpoptSolve, SpeedLimitViolatedByTheGuessHoldsAtTheSolution) {

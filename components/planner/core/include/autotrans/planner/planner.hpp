@@ -95,6 +95,13 @@ struct PlannerParams {
   double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
   double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
   IpoptOptions ipopt;                  // the offline-checking backend (Backend::kIpopt)
+  // Where Ipopt starts: the front end's seed (the same start as L-BFGS, for the time
+  // comparison), or the real-time L-BFGS answer (a local-optimality check of that answer;
+  // the outcome's stats then also hold the L-BFGS figures under "lbfgs.*").
+  enum class IpoptStart { kSeed, kLbfgs };
+  IpoptStart ipopt_start = IpoptStart::kSeed;
+  // Ipopt's constraint samples per piece; 0: the optimiser's cost.samples_per_piece.
+  int ipopt_samples_per_piece = 0;
 
   PlannerParams();  // defaults = config/planner.yaml
   // Throws std::invalid_argument naming the field ("PlannerParams.retries").
