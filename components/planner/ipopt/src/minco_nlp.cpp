@@ -188,8 +188,7 @@ void MincoNlp::chord_values(double* values) const {
       const std::size_t here = static_cast<std::size_t>(k) * bubble_count + b, next = here + bubble_count;
       const double length = std::sqrt((chord_centres_[next] - chord_centres_[here]).squaredNorm() +
                                       kChordLengthSmoothing * kChordLengthSmoothing);
-      values[here] = bubbles_[b].radius + safety_margin_ -
-                     0.5 * (chord_distances_[here] + chord_distances_[next] - length);
+      values[here] = bubbles_[b].radius - 0.5 * (chord_distances_[here] + chord_distances_[next] - length);
     }
   }
 }
@@ -257,7 +256,7 @@ bool MincoNlp::constraint_jacobian(const double* x, double* jacobian) {
       }
     }
   }
-  // Chord rows: d/dx of r + m - (d_0 + d_1 - |c_1 - c_0|) / 2 with d d_k / dx = grad d_k^T J_k
+  // Chord rows: d/dx of r - (d_0 + d_1 - |c_1 - c_0|) / 2 with d d_k / dx = grad d_k^T J_k
   // and d |c_1 - c_0| / dx = u^T (J_1 - J_0), u the unit chord.
   evaluate_chord_points(true);
   const std::size_t bubble_count = bubbles_.size();

@@ -187,8 +187,8 @@ TEST(IpoptDerivatives, ConstraintValuesMatchIndependentEvaluation) {
       }
     }
   }
-  // Chords: the sphere swept along the straight chord between consecutive samples keeps the
-  // margin when (d_k + d_k+1 - |c_k+1 - c_k|) / 2 >= radius + margin (1-Lipschitz field).
+  // Chords: the sphere swept along the straight chord between consecutive samples touches no
+  // solid when (d_k + d_k+1 - |c_k+1 - c_k|) / 2 >= radius (1-Lipschitz field).
   const double* chord = g.data() + 9 * per_sample;
   for (int k = 0; k < 8; ++k) {
     for (int b = 0; b < 2; ++b) {
@@ -196,7 +196,7 @@ TEST(IpoptDerivatives, ConstraintValuesMatchIndependentEvaluation) {
       const std::size_t here = static_cast<std::size_t>(2 * k + b), next = here + 2;
       const double length = (centres[next] - centres[here]).norm();
       EXPECT_NEAR(chord[2 * k + b],
-                  bubble.radius + problem.safety_margin - 0.5 * (distances[here] + distances[next] - length),
+                  bubble.radius - 0.5 * (distances[here] + distances[next] - length),
                   1e-6)  // the length is read as sqrt(length^2 + (1e-4 m)^2): ~1e-8 m here
           << "chord " << k << " bubble " << b;
     }

@@ -26,13 +26,16 @@
 // jumps at every voxel face, on which an active constraint stalls Ipopt.
 // Then, for every bubble b and every two consecutive samples k, k + 1 (in time order,
 // across piece joints), with centres c_k, c_k+1 and distances d_k, d_k+1, the chord
-//   radius_b + safety_margin - (d_k + d_k+1 - |c_k+1 - c_k|) / 2                    m
+//   radius_b - (d_k + d_k+1 - |c_k+1 - c_k|) / 2                                    m
 // (|.| read as sqrt(|.|^2 + (1e-4 m)^2)). A point of the straight chord lies within a of
 // c_k and b of c_k+1 with a + b = |c_k+1 - c_k|, so a 1-Lipschitz d is at least
 // max(d_k - a, d_k+1 - b) >= (d_k + d_k+1 - |c_k+1 - c_k|) / 2 there: the sphere swept
-// along the chord keeps the margin. Without it a stretched piece put its samples 0.85 m
-// apart on either side of a 0.15 m wall (gap-1-0) and passed through it. Where samples
-// are dense or far from solids the chord is slack.
+// along the chord touches no solid. Without it a stretched piece put its samples 0.85 m
+// apart on either side of a 0.15 m wall (gap-1-0) and passed through it. The margin is
+// the samples' business: asking it along the chords too (the bound being conservative for
+// long chords) made Ipopt's problem stricter than the penalised one in the clutter family
+// (the L-BFGS answer 8 % cheaper than Ipopt's). When both samples keep the margin, the
+// chord binds only if they are more than 2 safety_margin apart.
 // Exact first derivatives (adjoint of MINCO, reverse mode of the flatness map, the
 // interpolant's gradient); the Hessian is Ipopt's limited-memory quasi-Newton one.
 #include <Eigen/Core>
