@@ -40,8 +40,6 @@ std::optional<std::string> hanging_contact(const scenario::World& world,
   return std::nullopt;
 }
 
-// Multiplies every penalty weight (collision and feasibility) by factor.
-
 // The offline-checking backend: the same seed, limits, bubbles and energy + time
 // cost as the real-time one, with the limits as explicit constraints at the sample
 // points (Ipopt). Fills the trajectory, check and stats; returns why it failed.
@@ -237,17 +235,32 @@ const OptimizationSeed& retry_start(const OptimizationSeed& seed, const Optimiza
   return retry == 1 ? failed.solution : seed;
 }
 
-void scale_penalties(TrajectoryCostParams& cost, double factor) {
-  cost.collision.weight *= factor;
-  for (PenaltyTerm* term : {&cost.feasibility.thrust, &cost.feasibility.tilt, &cost.feasibility.speed,
-                            &cost.feasibility.acceleration, &cost.feasibility.cable_taut}) {
-    term->weight *= factor;
+PenaltyTerms violated_terms(const CheckReport& report, const CheckLimits& limits) {
+  const double over = 1.0 + limits.tolerance, under = 1.0 - limits.tolerance;
+  PenaltyTerms broken = PenaltyTerms::none();
+  broken.collision = std::min({report.min_clearance_payload, report.min_clearance_cable,
+                               report.min_clearance_quadrotor}) < 0.0;
+  broken.thrust = report.max_thrust > over * limits.thrust_max || report.min_thrust < under * limits.thrust_min;
+  broken.tilt = report.max_tilt_deg > over * limits.tilt_max_deg;
+  broken.speed = report.max_speed > over * limits.v_max;
+  broken.acceleration = report.max_acceleration > over * limits.a_max;
+  broken.cable_taut = report.min_vertical_acceleration + limits.gravity < under * limits.taut_margin;
+  return broken.any() ? broken : PenaltyTerms{};
+}
+
+void scale_penalties(TrajectoryCostParams& cost, double factor, const PenaltyTerms& terms) {
+  const std::pair<bool, PenaltyTerm*> weights[] = {
+      {terms.collision, &cost.collision},           {terms.thrust, &cost.feasibility.thrust},
+      {terms.tilt, &cost.feasibility.tilt},         {terms.speed, &cost.feasibility.speed},
+      {terms.acceleration, &cost.feasibility.acceleration}, {terms.cable_taut, &cost.feasibility.cable_taut}};
+  for (const auto& [scaled, term] : weights) {
+    if (scaled) term->weight *= factor;
   }
 }
 
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
                                           const OptimizationSeed& seed, int retries, double weight_factor,
-                                          const std::function<std::optional<std::string>(const OptimizationResult&)>& judge) {
+                                          const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge) {
   RetriedOptimization run;
   const OptimizationSeed* start = &seed;
   for (;; ++run.retries) {
@@ -259,9 +272,11 @@ RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, cons
     }
     run.iterations += run.result.iterations;
     run.evaluations += run.result.evaluations;
-    run.failure = judge(run.result);
-    if (!run.failure || run.retries >= retries) return run;
-    scale_penalties(params.cost, weight_factor);
+    const std::optional<Rejection> rejection = judge(run.result);
+    run.failure.reset();
+    if (rejection) run.failure = rejection->reason;
+    if (!rejection || run.retries >= retries) return run;
+    scale_penalties(params.cost, weight_factor, rejection->stiffen);
     params.cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
     start = &retry_start(seed, run.result, run.retries + 1);
   }
@@ -355,12 +370,13 @@ PlanOutcome Planner::plan(Backend backend) {
   double check_ms = 0.0;
   const RetriedOptimization run = optimize_with_retries(
       optimizer_params, field, seed, params_.retries, params_.retry_weight_factor,
-      [&](const OptimizationResult& result) -> std::optional<std::string> {
+      [&](const OptimizationResult& result) -> std::optional<Rejection> {
         const Clock::time_point check_start = Clock::now();
         outcome.check = check_trajectory(world_, result.trajectory, check_limits);
         check_ms += milliseconds_since(check_start);
         if (outcome.check.valid) return std::nullopt;
-        return outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front();
+        return Rejection{outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front(),
+                         params_.retry_stiffens_all ? PenaltyTerms{} : violated_terms(outcome.check, check_limits)};
       });
   const OptimizationResult& result = run.result;
   if (backend == Backend::kIpopt) {

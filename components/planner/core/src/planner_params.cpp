@@ -106,6 +106,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
 
   out.retries = integer(p, "retries.count");
   out.retry_weight_factor = p.number("retries.weight_factor");
+  out.retry_stiffens_all = p.text("retries.stiffen") == "all";
   out.check_sample_step = p.number("check.sample_step");
 
   out.ipopt.max_iterations = integer(p, "ipopt.max_iterations");
@@ -189,6 +190,8 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("lbfgs.max_line_search", 64, 1, 1000, "cost evaluations per line search")
       .integer("retries.count", 4, 0, 20, "optimiser restarts after a failed check")
       .number("retries.weight_factor", 10.0, 1.000001, 1e6, "penalty weight factor per retry")
+      .text("retries.stiffen", "violated", {"violated", "all"},
+            "penalty terms a retry stiffens: those the check found broken, or all")
       .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s")
       .integer("ipopt.max_iterations", 500, 1, 100000, "Ipopt backend: iteration cap")
       .number("ipopt.tolerance", 1e-6, 1e-12, 1.0, "Ipopt backend: convergence tolerance (tol)")

@@ -116,6 +116,60 @@ TEST(Planner, RetriesStartFromTheResultOnceThenFromTheSeed) {
   EXPECT_EQ(&retry_start(seed, failed, 4), &seed);
 }
 
+// A retry stiffens the terms whose limits the check's extremes show broken (beyond its
+// tolerance), each by the factor, and leaves the others; a failure the extremes do not show
+// stiffens every term.
+TEST(Planner, RetriesStiffenTheTermsTheCheckFoundBroken) {
+  const CheckLimits limits;
+  CheckReport report;  // extremes just inside every limit's tolerance
+  report.min_clearance_payload = report.min_clearance_cable = report.min_clearance_quadrotor = 0.0;
+  report.min_thrust = 0.99 * limits.thrust_min;
+  report.max_thrust = 1.01 * limits.thrust_max;
+  report.max_tilt_deg = 1.01 * limits.tilt_max_deg;
+  report.max_speed = 1.01 * limits.v_max;
+  report.max_acceleration = 1.01 * limits.a_max;
+  report.min_vertical_acceleration = -limits.gravity + 0.99 * limits.taut_margin;
+  const PenaltyTerms none_broken = violated_terms(report, limits);
+  EXPECT_TRUE(none_broken.collision && none_broken.thrust && none_broken.tilt && none_broken.speed &&
+              none_broken.acceleration && none_broken.cable_taut);
+
+  report.max_speed = 1.03 * limits.v_max;
+  report.max_tilt_deg = 1.03 * limits.tilt_max_deg;
+  PenaltyTerms broken = violated_terms(report, limits);
+  EXPECT_TRUE(broken.speed && broken.tilt);
+  EXPECT_FALSE(broken.collision || broken.thrust || broken.acceleration || broken.cable_taut);
+  report.max_speed = 1.01 * limits.v_max;
+  report.max_tilt_deg = 1.01 * limits.tilt_max_deg;
+  report.min_clearance_cable = -1e-3;
+  report.min_vertical_acceleration = -limits.gravity + 0.97 * limits.taut_margin;
+  broken = violated_terms(report, limits);
+  EXPECT_TRUE(broken.collision && broken.cable_taut);
+  EXPECT_FALSE(broken.thrust || broken.tilt || broken.speed || broken.acceleration);
+  report.min_clearance_cable = 0.0;
+  report.min_vertical_acceleration = -limits.gravity + 0.99 * limits.taut_margin;
+  report.min_thrust = 0.97 * limits.thrust_min;
+  report.max_acceleration = 1.03 * limits.a_max;
+  broken = violated_terms(report, limits);
+  EXPECT_TRUE(broken.thrust && broken.acceleration);
+  EXPECT_FALSE(broken.collision || broken.tilt || broken.speed || broken.cable_taut);
+
+  TrajectoryCostParams cost;
+  const TrajectoryCostParams before = cost;
+  PenaltyTerms terms = PenaltyTerms::none();
+  terms.speed = terms.collision = true;
+  scale_penalties(cost, 10.0, terms);
+  EXPECT_DOUBLE_EQ(cost.collision.weight, 10.0 * before.collision.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.speed.weight, 10.0 * before.feasibility.speed.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.thrust.weight, before.feasibility.thrust.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.tilt.weight, before.feasibility.tilt.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.acceleration.weight, before.feasibility.acceleration.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.cable_taut.weight, before.feasibility.cable_taut.weight);
+  scale_penalties(cost, 10.0);  // every term
+  EXPECT_DOUBLE_EQ(cost.collision.weight, 100.0 * before.collision.weight);
+  EXPECT_DOUBLE_EQ(cost.feasibility.cable_taut.weight, 10.0 * before.feasibility.cable_taut.weight);
+  EXPECT_DOUBLE_EQ(cost.collision.smoothing, before.collision.smoothing);
+}
+
 // Gap scenes that once failed: 1-8 and 1-27 with 1 s pieces; 2-3 when every retry restarted
 // from the last failed result (it stayed at near-zero thrust with the tilt flipped); 5-15 when
 // only the guided fallback search ran (its pull to the slot trapped it). The coarse

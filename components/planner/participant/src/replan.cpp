@@ -27,9 +27,10 @@ const WholeBodyBubbles& vehicle_bubbles() {
   return bubbles;
 }
 
-// The first reason the result is not valid (see replan.hpp), or nullopt.
-std::optional<std::string> first_failure(const CheckReport& report, bool moving_head, double clearance,
-                                         double required) {
+// The first reason the result is not valid (see replan.hpp) and the terms a retry
+// stiffens, or nullopt.
+std::optional<Rejection> first_failure(const CheckReport& report, const CheckLimits& limits, bool moving_head,
+                                       double clearance, double required, bool stiffen_all) {
   if (clearance < required) {
     char line[160];
     if (clearance < 0.0) {
@@ -38,11 +39,14 @@ std::optional<std::string> first_failure(const CheckReport& report, bool moving_
       std::snprintf(line, sizeof line, "a body comes within %.3f m of a solid of the map (%.3f m required)",
                     clearance, required);
     }
-    return std::string(line);
+    // The field's clearance is the collision term's business, with whatever the check broke.
+    PenaltyTerms stiffen = report.valid ? PenaltyTerms::none() : violated_terms(report, limits);
+    stiffen.collision = true;
+    return Rejection{line, stiffen_all ? PenaltyTerms{} : stiffen};
   }
   for (const std::string& failure : report.failures) {
     if (moving_head && failure.rfind("does not start at rest", 0) == 0) continue;
-    return failure;
+    return Rejection{failure, stiffen_all ? PenaltyTerms{} : violated_terms(report, limits)};
   }
   return std::nullopt;
 }
@@ -131,7 +135,8 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
           result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
           // The independent check, with the head position as the start.
           const CheckReport report = check_trajectory(world, optimum.trajectory, limits, head_position, request.goal);
-          return first_failure(report, moving_head, result.min_clearance, request.min_field_clearance);
+          return first_failure(report, limits, moving_head, result.min_clearance, request.min_field_clearance,
+                               params.retry_stiffens_all);
         });
     iterations += run.iterations;
     return run;

@@ -15,11 +15,11 @@
 // Retries: when the optimised trajectory fails check_trajectory, the optimiser is restarted
 // (retry_start: the first time from its own result, usually a near miss; after that from
 // the front end's seed, because a failed result can sit in a basin no heavier penalty
-// leaves, e.g. near-zero thrust with the tilt flipped in the gap family) with every
-// penalty weight (collision and feasibility) multiplied by
-// `retry_weight_factor` and the quadrature samples per piece doubled (a violation between
-// samples shows on the finer grid), at most `retries` times; then the plan fails with the
-// checker's first failure.
+// leaves, e.g. near-zero thrust with the tilt flipped in the gap family) with the weights
+// of the penalty terms whose limits the check found broken (`retry_stiffens_all`: every
+// collision and feasibility weight) multiplied by `retry_weight_factor` and the
+// quadrature samples per piece doubled (a violation between samples shows on the finer
+// grid), at most `retries` times; then the plan fails with the checker's first failure.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -93,6 +93,8 @@ struct PlannerParams {
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
   int retries = 2;                     // >= 0, optimiser restarts after a failed check
   double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
+  // false: a retry stiffens only the terms the check found broken; true: every term.
+  bool retry_stiffens_all = false;
   double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
   IpoptOptions ipopt;                  // the offline-checking backend (Backend::kIpopt)
   // Where Ipopt starts: the front end's seed (the same start as L-BFGS, for the time
@@ -166,13 +168,34 @@ MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarPara
 // front end's seed after that (see Retries above).
 const OptimizationSeed& retry_start(const OptimizationSeed& seed, const OptimizationResult& failed, int retry);
 
-// Multiplies every penalty weight (collision and feasibility) by factor: one retry step.
-void scale_penalties(TrajectoryCostParams& cost, double factor);
+// A subset of the optimiser's penalty terms (TrajectoryCostParams: collision and the five
+// feasibility terms); default all.
+struct PenaltyTerms {
+  bool collision = true, thrust = true, tilt = true, speed = true, acceleration = true, cable_taut = true;
+  static PenaltyTerms none() { return {false, false, false, false, false, false}; }
+  bool any() const { return collision || thrust || tilt || speed || acceleration || cable_taut; }
+};
+
+// The terms whose limits `report` shows broken against `limits` (with its tolerance): a
+// body's clearance below 0 -> collision, thrust outside [f_min, f_max] -> thrust, and so
+// on. All terms when the extremes show none (a failure they do not tell: start or goal
+// state, bounds).
+PenaltyTerms violated_terms(const CheckReport& report, const CheckLimits& limits);
+
+// Multiplies the weights of `terms` by factor: one retry step.
+void scale_penalties(TrajectoryCostParams& cost, double factor, const PenaltyTerms& terms = {});
+
+// Why an optimised trajectory was not accepted, and which terms the next retry stiffens.
+struct Rejection {
+  std::string reason;
+  PenaltyTerms stiffen;
+};
 
 // The L-BFGS backend with its retries (see Retries above), shared by Planner::plan and
-// replanning: optimises from `seed`; `judge` says why a result is not acceptable (nullopt:
-// accepted); up to `retries` restarts, each with every penalty weight x weight_factor,
-// the quadrature samples doubled and retry_start's start point. An optimiser exception
+// replanning: optimises from `seed`; `judge` says why a result is not acceptable and which
+// terms to stiffen (nullopt: accepted); up to `retries` restarts, each with those terms'
+// weights x weight_factor (cumulative), the quadrature samples doubled and retry_start's
+// start point. An optimiser exception
 // (e.g. a singular MINCO system at extreme times) ends the run with its message.
 struct RetriedOptimization {
   OptimizationResult result;           // the last result
@@ -183,7 +206,7 @@ struct RetriedOptimization {
 };
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
                                           const OptimizationSeed& seed, int retries, double weight_factor,
-                                          const std::function<std::optional<std::string>(const OptimizationResult&)>& judge);
+                                          const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge);
 
 class Planner {
  public:
