@@ -59,8 +59,9 @@ lbfgs:
   max_line_search: 64         # cost evaluations per line search
 retries:                      # after the independent check rejects the optimised trajectory
   count: 4                    # restarts: the first from the failed result, the others from the front end's seed
-  weight_factor: 10.0         # penalty weights times this per restart (and samples_per_piece doubled) ...
+  weight_factor: 10.0         # penalty weights times this per restart ...
   stiffen: violated           # ... of the terms the check found broken (violated), or of every term (all)
+  sample_doublings: 1         # the first restarts that also double cost.samples_per_piece
 check:
   sample_step: 0.002          # s, sampling of the independent check (the spec asks <= 2 ms)
 ipopt:                        # the offline-checking backend (--backend ipopt): same problem, explicit constraints

@@ -260,6 +260,7 @@ void scale_penalties(TrajectoryCostParams& cost, double factor, const PenaltyTer
 
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
                                           const OptimizationSeed& seed, int retries, double weight_factor,
+                                          int sample_doublings,
                                           const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge) {
   RetriedOptimization run;
   const OptimizationSeed* start = &seed;
@@ -277,7 +278,9 @@ RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, cons
     if (rejection) run.failure = rejection->reason;
     if (!rejection || run.retries >= retries) return run;
     scale_penalties(params.cost, weight_factor, rejection->stiffen);
-    params.cost.samples_per_piece *= 2;  // a violation between samples shows at the finer grid
+    // A violation between samples shows at the finer grid; more doublings than that make
+    // the evaluations of the later retries, the slow tail, 4x to 16x dearer.
+    if (run.retries < sample_doublings) params.cost.samples_per_piece *= 2;
     start = &retry_start(seed, run.result, run.retries + 1);
   }
 }
@@ -369,7 +372,7 @@ PlanOutcome Planner::plan(Backend backend) {
   const ClearanceFieldRef<Esdf> field(*esdf_);
   double check_ms = 0.0;
   const RetriedOptimization run = optimize_with_retries(
-      optimizer_params, field, seed, params_.retries, params_.retry_weight_factor,
+      optimizer_params, field, seed, params_.retries, params_.retry_weight_factor, params_.retry_sample_doublings,
       [&](const OptimizationResult& result) -> std::optional<Rejection> {
         const Clock::time_point check_start = Clock::now();
         outcome.check = check_trajectory(world_, result.trajectory, check_limits);

@@ -107,6 +107,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   out.retries = integer(p, "retries.count");
   out.retry_weight_factor = p.number("retries.weight_factor");
   out.retry_stiffens_all = p.text("retries.stiffen") == "all";
+  out.retry_sample_doublings = integer(p, "retries.sample_doublings");
   out.check_sample_step = p.number("check.sample_step");
 
   out.ipopt.max_iterations = integer(p, "ipopt.max_iterations");
@@ -192,6 +193,7 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("retries.weight_factor", 10.0, 1.000001, 1e6, "penalty weight factor per retry")
       .text("retries.stiffen", "violated", {"violated", "all"},
             "penalty terms a retry stiffens: those the check found broken, or all")
+      .integer("retries.sample_doublings", 1, 0, 20, "the first retries that double cost.samples_per_piece")
       .number("check.sample_step", 0.002, 1e-5, 0.002, "independent check sampling, s")
       .integer("ipopt.max_iterations", 500, 1, 100000, "Ipopt backend: iteration cap")
       .number("ipopt.tolerance", 1e-6, 1e-12, 1.0, "Ipopt backend: convergence tolerance (tol)")

@@ -130,7 +130,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   // the independent check (see replan.hpp).
   const auto optimise = [&](const OptimizationSeed& seed, int retries) {
     RetriedOptimization run = optimize_with_retries(
-        settings.optimizer, field, seed, retries, params.retry_weight_factor,
+        settings.optimizer, field, seed, retries, params.retry_weight_factor, params.retry_sample_doublings,
         [&](const OptimizationResult& optimum) {
           result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
           // The independent check, with the head position as the start.

@@ -17,9 +17,10 @@
 // the front end's seed, because a failed result can sit in a basin no heavier penalty
 // leaves, e.g. near-zero thrust with the tilt flipped in the gap family) with the weights
 // of the penalty terms whose limits the check found broken (`retry_stiffens_all`: every
-// collision and feasibility weight) multiplied by `retry_weight_factor` and the
-// quadrature samples per piece doubled (a violation between samples shows on the finer
-// grid), at most `retries` times; then the plan fails with the checker's first failure.
+// collision and feasibility weight) multiplied by `retry_weight_factor` and, on the first
+// `retry_sample_doublings` retries, the quadrature samples per piece doubled (a violation
+// between samples shows on the finer grid), at most `retries` times; then the plan fails
+// with the checker's first failure.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -93,6 +94,7 @@ struct PlannerParams {
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
   int retries = 2;                     // >= 0, optimiser restarts after a failed check
   double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
+  int retry_sample_doublings = 1;      // >= 0, the first retries that double samples_per_piece
   // false: a retry stiffens only the terms the check found broken; true: every term.
   bool retry_stiffens_all = false;
   double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
@@ -194,8 +196,8 @@ struct Rejection {
 // The L-BFGS backend with its retries (see Retries above), shared by Planner::plan and
 // replanning: optimises from `seed`; `judge` says why a result is not acceptable and which
 // terms to stiffen (nullopt: accepted); up to `retries` restarts, each with those terms'
-// weights x weight_factor (cumulative), the quadrature samples doubled and retry_start's
-// start point. An optimiser exception
+// weights x weight_factor (cumulative), the quadrature samples doubled on the first
+// `sample_doublings` of them, and retry_start's start point. An optimiser exception
 // (e.g. a singular MINCO system at extreme times) ends the run with its message.
 struct RetriedOptimization {
   OptimizationResult result;           // the last result
@@ -206,6 +208,7 @@ struct RetriedOptimization {
 };
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
                                           const OptimizationSeed& seed, int retries, double weight_factor,
+                                          int sample_doublings,
                                           const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge);
 
 class Planner {
