@@ -259,8 +259,7 @@ void scale_penalties(TrajectoryCostParams& cost, double factor, const PenaltyTer
 }
 
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
-                                          const OptimizationSeed& seed, int retries, double weight_factor,
-                                          int sample_doublings,
+                                          const OptimizationSeed& seed, const RetryPolicy& policy,
                                           const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge) {
   RetriedOptimization run;
   const OptimizationSeed* start = &seed;
@@ -274,13 +273,12 @@ RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, cons
     run.iterations += run.result.iterations;
     run.evaluations += run.result.evaluations;
     const std::optional<Rejection> rejection = judge(run.result);
-    run.failure.reset();
-    if (rejection) run.failure = rejection->reason;
-    if (!rejection || run.retries >= retries) return run;
-    scale_penalties(params.cost, weight_factor, rejection->stiffen);
+    run.failure = rejection ? std::optional<std::string>(rejection->reason) : std::nullopt;
+    if (!rejection || run.retries >= policy.count) return run;
+    scale_penalties(params.cost, policy.weight_factor, policy.stiffen_all ? PenaltyTerms{} : rejection->stiffen);
     // A violation between samples shows at the finer grid; more doublings than that make
     // the evaluations of the later retries, the slow tail, 4x to 16x dearer.
-    if (run.retries < sample_doublings) params.cost.samples_per_piece *= 2;
+    if (run.retries < policy.sample_doublings) params.cost.samples_per_piece *= 2;
     start = &retry_start(seed, run.result, run.retries + 1);
   }
 }
@@ -372,14 +370,14 @@ PlanOutcome Planner::plan(Backend backend) {
   const ClearanceFieldRef<Esdf> field(*esdf_);
   double check_ms = 0.0;
   const RetriedOptimization run = optimize_with_retries(
-      optimizer_params, field, seed, params_.retries, params_.retry_weight_factor, params_.retry_sample_doublings,
+      optimizer_params, field, seed, params_.retry,
       [&](const OptimizationResult& result) -> std::optional<Rejection> {
         const Clock::time_point check_start = Clock::now();
         outcome.check = check_trajectory(world_, result.trajectory, check_limits);
         check_ms += milliseconds_since(check_start);
         if (outcome.check.valid) return std::nullopt;
         return Rejection{outcome.check.failures.empty() ? "check failed" : outcome.check.failures.front(),
-                         params_.retry_stiffens_all ? PenaltyTerms{} : violated_terms(outcome.check, check_limits)};
+                         violated_terms(outcome.check, check_limits)};
       });
   const OptimizationResult& result = run.result;
   if (backend == Backend::kIpopt) {

@@ -104,10 +104,10 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   l.max_iterations = integer(p, "lbfgs.max_iterations");
   l.max_line_search = integer(p, "lbfgs.max_line_search");
 
-  out.retries = integer(p, "retries.count");
-  out.retry_weight_factor = p.number("retries.weight_factor");
-  out.retry_stiffens_all = p.text("retries.stiffen") == "all";
-  out.retry_sample_doublings = integer(p, "retries.sample_doublings");
+  out.retry.count = integer(p, "retries.count");
+  out.retry.weight_factor = p.number("retries.weight_factor");
+  out.retry.stiffen_all = p.text("retries.stiffen") == "all";
+  out.retry.sample_doublings = integer(p, "retries.sample_doublings");
   out.check_sample_step = p.number("check.sample_step");
 
   out.ipopt.max_iterations = integer(p, "ipopt.max_iterations");
@@ -252,8 +252,9 @@ void PlannerParams::validate() const {
               shortest_piece_duration <= std::min(target_piece_duration, target_piece_duration_after_fallback),
           "shortest_piece_duration", "in [0, min(target_piece_duration, target_piece_duration_after_fallback)]");
   require(limit_fraction > 0.0 && limit_fraction <= 1.0, "limit_fraction", "in (0, 1]");
-  require(retries >= 0, "retries", ">= 0");
-  require(retry_weight_factor > 1.0, "retry_weight_factor", "> 1");
+  require(retry.count >= 0, "retry.count", ">= 0");
+  require(retry.weight_factor > 1.0, "retry.weight_factor", "> 1");
+  require(retry.sample_doublings >= 0, "retry.sample_doublings", ">= 0");
   require(check_sample_step > 0.0 && check_sample_step <= 0.002, "check_sample_step",
           "in (0, 0.002] s");
 }

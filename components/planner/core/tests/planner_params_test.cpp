@@ -76,7 +76,7 @@ TEST(PlannerParams, OverridesApplyAndCrossFieldRulesAreChecked) {
   const PlannerParams p =
       PlannerParams::from_file(kConfig, {"cost.time_weight=123.5", "retries.count=4"});
   EXPECT_EQ(p.optimizer.cost.time_weight, 123.5);
-  EXPECT_EQ(p.retries, 4);
+  EXPECT_EQ(p.retry.count, 4);
   try {
     PlannerParams::from_file(kConfig, {"pieces.min=9", "pieces.max=8"});
     FAIL() << "no error for pieces.min > pieces.max";
@@ -84,7 +84,7 @@ TEST(PlannerParams, OverridesApplyAndCrossFieldRulesAreChecked) {
     EXPECT_EQ(error.key(), "pieces.max");
   }
   PlannerParams bad;
-  bad.retry_weight_factor = 0.5;
+  bad.retry.weight_factor = 0.5;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 

@@ -92,8 +92,8 @@ Eigen::Matrix<double, 3, 6> MincoNlp::sample_derivatives(int piece, double t) co
   return derivatives;
 }
 
-void MincoNlp::evaluate_sample(const Eigen::Matrix<double, 3, 6>& derivatives, double* values,
-                               SampleGradient* gradients) const {
+void MincoNlp::evaluate_sample(int sample, const Eigen::Matrix<double, 3, 6>& derivatives, double* values,
+                               SampleGradient* gradients) {
   PayloadDerivatives d;
   d.position = derivatives.col(0);
   d.velocity = derivatives.col(1);
@@ -117,9 +117,10 @@ void MincoNlp::evaluate_sample(const Eigen::Matrix<double, 3, 6>& derivatives, d
   // Bubble: d centre / d x_L = I, d centre / d a_L = cable_point_jacobian.
   for (std::size_t b = 0; b < bubbles_.size(); ++b) {
     const double fraction = bubbles_[b].cable_fraction;
-    const Eigen::Vector3d centre = flatness_.cable_point(d.position, d.acceleration, fraction);
-    Eigen::Vector3d by_centre;
-    const double distance = distance_.distance(centre, by_centre);
+    const std::size_t k = static_cast<std::size_t>(sample) * bubbles_.size() + b;  // kept for the chords
+    const Eigen::Vector3d& centre = chord_centres_[k] = flatness_.cable_point(d.position, d.acceleration, fraction);
+    const Eigen::Vector3d& by_centre = chord_by_centre_[k];
+    const double distance = chord_distances_[k] = distance_.distance(centre, chord_by_centre_[k]);
     values[kLimitConstraints + b] = bubbles_[b].radius + safety_margin_ - distance;
     if (!gradients) continue;
     SampleGradient& g = gradients[kLimitConstraints + b];
@@ -147,37 +148,24 @@ void MincoNlp::evaluate_sample(const Eigen::Matrix<double, 3, 6>& derivatives, d
   gradients[5].col(2) = -Eigen::Vector3d::UnitZ();
 }
 
-void MincoNlp::evaluate_chord_points(bool jacobians) {
-  const std::size_t bubble_count = bubbles_.size();
-  const int interior = 3 * (pieces_ - 1);
-  for (int piece = 0; piece < pieces_; ++piece) {
-    const auto piece_sensitivity = sensitivity_.middleRows(24 * piece, 24);
-    for (int j = 0; j < samples_per_piece_; ++j) {
-      const double tau = sample_tau(j);
-      const double t = tau * durations_(piece);
-      const Eigen::Matrix<double, 3, 6> z = sample_derivatives(piece, t);
-      const std::size_t first = static_cast<std::size_t>(piece * samples_per_piece_ + j) * bubble_count;
-      for (std::size_t b = 0; b < bubble_count; ++b) {
-        const double fraction = bubbles_[b].cable_fraction;
-        const std::size_t k = first + b;
-        chord_centres_[k] = flatness_.cable_point(z.col(0), z.col(2), fraction);
-        chord_distances_[k] = distance_.distance(chord_centres_[k], chord_by_centre_[k]);
-        if (!jacobians) continue;
-        // centre = x_L - s l rho(a_L): d centre / d z_0 = I, d centre / d z_2 = E (cable point
-        // Jacobian), so d centre_r / d C_{j, a} = beta_0,j delta_ra + beta_2,j E_ra, and through
-        // t = tau T_i, d centre / d T_i = tau (z_1 + E z_3).
-        const Eigen::Matrix3d by_acceleration = flatness_.cable_point_jacobian(z.col(2), fraction);
-        const Eigen::Matrix<double, 8, 1> beta_0 = Minco::basis(0, t), beta_2 = Minco::basis(2, t);
-        Eigen::Matrix<double, 3, 24> by_coefficients;
-        for (int row = 0; row < 8; ++row) {
-          by_coefficients.middleCols<3>(3 * row) =
-              beta_0(row) * Eigen::Matrix3d::Identity() + beta_2(row) * by_acceleration;
-        }
-        auto jacobian = chord_jacobians_.middleRows(3 * static_cast<Eigen::Index>(k), 3);
-        jacobian.noalias() = by_coefficients * piece_sensitivity;
-        jacobian.col(interior + piece) += tau * (z.col(1) + by_acceleration * z.col(3));
-      }
+void MincoNlp::record_centre_jacobian(int sample, int piece, double tau, const Eigen::Matrix<double, 8, 5>& basis,
+                                      const Eigen::Matrix<double, 3, 6>& z) {
+  const auto piece_sensitivity = sensitivity_.middleRows(24 * piece, 24);
+  for (std::size_t b = 0; b < bubbles_.size(); ++b) {
+    // centre = x_L - s l rho(a_L): d centre / d z_0 = I, d centre / d z_2 = E (cable point
+    // Jacobian), so d centre_r / d C_{j, a} = beta_0,j delta_ra + beta_2,j E_ra, and through
+    // t = tau T_i, d centre / d T_i = tau (z_1 + E z_3).
+    const Eigen::Matrix3d by_acceleration = flatness_.cable_point_jacobian(z.col(2), bubbles_[b].cable_fraction);
+    Eigen::Matrix<double, 3, 24> by_coefficients;
+    for (int row = 0; row < 8; ++row) {
+      by_coefficients.middleCols<3>(3 * row) =
+          basis(row, 0) * Eigen::Matrix3d::Identity() + basis(row, 2) * by_acceleration;
     }
+    const Eigen::Index k = static_cast<Eigen::Index>(sample) * static_cast<Eigen::Index>(bubbles_.size()) +
+                           static_cast<Eigen::Index>(b);
+    auto jacobian = chord_jacobians_.middleRows(3 * k, 3);
+    jacobian.noalias() = by_coefficients * piece_sensitivity;
+    jacobian.col(3 * (pieces_ - 1) + piece) += tau * (z.col(1) + by_acceleration * z.col(3));
   }
 }
 
@@ -219,10 +207,9 @@ bool MincoNlp::constraint_values(const double* x, double* values) {
     for (int j = 0; j < samples_per_piece_; ++j) {
       const double t = sample_tau(j) * durations_(piece);
       const int sample = piece * samples_per_piece_ + j;
-      evaluate_sample(sample_derivatives(piece, t), values + sample * per_sample, nullptr);
+      evaluate_sample(sample, sample_derivatives(piece, t), values + sample * per_sample, nullptr);
     }
   }
-  evaluate_chord_points(false);
   chord_values(values + sample_constraints());
   return Eigen::Map<const Eigen::VectorXd>(values, constraints()).allFinite();
 }
@@ -242,8 +229,10 @@ bool MincoNlp::constraint_jacobian(const double* x, double* jacobian) {
       for (int order = 0; order < 5; ++order) basis.col(order) = Minco::basis(order, t);
       const Eigen::Matrix<double, 3, 6> derivatives = sample_derivatives(piece, t);
       double* values = sample_values_.data();
-      evaluate_sample(derivatives, values, sample_gradients_.data());
-      const int first_row = (piece * samples_per_piece_ + j) * per_sample;
+      const int sample = piece * samples_per_piece_ + j;
+      evaluate_sample(sample, derivatives, values, sample_gradients_.data());
+      record_centre_jacobian(sample, piece, tau, basis, derivatives);
+      const int first_row = sample * per_sample;
       for (int c = 0; c < per_sample; ++c) {
         const SampleGradient& g = sample_gradients_[static_cast<std::size_t>(c)];
         // dc/dC_i = sum_k beta_k g_k^T, flattened as 3 j + a like the sensitivity rows.
@@ -258,7 +247,6 @@ bool MincoNlp::constraint_jacobian(const double* x, double* jacobian) {
   }
   // Chord rows: d/dx of r - (d_0 + d_1 - |c_1 - c_0|) / 2 with d d_k / dx = grad d_k^T J_k
   // and d |c_1 - c_0| / dx = u^T (J_1 - J_0), u the unit chord.
-  evaluate_chord_points(true);
   const std::size_t bubble_count = bubbles_.size();
   for (int k = 0; k + 1 < samples(); ++k) {
     for (std::size_t b = 0; b < bubble_count; ++b) {

@@ -67,17 +67,20 @@ class MincoNlp {
   bool load(const double* x);
   // dC/dx for the loaded x (once per point).
   void update_sensitivity();
-  // Constraint values of one sample into values[0..P), and their gradients if given.
-  void evaluate_sample(const Eigen::Matrix<double, 3, 6>& derivatives, double* values,
-                       SampleGradient* gradients) const;
+  // Constraint values of sample `sample` into values[0..P), and their gradients if given;
+  // records its bubble centres, distances and distance gradients for the chords
+  // (chord_centres_ / chord_distances_ / chord_by_centre_ at sample B + b).
+  void evaluate_sample(int sample, const Eigen::Matrix<double, 3, 6>& derivatives, double* values,
+                       SampleGradient* gradients);
   // p_i^(k)(t), k = 0..5, as columns.
   Eigen::Matrix<double, 3, 6> sample_derivatives(int piece, double t) const;
   double sample_tau(int sample) const { return (sample + 0.5) / samples_per_piece_; }
-  // Bubble centres, distances and distance gradients at every sample k into
-  // chord_centres_ / chord_distances_ / chord_by_centre_ (k B + b), and with `jacobians`
-  // each centre's 3 x n Jacobian d centre / dx into chord_jacobians_ (rows 3 (k B + b) ..).
-  void evaluate_chord_points(bool jacobians);
-  // Chord constraint values into values[0..chords()) (evaluate_chord_points first).
+  // Each bubble centre's 3 x n Jacobian d centre / dx at sample `sample` (piece, tau, the
+  // basis beta_0..beta_4 and derivatives z there) into chord_jacobians_ (rows 3 (k B + b)).
+  void record_centre_jacobian(int sample, int piece, double tau, const Eigen::Matrix<double, 8, 5>& basis,
+                              const Eigen::Matrix<double, 3, 6>& z);
+  // Chord constraint values into values[0..chords()), from the centres and distances the
+  // samples recorded.
   void chord_values(double* values) const;
 
   int pieces_;

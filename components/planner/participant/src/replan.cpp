@@ -30,7 +30,7 @@ const WholeBodyBubbles& vehicle_bubbles() {
 // The first reason the result is not valid (see replan.hpp) and the terms a retry
 // stiffens, or nullopt.
 std::optional<Rejection> first_failure(const CheckReport& report, const CheckLimits& limits, bool moving_head,
-                                       double clearance, double required, bool stiffen_all) {
+                                       double clearance, double required) {
   if (clearance < required) {
     char line[160];
     if (clearance < 0.0) {
@@ -42,11 +42,11 @@ std::optional<Rejection> first_failure(const CheckReport& report, const CheckLim
     // The field's clearance is the collision term's business, with whatever the check broke.
     PenaltyTerms stiffen = report.valid ? PenaltyTerms::none() : violated_terms(report, limits);
     stiffen.collision = true;
-    return Rejection{line, stiffen_all ? PenaltyTerms{} : stiffen};
+    return Rejection{line, stiffen};
   }
   for (const std::string& failure : report.failures) {
     if (moving_head && failure.rfind("does not start at rest", 0) == 0) continue;
-    return Rejection{failure, stiffen_all ? PenaltyTerms{} : violated_terms(report, limits)};
+    return Rejection{failure, violated_terms(report, limits)};
   }
   return std::nullopt;
 }
@@ -129,14 +129,15 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   // The backend with retries; a result must keep the whole body clear in the ESDF and pass
   // the independent check (see replan.hpp).
   const auto optimise = [&](const OptimizationSeed& seed, int retries) {
+    RetryPolicy policy = params.retry;
+    policy.count = retries;
     RetriedOptimization run = optimize_with_retries(
-        settings.optimizer, field, seed, retries, params.retry_weight_factor, params.retry_sample_doublings,
+        settings.optimizer, field, seed, policy,
         [&](const OptimizationResult& optimum) {
           result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
           // The independent check, with the head position as the start.
           const CheckReport report = check_trajectory(world, optimum.trajectory, limits, head_position, request.goal);
-          return first_failure(report, limits, moving_head, result.min_clearance, request.min_field_clearance,
-                               params.retry_stiffens_all);
+          return first_failure(report, limits, moving_head, result.min_clearance, request.min_field_clearance);
         });
     iterations += run.iterations;
     return run;
@@ -192,7 +193,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   seed.tail.col(0) = request.goal;
   seed.points = resampled.intermediate_points;
   seed.durations = resampled.durations;
-  return finish(optimise(seed, params.retries), static_cast<int>(seed.durations.size()), backend_start);
+  return finish(optimise(seed, params.retry.count), static_cast<int>(seed.durations.size()), backend_start);
 }
 
 }  // namespace autotrans::planner

@@ -16,10 +16,10 @@
 // (retry_start: the first time from its own result, usually a near miss; after that from
 // the front end's seed, because a failed result can sit in a basin no heavier penalty
 // leaves, e.g. near-zero thrust with the tilt flipped in the gap family) with the weights
-// of the penalty terms whose limits the check found broken (`retry_stiffens_all`: every
-// collision and feasibility weight) multiplied by `retry_weight_factor` and, on the first
-// `retry_sample_doublings` retries, the quadrature samples per piece doubled (a violation
-// between samples shows on the finer grid), at most `retries` times; then the plan fails
+// of the penalty terms whose limits the check found broken (`RetryPolicy::stiffen_all`:
+// every collision and feasibility weight) multiplied by `weight_factor` and, on the first
+// `sample_doublings` retries, the quadrature samples per piece doubled (a violation
+// between samples shows on the finer grid), at most `count` times; then the plan fails
 // with the checker's first failure.
 #include <functional>
 #include <memory>
@@ -44,6 +44,23 @@ namespace autotrans::planner {
 
 enum class Backend { kLbfgs, kIpopt };
 const char* to_string(Backend backend);  // "lbfgs", "ipopt"
+
+// A subset of the optimiser's penalty terms (TrajectoryCostParams: collision and the five
+// feasibility terms); default all.
+struct PenaltyTerms {
+  bool collision = true, thrust = true, tilt = true, speed = true, acceleration = true, cable_taut = true;
+  static PenaltyTerms none() { return {false, false, false, false, false, false}; }
+  bool any() const { return collision || thrust || tilt || speed || acceleration || cable_taut; }
+};
+
+// How the L-BFGS backend retries after the independent check rejects its result
+// (config/planner.yaml `retries`; see Retries above).
+struct RetryPolicy {
+  int count = 4;                 // >= 0, restarts after a failed check
+  double weight_factor = 10.0;   // > 1, weight multiplier of the stiffened terms per restart
+  int sample_doublings = 1;      // >= 0, the first restarts that double samples_per_piece
+  bool stiffen_all = false;      // true: every term per restart, not only the broken ones
+};
 
 struct PlannerParams {
   // Search settings; the scenario-dependent fields (bounds, v_max, a_max, vehicle geometry,
@@ -92,11 +109,7 @@ struct PlannerParams {
   // No seed piece shorter than this (PieceAllocation::shortest_duration), s.
   double shortest_piece_duration = 0.25;
   double limit_fraction = 0.95;        // (0, 1], fraction of the limits planned for
-  int retries = 2;                     // >= 0, optimiser restarts after a failed check
-  double retry_weight_factor = 10.0;   // > 1, penalty weight multiplier per retry
-  int retry_sample_doublings = 1;      // >= 0, the first retries that double samples_per_piece
-  // false: a retry stiffens only the terms the check found broken; true: every term.
-  bool retry_stiffens_all = false;
+  RetryPolicy retry;                   // after a failed check (Retries above)
   double check_sample_step = 0.002;    // s, sampling of the independent check (spec: <= 2 ms)
   IpoptOptions ipopt;                  // the offline-checking backend (Backend::kIpopt)
   // Where Ipopt starts: the front end's seed (the same start as L-BFGS, for the time
@@ -170,14 +183,6 @@ MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarPara
 // front end's seed after that (see Retries above).
 const OptimizationSeed& retry_start(const OptimizationSeed& seed, const OptimizationResult& failed, int retry);
 
-// A subset of the optimiser's penalty terms (TrajectoryCostParams: collision and the five
-// feasibility terms); default all.
-struct PenaltyTerms {
-  bool collision = true, thrust = true, tilt = true, speed = true, acceleration = true, cable_taut = true;
-  static PenaltyTerms none() { return {false, false, false, false, false, false}; }
-  bool any() const { return collision || thrust || tilt || speed || acceleration || cable_taut; }
-};
-
 // The terms whose limits `report` shows broken against `limits` (with its tolerance): a
 // body's clearance below 0 -> collision, thrust outside [f_min, f_max] -> thrust, and so
 // on. All terms when the extremes show none (a failure they do not tell: start or goal
@@ -187,7 +192,8 @@ PenaltyTerms violated_terms(const CheckReport& report, const CheckLimits& limits
 // Multiplies the weights of `terms` by factor: one retry step.
 void scale_penalties(TrajectoryCostParams& cost, double factor, const PenaltyTerms& terms = {});
 
-// Why an optimised trajectory was not accepted, and which terms the next retry stiffens.
+// Why an optimised trajectory was not accepted, and the terms it broke (the next retry
+// stiffens them).
 struct Rejection {
   std::string reason;
   PenaltyTerms stiffen;
@@ -195,10 +201,11 @@ struct Rejection {
 
 // The L-BFGS backend with its retries (see Retries above), shared by Planner::plan and
 // replanning: optimises from `seed`; `judge` says why a result is not acceptable and which
-// terms to stiffen (nullopt: accepted); up to `retries` restarts, each with those terms'
-// weights x weight_factor (cumulative), the quadrature samples doubled on the first
-// `sample_doublings` of them, and retry_start's start point. An optimiser exception
-// (e.g. a singular MINCO system at extreme times) ends the run with its message.
+// terms it broke (nullopt: accepted); up to `policy.count` restarts, each with those terms'
+// weights (every term with `stiffen_all`) x weight_factor, cumulative, the quadrature
+// samples doubled on the first `sample_doublings` of them, and retry_start's start point.
+// An optimiser exception (e.g. a singular MINCO system at extreme times) ends the run with
+// its message.
 struct RetriedOptimization {
   OptimizationResult result;           // the last result
   std::optional<std::string> failure;  // why the last result was not accepted
@@ -207,8 +214,7 @@ struct RetriedOptimization {
   int evaluations = 0;
 };
 RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, const ClearanceField& field,
-                                          const OptimizationSeed& seed, int retries, double weight_factor,
-                                          int sample_doublings,
+                                          const OptimizationSeed& seed, const RetryPolicy& policy,
                                           const std::function<std::optional<Rejection>(const OptimizationResult&)>& judge);
 
 class Planner {
