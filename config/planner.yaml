@@ -38,7 +38,8 @@ pieces:                       # MINCO pieces of the seed: short near solids, lon
                               # a piece that short needs thrust ~ snap ~ d/T^4 the optimiser cannot undo
                               # (about sqrt(l/g) = 0.26 s, the cable's pendulum time)
 cost:                         # the optimiser's cost (paper eq. (23))
-  samples_per_piece: 12       # K trapezoid intervals per piece (doubled on every retry)
+  samples_per_piece: 12       # K trapezoid intervals per piece (doubled on the first retries)
+  threads: 1                  # threads evaluating the pieces' quadratures; the same bits for any count
   energy_weight: 1.0          # snap energy weight, 1 (energy in m^2/s^7)
   time_weight: 100.0          # rho_T, cost per second of duration
   safety_margin: 0.1          # clearance demanded beyond each bubble, m

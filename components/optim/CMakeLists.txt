@@ -1,12 +1,14 @@
 # Unconstrained smooth(-ish) minimisation: limited-memory BFGS with a Lewis-Overton
-# weak-Wolfe line search. Eigen only; no DDS, no logging.
-add_library(autotrans_optim STATIC src/lbfgs.cpp)
+# weak-Wolfe line search, and a small thread team for loops inside one cost evaluation.
+# Eigen and the standard library only; no DDS, no logging.
+add_library(autotrans_optim STATIC src/lbfgs.cpp src/parallel_for.cpp)
+find_package(Threads REQUIRED)
 target_include_directories(autotrans_optim PUBLIC include)
-target_link_libraries(autotrans_optim PUBLIC Eigen3::Eigen)
+target_link_libraries(autotrans_optim PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(autotrans_optim PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(optim_unit_tests
-  SOURCES tests/lbfgs_test.cpp
+  SOURCES tests/lbfgs_test.cpp tests/parallel_for_test.cpp
   LIBS autotrans_optim)
 
 # The same sources built with Eigen's allocation guard and assertions on: proves that

@@ -24,7 +24,8 @@ autotrans_unit_test(trajectory_optimizer_alloc_tests
           ${_planner}/flatness/src/attitude.cpp ${_planner}/flatness/src/penalties.cpp
           ${_planner}/frontend/src/whole_body_bubbles.cpp ${_planner}/trajectory/src/trajectory.cpp
           ${CMAKE_SOURCE_DIR}/components/optim/src/lbfgs.cpp
-  LIBS Eigen3::Eigen)
+          ${CMAKE_SOURCE_DIR}/components/optim/src/parallel_for.cpp
+  LIBS Eigen3::Eigen Threads::Threads)
 if(TARGET trajectory_optimizer_alloc_tests)
   target_include_directories(trajectory_optimizer_alloc_tests PRIVATE include
     ${_planner}/minco/include ${_planner}/flatness/include ${_planner}/frontend/include

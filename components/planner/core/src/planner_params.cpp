@@ -84,6 +84,7 @@ void fill(const runtime::Params& p, PlannerParams& out) {
 
   TrajectoryCostParams& c = out.optimizer.cost;
   c.samples_per_piece = integer(p, "cost.samples_per_piece");
+  c.threads = integer(p, "cost.threads");
   c.energy_weight = p.number("cost.energy_weight");
   c.time_weight = p.number("cost.time_weight");
   c.safety_margin = p.number("cost.safety_margin");
@@ -171,6 +172,7 @@ runtime::ParamSchema PlannerParams::schema() {
       .integer("pieces.max", 40, 1, 10000, "most MINCO pieces")
       .number("pieces.shortest_duration", 0.25, 0.0, 100.0, "no seed piece is shorter, s")
       .integer("cost.samples_per_piece", 12, 1, 1000, "quadrature intervals K per piece")
+      .integer("cost.threads", 1, 1, 64, "threads evaluating the pieces' quadratures (same results for any count)")
       .number("cost.energy_weight", 1.0, 0.0, kBig, "weight of the snap energy, 1")
       .number("cost.time_weight", 100.0, 0.0, kBig, "rho_T, cost per second of duration")
       .number("cost.safety_margin", 0.1, 0.0, 10.0, "optimiser clearance beyond each bubble, m")

@@ -37,6 +37,7 @@ void TrajectoryCostParams::validate() const {
           "finite and > 0");
   require(std::isfinite(cable_bubble_radius) && cable_bubble_radius > 0.0, "cable_bubble_radius",
           "finite and > 0");
+  require(threads >= 1 && threads <= 64, "threads", "in [1, 64]");
   system.validate();
   limits.validate();
   feasibility.validate();
@@ -58,6 +59,7 @@ TrajectoryCost::TrajectoryCost(const TrajectoryCostParams& params, const Clearan
                   : std::numeric_limits<double>::infinity();
     bubbles_.push_back({bubble, required, skip_above});
   }
+  if (params.threads > 1) workers_ = std::make_unique<optim::ParallelFor>(params.threads);
 }
 
 void TrajectoryCost::set_boundary(const BoundaryState& head, const BoundaryState& tail,
@@ -67,6 +69,8 @@ void TrajectoryCost::set_boundary(const BoundaryState& head, const BoundaryState
   durations_.setOnes(pieces);
   cost_by_coefficients_.setZero(kN * pieces, 3);
   cost_by_durations_.setZero(pieces);
+  collision_by_piece_.setZero(pieces);
+  feasibility_by_piece_.setZero(pieces);
   total_by_points_.setZero(3, pieces - 1);
   total_by_durations_.setZero(pieces);
 }
@@ -121,48 +125,63 @@ double TrajectoryCost::operator()(const Eigen::VectorXd& x, Eigen::VectorXd& gra
 // and dz_r(t)/dt = z_{r+1}(t), so
 //   dP_i/dT_i = sum_j w_j [ g / K + h_i (j / K) sum_r g_r . z_{r+1}(t_j) ].
 void TrajectoryCost::accumulate_penalties() {
+  auto piece = [this](int i) { accumulate_piece(i); };
+  if (workers_) {
+    workers_->run(pieces(), piece);
+  } else {
+    for (int i = 0; i < pieces(); ++i) piece(i);
+  }
+  for (int i = 0; i < pieces(); ++i) {
+    breakdown_.collision += collision_by_piece_(i);
+    breakdown_.feasibility += feasibility_by_piece_(i);
+  }
+}
+
+void TrajectoryCost::accumulate_piece(int i) {
   const int samples = params_.samples_per_piece;
   Eigen::Vector3d z[kOrders + 1];
   Eigen::Vector3d grad[kOrders];
   PolynomialBasis basis[kOrders + 1];
-  for (int i = 0; i < pieces(); ++i) {
-    // Fixed-size copies: the products below then run on 8 x 3 blocks at compile-time size.
-    const Eigen::Matrix<double, kN, 3> coefficients = minco_.coefficients().middleRows<kN>(kN * i);
-    Eigen::Matrix<double, kN, 3> cost_by_piece = Eigen::Matrix<double, kN, 3>::Zero();
-    const double step = durations_(i) / samples;
-    for (int j = 0; j <= samples; ++j) {
-      const double trapezoid = (j == 0 || j == samples) ? 0.5 : 1.0;
-      const double fraction = double(j) / samples;
-      const double t = fraction * durations_(i);
-      Minco::bases(t, kOrders + 1, basis);
-      for (int r = 0; r < kOrders; ++r) z[r].noalias() = coefficients.transpose() * basis[r];
-      for (int r = 0; r < kOrders; ++r) grad[r].setZero();
-      double collision = 0.0;
-      const double g = sample_penalty(z, grad, collision);
-      const double weight = trapezoid * step;
-      breakdown_.collision += weight * collision;
-      breakdown_.feasibility += weight * (g - collision);
+  // Fixed-size copies: the products below then run on 8 x 3 blocks at compile-time size.
+  const Eigen::Matrix<double, kN, 3> coefficients = minco_.coefficients().middleRows<kN>(kN * i);
+  Eigen::Matrix<double, kN, 3> cost_by_piece = Eigen::Matrix<double, kN, 3>::Zero();
+  const double step = durations_(i) / samples;
+  double collision_total = 0.0, feasibility_total = 0.0, by_duration = 0.0;
+  for (int j = 0; j <= samples; ++j) {
+    const double trapezoid = (j == 0 || j == samples) ? 0.5 : 1.0;
+    const double fraction = double(j) / samples;
+    const double t = fraction * durations_(i);
+    Minco::bases(t, kOrders + 1, basis);
+    for (int r = 0; r < kOrders; ++r) z[r].noalias() = coefficients.transpose() * basis[r];
+    for (int r = 0; r < kOrders; ++r) grad[r].setZero();
+    double collision = 0.0;
+    const double g = sample_penalty(z, grad, collision);
+    const double weight = trapezoid * step;
+    collision_total += weight * collision;
+    feasibility_total += weight * (g - collision);
 
-      // Most samples have no active penalty in some (often all) orders; a zero dg/dz_r
-      // adds exactly nothing below, so it is skipped (crackle z_5 is read only for snap).
-      double rate = 0.0;  // dg/dt at fixed coefficients
-      for (int r = 0; r < kOrders; ++r) {
-        if (grad[r].isZero(0.0)) continue;
-        if (r + 1 == kOrders) z[kOrders].noalias() = coefficients.transpose() * basis[kOrders];
-        cost_by_piece.noalias() += (weight * basis[r]) * grad[r].transpose();
-        rate += grad[r].dot(z[r + 1]);
-      }
-      cost_by_durations_(i) += trapezoid * (g / samples + step * fraction * rate);
+    // Most samples have no active penalty in some (often all) orders; a zero dg/dz_r
+    // adds exactly nothing below, so it is skipped (crackle z_5 is read only for snap).
+    double rate = 0.0;  // dg/dt at fixed coefficients
+    for (int r = 0; r < kOrders; ++r) {
+      if (grad[r].isZero(0.0)) continue;
+      if (r + 1 == kOrders) z[kOrders].noalias() = coefficients.transpose() * basis[kOrders];
+      cost_by_piece.noalias() += (weight * basis[r]) * grad[r].transpose();
+      rate += grad[r].dot(z[r + 1]);
     }
-    cost_by_coefficients_.middleRows<kN>(kN * i) += cost_by_piece;
+    by_duration += trapezoid * (g / samples + step * fraction * rate);
   }
+  cost_by_coefficients_.middleRows<kN>(kN * i) += cost_by_piece;
+  cost_by_durations_(i) += by_duration;
+  collision_by_piece_(i) = collision_total;
+  feasibility_by_piece_(i) = feasibility_total;
 }
 
 // g(z) = collision.weight * sum_b phi(required_b - E(c_b)) + feasibility(z), with
 // c_b = x_L - d_b rho(a_L). dc_b/dx_L = I and dc_b/da_L = (d_b / l) J_l, J_l =
 // FlatnessMap::cable_point_jacobian(a_L, 1) (symmetric: l (I - u u^T) / |a_L + g e_z|).
 double TrajectoryCost::sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d* grad,
-                                      double& collision) {
+                                      double& collision) const {
   const FlatnessMap& map = feasibility_.flatness();
   const Eigen::Vector3d rho = map.cable_direction(z[2]);
   const double inverse_length = 1.0 / params_.system.cable_length;

@@ -10,10 +10,15 @@
 namespace autotrans::planner {
 namespace {
 
-TEST(TrajectoryCostAllocation, CostAndGradientAllocateNothing) {
+// Eigen's flag is one process-wide switch, so with threads = 2 it also covers the pieces
+// the helper thread evaluates.
+class TrajectoryCostAllocation : public ::testing::TestWithParam<int> {};
+
+TEST_P(TrajectoryCostAllocation, CostAndGradientAllocateNothing) {
   const OptimizationSeed seed = test::random_seed(5, 11);
   const test::BallField field = test::balls_near_path(seed, 8, 11);
   TrajectoryCostParams params;
+  params.threads = GetParam();
   params.limits.max_speed = 1.0;  // some penalties active
   TrajectoryCost cost(params, field);
   cost.set_boundary(seed.head, seed.tail, 5);
@@ -30,6 +35,8 @@ TEST(TrajectoryCostAllocation, CostAndGradientAllocateNothing) {
   EXPECT_GT(sink, 0.0);
   EXPECT_GT(cost.breakdown().collision + cost.breakdown().feasibility, 0.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Threads, TrajectoryCostAllocation, ::testing::Values(1, 2));
 
 }  // namespace
 }  // namespace autotrans::planner

@@ -156,6 +156,43 @@ TEST(TrajectoryCostGradient, SkippingProvablyClearBubblesIsExact) {
   EXPECT_LT(10 * skipping.queries, 9 * every.queries);  // at least a tenth saved (26 % measured)
 }
 
+// Spreading the pieces over threads changes nothing: every term, the total and the
+// gradient are the same bits with 1, 2 and 3 threads (each piece writes only its own
+// rows; the totals are summed in piece order).
+TEST(TrajectoryCostGradient, ThreadsGiveTheSameBits) {
+  const scenario::Scenario problem = three_boxes();
+  const scenario::World world(problem);
+  const Esdf esdf(world, problem.bounds.min, problem.bounds.max, EsdfParams{0.1, 3.0});
+  const ClearanceFieldRef<Esdf> field(esdf);
+  TrajectoryCostParams params = active_params();
+  TrajectoryCostParams two = params, three = params;
+  two.threads = 2;
+  three.threads = 3;
+  for (int pieces : {1, 3, 7, 12}) {
+    const OptimizationSeed seed = random_seed(pieces, 700 + pieces);
+    TrajectoryCost one_thread(params, field), two_threads(two, field), three_threads(three, field);
+    for (TrajectoryCost* cost : {&one_thread, &two_threads, &three_threads}) {
+      cost->set_boundary(seed.head, seed.tail, pieces);
+    }
+    Eigen::VectorXd x, reference, gradient;
+    one_thread.pack(seed.points, seed.durations, x);
+    for (int repeat = 0; repeat < 50; ++repeat) {
+      x(repeat % x.size()) += 1e-3;  // new coefficients every time
+      const double value = one_thread(x, reference);
+      for (TrajectoryCost* cost : {&two_threads, &three_threads}) {
+        ASSERT_EQ((*cost)(x, gradient), value) << "M = " << pieces << ", repeat " << repeat;
+        ASSERT_EQ(cost->breakdown().collision, one_thread.breakdown().collision);
+        ASSERT_EQ(cost->breakdown().feasibility, one_thread.breakdown().feasibility);
+        ASSERT_EQ((gradient - reference).cwiseAbs().maxCoeff(), 0.0) << "M = " << pieces;
+      }
+    }
+    EXPECT_GT(one_thread.breakdown().collision, 0.0) << "M = " << pieces;
+    EXPECT_GT(one_thread.breakdown().feasibility, 0.0) << "M = " << pieces;
+  }
+  params.threads = 0;
+  EXPECT_THROW(TrajectoryCost(params, field), std::invalid_argument);
+}
+
 // The same with the ESDF of boxes (trilinear interpolant, C0 gradient across voxel faces:
 // a difference step of 1e-6 m rarely straddles a face; the seeds are fixed).
 TEST(TrajectoryCostGradient, FullCostWithAnEsdfOfBoxesMatchesCentralDifferences) {

@@ -40,11 +40,18 @@
 // which needs the crackle z_5 for the snap-dependent thrust); Minco::propagate_gradient maps
 // (dJ/dc, dJ/dT) to (dJ/dq, dJ/dT), and dJ/dtau_i = dJ/dT_i dT_i/dtau_i.
 //
+// Threads (params.threads > 1): the pieces' quadratures are spread over a ParallelFor
+// team; each piece writes only its own rows and totals, which are summed in piece order,
+// so cost and gradient are the same bits for every thread count (tested).
+//
 // operator() allocates nothing once set_boundary() has sized the workspaces.
 #include <Eigen/Core>
 
 #include <limits>
+#include <memory>
 #include <vector>
+
+#include "autotrans/optim/parallel_for.hpp"
 
 #include "autotrans/planner/flatness.hpp"
 #include "autotrans/planner/minco.hpp"
@@ -53,7 +60,8 @@
 
 namespace autotrans::planner {
 
-// Signed clearance to the nearest solid, m (> 0 free), and its gradient.
+// Signed clearance to the nearest solid, m (> 0 free), and its gradient. distance() must
+// be safe to call from several threads at once (TrajectoryCostParams::threads).
 class ClearanceField {
  public:
   virtual ~ClearanceField() = default;
@@ -98,6 +106,7 @@ struct TrajectoryCostParams {
   FeasibilityLimits limits;          // limits the penalties enforce
   FeasibilityWeights feasibility{{1.0e4, 0.1}, {1.0e4, 0.01}, {1.0e4, 0.05}, {1.0e4, 0.05},
                                  {1.0e4, 0.05}};
+  int threads = 1;                   // threads evaluating the pieces' quadratures, 1..64
   // Throws std::invalid_argument naming the field ("TrajectoryCostParams.time_weight").
   void validate() const;
 };
@@ -138,9 +147,11 @@ class TrajectoryCost {
 
  private:
   // Penalty g at one sample; adds dg/dz_r (r = 0..4) to grad[r].
-  double sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d* grad, double& collision);
+  double sample_penalty(const Eigen::Vector3d* z, Eigen::Vector3d* grad, double& collision) const;
   // Adds the quadrature of g over every piece to cost_by_coefficients_/cost_by_durations_.
   void accumulate_penalties();
+  // The same for piece i alone: writes its rows, its duration entry and its totals only.
+  void accumulate_piece(int i);
 
   struct Bubble {
     WholeBodyBubbles::Bubble shape;  // distance along the cable from the payload, radius (m)
@@ -158,6 +169,9 @@ class TrajectoryCost {
   Eigen::VectorXd durations_;
   Eigen::MatrixX3d cost_by_coefficients_;
   Eigen::VectorXd cost_by_durations_;
+  Eigen::VectorXd collision_by_piece_;    // weighted collision quadrature of each piece
+  Eigen::VectorXd feasibility_by_piece_;  // weighted feasibility quadrature of each piece
+  std::unique_ptr<optim::ParallelFor> workers_;  // null with one thread
   Eigen::Matrix3Xd total_by_points_;
   Eigen::VectorXd total_by_durations_;
   CostBreakdown breakdown_;
