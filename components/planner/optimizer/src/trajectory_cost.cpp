@@ -146,7 +146,8 @@ void TrajectoryCost::accumulate_piece(int i) {
   const Eigen::Matrix<double, kN, 3> coefficients = minco_.coefficients().middleRows<kN>(kN * i);
   Eigen::Matrix<double, kN, 3> cost_by_piece = Eigen::Matrix<double, kN, 3>::Zero();
   const double step = durations_(i) / samples;
-  double collision_total = 0.0, feasibility_total = 0.0, by_duration = 0.0;
+  double collision_total = 0.0, feasibility_total = 0.0;
+  double& by_duration = cost_by_durations_(i);
   for (int j = 0; j <= samples; ++j) {
     const double trapezoid = (j == 0 || j == samples) ? 0.5 : 1.0;
     const double fraction = double(j) / samples;
@@ -172,7 +173,6 @@ void TrajectoryCost::accumulate_piece(int i) {
     by_duration += trapezoid * (g / samples + step * fraction * rate);
   }
   cost_by_coefficients_.middleRows<kN>(kN * i) += cost_by_piece;
-  cost_by_durations_(i) += by_duration;
   collision_by_piece_(i) = collision_total;
   feasibility_by_piece_(i) = feasibility_total;
 }
