@@ -65,20 +65,33 @@ struct FactorView {
 // contiguous columns) are solved at once: they are independent, so interleaving them hides
 // the latency of each column's serial recurrence.
 template <int C>
-void solve_columns(const FactorView& lu, double* const* x) {
+void solve_columns(const FactorView& lu, double* const* columns) {
   const int width = lu.lower + lu.upper;
+  // The columns never alias each other or the factors; saying so lets the compiler keep
+  // x[c][k] in a register across the row updates (the same operations, the same bits).
+  double* __restrict x[C];
+  for (int c = 0; c < C; ++c) x[c] = columns[c];
+  const double* __restrict data = lu.data;
   for (int k = 0; k < lu.n; ++k) {  // y = L^{-1} P^T b, replaying the elimination
-    for (int c = 0; c < C; ++c) std::swap(x[c][k], x[c][lu.pivots[k]]);
-    for (int i = k + 1; i <= std::min(lu.n - 1, k + lu.lower); ++i) {
-      const double l = lu.at(i, k);
-      for (int c = 0; c < C; ++c) x[c][i] -= l * x[c][k];
+    const int pivot = lu.pivots[k];
+    double xk[C];
+    for (int c = 0; c < C; ++c) {
+      xk[c] = x[c][pivot];
+      x[c][pivot] = x[c][k];
+      x[c][k] = xk[c];
+    }
+    const int last = std::min(lu.n - 1, k + lu.lower);
+    for (int i = k + 1; i <= last; ++i) {
+      const double l = data[static_cast<std::size_t>(i) * lu.stride + lu.lower + (k - i)];
+      for (int c = 0; c < C; ++c) x[c][i] -= l * xk[c];
     }
   }
   for (int k = lu.n - 1; k >= 0; --k) {  // x = U^{-1} y
-    const double* row = lu.row(k);
+    const double* __restrict row = data + static_cast<std::size_t>(k) * lu.stride + lu.lower;
     double sum[C];
     for (int c = 0; c < C; ++c) sum[c] = x[c][k];
-    for (int j = 1; j <= std::min(lu.n - 1 - k, width); ++j) {
+    const int last = std::min(lu.n - 1 - k, width);
+    for (int j = 1; j <= last; ++j) {
       for (int c = 0; c < C; ++c) sum[c] -= row[j] * x[c][k + j];
     }
     for (int c = 0; c < C; ++c) x[c][k] = sum[c] / row[0];
@@ -88,25 +101,32 @@ void solve_columns(const FactorView& lu, double* const* x) {
 // A^T = U^T L_{n-1}^T P_{n-1} ... L_0^T P_0: solve U^T w = g, then apply P_k L_k^{-T} for
 // k = n-1 down to 0.
 template <int C>
-void solve_transposed_columns(const FactorView& lu, double* const* x) {
+void solve_transposed_columns(const FactorView& lu, double* const* columns) {
   const int width = lu.lower + lu.upper;
+  double* __restrict x[C];  // as in solve_columns
+  for (int c = 0; c < C; ++c) x[c] = columns[c];
+  const double* __restrict data = lu.data;
   for (int k = 0; k < lu.n; ++k) {  // U^T w = g, column-oriented: row k of U is contiguous
-    const double* row = lu.row(k);
-    for (int c = 0; c < C; ++c) x[c][k] /= row[0];
-    for (int j = 1; j <= std::min(lu.n - 1 - k, width); ++j) {
-      for (int c = 0; c < C; ++c) x[c][k + j] -= row[j] * x[c][k];
+    const double* __restrict row = data + static_cast<std::size_t>(k) * lu.stride + lu.lower;
+    double xk[C];
+    for (int c = 0; c < C; ++c) x[c][k] = xk[c] = x[c][k] / row[0];
+    const int last = std::min(lu.n - 1 - k, width);
+    for (int j = 1; j <= last; ++j) {
+      for (int c = 0; c < C; ++c) x[c][k + j] -= row[j] * xk[c];
     }
   }
   for (int k = lu.n - 1; k >= 0; --k) {
     double sum[C];
     for (int c = 0; c < C; ++c) sum[c] = x[c][k];
-    for (int i = k + 1; i <= std::min(lu.n - 1, k + lu.lower); ++i) {
-      const double l = lu.at(i, k);
+    const int last = std::min(lu.n - 1, k + lu.lower);
+    for (int i = k + 1; i <= last; ++i) {
+      const double l = data[static_cast<std::size_t>(i) * lu.stride + lu.lower + (k - i)];
       for (int c = 0; c < C; ++c) sum[c] -= l * x[c][i];
     }
+    const int pivot = lu.pivots[k];
     for (int c = 0; c < C; ++c) {
-      x[c][k] = sum[c];
-      std::swap(x[c][k], x[c][lu.pivots[k]]);
+      x[c][k] = x[c][pivot];
+      x[c][pivot] = sum[c];
     }
   }
 }
