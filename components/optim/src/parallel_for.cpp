@@ -51,8 +51,15 @@ void ParallelFor::dispatch(int count, Trampoline trampoline, void* body) {
   generation_.fetch_add(1, std::memory_order_release);
   generation_.notify_all();
   take_indices();
-  // Acquire: every helper's writes are visible once it has checked out.
-  while (busy_helpers_.load(std::memory_order_acquire) != 0) cpu_relax();
+  // Acquire: every helper's writes are visible once it has checked out. A helper that is
+  // not running (more threads than free cores) needs the core: yield after a while.
+  for (long spins = 0; busy_helpers_.load(std::memory_order_acquire) != 0; ++spins) {
+    if (spins < 4096) {
+      cpu_relax();
+    } else {
+      std::this_thread::yield();
+    }
+  }
 }
 
 void ParallelFor::take_indices() {
