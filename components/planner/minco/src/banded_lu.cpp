@@ -54,7 +54,7 @@ namespace {
 struct FactorView {
   int n, lower, upper;
   std::size_t stride;
-  const double* data;
+  const double* __restrict data;  // the factors; no right-hand column overlaps them
   const int* pivots;
   const double* row(int k) const { return data + static_cast<std::size_t>(k) * stride + lower; }
   double at(int i, int k) const { return row(i)[k - i]; }
@@ -67,11 +67,11 @@ struct FactorView {
 template <int C>
 void solve_columns(const FactorView& lu, double* const* columns) {
   const int width = lu.lower + lu.upper;
-  // The columns never alias each other or the factors; saying so lets the compiler keep
-  // x[c][k] in a register across the row updates (the same operations, the same bits).
+  // The columns never alias each other or the factors (FactorView::data); saying so lets
+  // the compiler keep x[c][k] in a register across the row updates (the same operations,
+  // the same bits).
   double* __restrict x[C];
   for (int c = 0; c < C; ++c) x[c] = columns[c];
-  const double* __restrict data = lu.data;
   for (int k = 0; k < lu.n; ++k) {  // y = L^{-1} P^T b, replaying the elimination
     const int pivot = lu.pivots[k];
     double xk[C];
@@ -82,12 +82,12 @@ void solve_columns(const FactorView& lu, double* const* columns) {
     }
     const int last = std::min(lu.n - 1, k + lu.lower);
     for (int i = k + 1; i <= last; ++i) {
-      const double l = data[static_cast<std::size_t>(i) * lu.stride + lu.lower + (k - i)];
+      const double l = lu.at(i, k);
       for (int c = 0; c < C; ++c) x[c][i] -= l * xk[c];
     }
   }
   for (int k = lu.n - 1; k >= 0; --k) {  // x = U^{-1} y
-    const double* __restrict row = data + static_cast<std::size_t>(k) * lu.stride + lu.lower;
+    const double* row = lu.row(k);
     double sum[C];
     for (int c = 0; c < C; ++c) sum[c] = x[c][k];
     const int last = std::min(lu.n - 1 - k, width);
@@ -105,9 +105,8 @@ void solve_transposed_columns(const FactorView& lu, double* const* columns) {
   const int width = lu.lower + lu.upper;
   double* __restrict x[C];  // as in solve_columns
   for (int c = 0; c < C; ++c) x[c] = columns[c];
-  const double* __restrict data = lu.data;
   for (int k = 0; k < lu.n; ++k) {  // U^T w = g, column-oriented: row k of U is contiguous
-    const double* __restrict row = data + static_cast<std::size_t>(k) * lu.stride + lu.lower;
+    const double* row = lu.row(k);
     double xk[C];
     for (int c = 0; c < C; ++c) x[c][k] = xk[c] = x[c][k] / row[0];
     const int last = std::min(lu.n - 1 - k, width);
@@ -120,7 +119,7 @@ void solve_transposed_columns(const FactorView& lu, double* const* columns) {
     for (int c = 0; c < C; ++c) sum[c] = x[c][k];
     const int last = std::min(lu.n - 1, k + lu.lower);
     for (int i = k + 1; i <= last; ++i) {
-      const double l = data[static_cast<std::size_t>(i) * lu.stride + lu.lower + (k - i)];
+      const double l = lu.at(i, k);
       for (int c = 0; c < C; ++c) sum[c] -= l * x[c][i];
     }
     const int pivot = lu.pivots[k];

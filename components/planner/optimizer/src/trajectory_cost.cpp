@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "autotrans/optim/parallel_for.hpp"
 #include "autotrans/planner/virtual_time.hpp"
 #include "autotrans/planner/whole_body_bubbles.hpp"
 
@@ -61,6 +62,8 @@ TrajectoryCost::TrajectoryCost(const TrajectoryCostParams& params, const Clearan
   }
   if (params.threads > 1) workers_ = std::make_unique<optim::ParallelFor>(params.threads);
 }
+
+TrajectoryCost::~TrajectoryCost() = default;
 
 void TrajectoryCost::set_boundary(const BoundaryState& head, const BoundaryState& tail,
                                   int pieces) {

@@ -51,12 +51,14 @@
 #include <memory>
 #include <vector>
 
-#include "autotrans/optim/parallel_for.hpp"
-
 #include "autotrans/planner/flatness.hpp"
 #include "autotrans/planner/minco.hpp"
 #include "autotrans/planner/penalties.hpp"
 #include "autotrans/planner/whole_body_bubbles.hpp"
+
+namespace autotrans::optim {
+class ParallelFor;  // optim/parallel_for.hpp: only the cost's source needs the threads
+}  // namespace autotrans::optim
 
 namespace autotrans::planner {
 
@@ -124,6 +126,9 @@ class TrajectoryCost {
  public:
   // Keeps a reference to `field`, which must outlive the cost. Validates params.
   TrajectoryCost(const TrajectoryCostParams& params, const ClearanceField& field);
+  ~TrajectoryCost();  // stops the helper threads, if any
+  TrajectoryCost(const TrajectoryCost&) = delete;
+  TrajectoryCost& operator=(const TrajectoryCost&) = delete;
 
   // Head and tail states (columns position, velocity, acceleration, jerk) and the piece
   // count M >= 1; sizes the workspaces (allocates).
