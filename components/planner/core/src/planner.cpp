@@ -356,10 +356,10 @@ PlanOutcome Planner::plan(Backend backend) {
   const auto solve_ipopt = [&](const OptimizationSeed& start_point) -> PlanOutcome& {
     file.stats["pieces"] = pieces;
     // Ipopt's own time (from the seed: with the seed's resampling, as for L-BFGS).
-    const Clock::time_point ipopt_start = ipopt_from_seed ? backend_start : Clock::now();
+    const Clock::time_point ipopt_timer = ipopt_from_seed ? backend_start : Clock::now();
     const std::optional<std::string> failure =
         solve_offline(world_, *esdf_, params_.ipopt, params_.ipopt_samples_per_piece, start_point, cost, check_limits, outcome);
-    file.stats["time_ms.backend"] = milliseconds_since(ipopt_start) - file.stats["time_ms.check"];
+    file.stats["time_ms.backend"] = milliseconds_since(ipopt_timer) - file.stats["time_ms.check"];
     if (failure) return fail(*failure);
     file.status = "ok";
     file.stats["time_ms.total"] = milliseconds_since(start);

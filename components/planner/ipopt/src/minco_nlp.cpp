@@ -37,6 +37,7 @@ MincoNlp::MincoNlp(const IpoptProblem& problem)
   chord_centres_.resize(centres);
   chord_distances_.resize(centres);
   chord_by_centre_.resize(centres);
+  centre_by_acceleration_.resize(centres);
   chord_jacobians_.resize(3 * static_cast<Eigen::Index>(centres), variables());
 }
 
@@ -125,7 +126,9 @@ void MincoNlp::evaluate_sample(int sample, const Eigen::Matrix<double, 3, 6>& de
     if (!gradients) continue;
     SampleGradient& g = gradients[kLimitConstraints + b];
     g.col(0) = -by_centre;
-    g.col(2) = -flatness_.cable_point_jacobian(d.acceleration, fraction).transpose() * by_centre;
+    const Eigen::Matrix3d& by_acceleration = centre_by_acceleration_[k] =
+        flatness_.cable_point_jacobian(d.acceleration, fraction);
+    g.col(2) = -by_acceleration.transpose() * by_centre;
   }
   if (!gradients) return;
 
@@ -155,14 +158,14 @@ void MincoNlp::record_centre_jacobian(int sample, int piece, double tau, const E
     // centre = x_L - s l rho(a_L): d centre / d z_0 = I, d centre / d z_2 = E (cable point
     // Jacobian), so d centre_r / d C_{j, a} = beta_0,j delta_ra + beta_2,j E_ra, and through
     // t = tau T_i, d centre / d T_i = tau (z_1 + E z_3).
-    const Eigen::Matrix3d by_acceleration = flatness_.cable_point_jacobian(z.col(2), bubbles_[b].cable_fraction);
+    const Eigen::Index k = static_cast<Eigen::Index>(sample) * static_cast<Eigen::Index>(bubbles_.size()) +
+                           static_cast<Eigen::Index>(b);
+    const Eigen::Matrix3d& by_acceleration = centre_by_acceleration_[static_cast<std::size_t>(k)];
     Eigen::Matrix<double, 3, 24> by_coefficients;
     for (int row = 0; row < 8; ++row) {
       by_coefficients.middleCols<3>(3 * row) =
           basis(row, 0) * Eigen::Matrix3d::Identity() + basis(row, 2) * by_acceleration;
     }
-    const Eigen::Index k = static_cast<Eigen::Index>(sample) * static_cast<Eigen::Index>(bubbles_.size()) +
-                           static_cast<Eigen::Index>(b);
     auto jacobian = chord_jacobians_.middleRows(3 * k, 3);
     jacobian.noalias() = by_coefficients * piece_sensitivity;
     jacobian.col(3 * (pieces_ - 1) + piece) += tau * (z.col(1) + by_acceleration * z.col(3));

@@ -69,14 +69,16 @@ class MincoNlp {
   void update_sensitivity();
   // Constraint values of sample `sample` into values[0..P), and their gradients if given;
   // records its bubble centres, distances and distance gradients for the chords
-  // (chord_centres_ / chord_distances_ / chord_by_centre_ at sample B + b).
+  // (chord_centres_ / chord_distances_ / chord_by_centre_ at sample B + b), and with
+  // gradients each centre's Jacobian by the payload acceleration (centre_by_acceleration_).
   void evaluate_sample(int sample, const Eigen::Matrix<double, 3, 6>& derivatives, double* values,
                        SampleGradient* gradients);
   // p_i^(k)(t), k = 0..5, as columns.
   Eigen::Matrix<double, 3, 6> sample_derivatives(int piece, double t) const;
   double sample_tau(int sample) const { return (sample + 0.5) / samples_per_piece_; }
   // Each bubble centre's 3 x n Jacobian d centre / dx at sample `sample` (piece, tau, the
-  // basis beta_0..beta_4 and derivatives z there) into chord_jacobians_ (rows 3 (k B + b)).
+  // basis beta_0..beta_4 and derivatives z there) into chord_jacobians_ (rows 3 (k B + b)),
+  // after evaluate_sample with gradients has recorded that sample's centre_by_acceleration_.
   void record_centre_jacobian(int sample, int piece, double tau, const Eigen::Matrix<double, 8, 5>& basis,
                               const Eigen::Matrix<double, 3, 6>& z);
   // Chord constraint values into values[0..chords()), from the centres and distances the
@@ -110,6 +112,7 @@ class MincoNlp {
   std::vector<Eigen::Vector3d> chord_centres_;
   std::vector<double> chord_distances_;
   std::vector<Eigen::Vector3d> chord_by_centre_;
+  std::vector<Eigen::Matrix3d> centre_by_acceleration_;  // FlatnessMap::cable_point_jacobian
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> chord_jacobians_;
 };
 
