@@ -37,8 +37,17 @@ int main(int argc, char** argv) {
   type.register_type(participant);
   auto* topic = participant->create_topic(topic_name, type.get_type_name(), TOPIC_QOS_DEFAULT);
   auto* publisher = participant->create_publisher(PUBLISHER_QOS_DEFAULT);
-  auto* writer = publisher->create_datawriter(
-      topic, autotrans::runtime::writer_qos(autotrans::runtime::QosProfile::Command, false));
+  // The Command profile, but without data sharing and keeping every sample until
+  // it is acknowledged, so that every sample written reaches every reader matched
+  // when it was written. The writer may see a reader before that reader has seen
+  // the writer; a volatile data-sharing reader then starts at the pool's end and
+  // a keep-last history may replace a sample nobody acknowledged yet. Either loses
+  // the first samples, which the tests count exactly. Over RTPS the reader asks
+  // for them again (they are relevant to it) once it has matched the writer.
+  DataWriterQos qos = autotrans::runtime::writer_qos(autotrans::runtime::QosProfile::Command, false,
+                                                     /*shared_memory=*/false);
+  qos.history().kind = KEEP_ALL_HISTORY_QOS;
+  auto* writer = publisher->create_datawriter(topic, qos);
   PublicationMatchedStatus status;
   for (int i = 0; i < 500 && (writer->get_publication_matched_status(status), status.current_count) < 1; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -65,8 +74,14 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2.0));
+  const bool acknowledged =
+      writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10.0)) == ReturnCode_t::RETCODE_OK;
   participant->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant);
+  if (!acknowledged) {
+    std::fprintf(stderr, "raw_publisher: not every reader on %s acknowledged the %d samples within 10 s\n", argv[1],
+                 bad + good);
+    return 1;
+  }
   return 0;
 }

@@ -36,7 +36,8 @@ bridge=$!
 "$AUTOTRANS" topic hz uav0/imu --duration 3 > "$WORK/imu_hz.txt" &
 timeout 4 "$AUTOTRANS" topic echo uav0/depth_points -n 1 > "$WORK/depth.yaml" &
 sleep 1
-"$BIN/raw_publisher" uav0/motor_command 5 0 > /dev/null 2>&1 || true
+check "a foreign writer sent 5 NaN motor commands and the bridge acknowledged them" \
+  "$BIN/raw_publisher" uav0/motor_command 5 0
 wait $bridge || true
 rate_of() { grep -oE 'average rate [0-9.]+' "$1" | tail -n 1 | awk '{print $3}'; }
 state_rate=$(rate_of "$WORK/state_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt")
