@@ -19,7 +19,7 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   guided_first_expansions: 2000   # the guided fallback in stages: fine inputs this long (a slot's swing) ...
   guided_coarse_expansions: 5000  # ... then the coarse inputs, guided (a far door), then fine for guided_expansions (0: one stage)
   lambda_T: 10.0              # time weight of the search cost, m^2/s^4
-  heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/benchmarks.md: 3 -> 8)
+  heuristic_weight: 8.0       # >= 1; 1 keeps the heuristic admissible, larger expands fewer nodes (docs/experiments.md: 3 -> 8)
   max_expansions: 50000       # nodes popped before "no path found"
   shot_interval: 3            # expansions between analytic shots to the goal
   shot_retries: 3             # slower shots tried when one breaks only dynamic limits

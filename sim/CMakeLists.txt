@@ -9,14 +9,13 @@ add_library(autotrans_sim STATIC
   src/truth_log.cpp
   src/sensors.cpp
   src/sim_config.cpp
-  src/simulator.cpp
-  src/vehicle.cpp)
+  src/simulator.cpp)
 target_include_directories(autotrans_sim PUBLIC include)
-target_link_libraries(autotrans_sim PUBLIC autotrans_params autotrans_scenario Eigen3::Eigen)
+target_link_libraries(autotrans_sim PUBLIC autotrans_params autotrans_vehicle autotrans_scenario Eigen3::Eigen)
 target_compile_options(autotrans_sim PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)
-  add_executable(sim_unit_tests tests/physics_test.cpp tests/vehicle_test.cpp tests/sensors_test.cpp tests/depth_camera_test.cpp)
+  add_executable(sim_unit_tests tests/physics_test.cpp tests/rotor_model_test.cpp tests/sensors_test.cpp tests/depth_camera_test.cpp)
   target_link_libraries(sim_unit_tests PRIVATE autotrans_sim GTest::gtest_main)
   target_compile_options(sim_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(sim_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

@@ -1,7 +1,7 @@
 # Conformance tests: real participant processes in an isolated network namespace
 # (tests/isolated.sh), with their own /dev/shm. Skipped (77) without root.
 add_executable(lockstep_fixture conformance/lockstep_fixture.cpp)
-target_link_libraries(lockstep_fixture PRIVATE autotrans_runtime autotrans_sim)
+target_link_libraries(lockstep_fixture PRIVATE autotrans_runtime autotrans_vehicle)
 target_compile_options(lockstep_fixture PRIVATE ${AUTOTRANS_WARNINGS})
 
 add_executable(raw_publisher conformance/raw_publisher.cpp)
@@ -12,7 +12,7 @@ add_executable(large_samples conformance/large_samples.cpp)
 target_link_libraries(large_samples PRIVATE autotrans_runtime)
 target_compile_options(large_samples PRIVATE ${AUTOTRANS_WARNINGS})
 
-foreach(name lockstep topic_tools validation launch shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack)
+foreach(name lockstep topic_tools validation launch shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack long_cable)
   add_test(NAME conformance_${name}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/conformance/${name}.sh $<TARGET_FILE_DIR:autotrans>)
@@ -20,6 +20,10 @@ foreach(name lockstep topic_tools validation launch shutdown doctor large sim_cl
     LABELS conformance SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE
     ENVIRONMENT "AUTOTRANS_CONFIG_DIR=${CMAKE_SOURCE_DIR}/config")
 endforeach()
+
+# One vehicle file reaches every part (unit label: no processes, no DDS).
+autotrans_unit_test(vehicle_everywhere_tests SOURCES vehicle/vehicle_everywhere_test.cpp
+                    LIBS autotrans_planner_core autotrans_trajectory_check autotrans_control_config autotrans_sim)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
   add_subdirectory(interop)

@@ -84,17 +84,20 @@ int run(std::vector<std::string> args) {
   } catch (const scenario::ScenarioError& error) {
     throw ConfigError(error.file(), error.line(), error.key(), error.what());
   }
-  runtime::Params vehicle_params(sim::vehicle_schema()), sim_params(sim::sim_schema());
-  vehicle_params.load_file(runtime::config_dir() + "/vehicle.yaml");
+  const std::string vehicle_file = runtime::config_dir() + "/vehicle.yaml";
+  // The participants of this vehicle fly config/vehicle.yaml; a scenario for another is refused.
+  if (world.vehicle) vehicle::require_same_vehicle(*world.vehicle, vehicle::load_vehicle_file(vehicle_file), bridge.scenario);
+  runtime::Params vehicle_params(vehicle::vehicle_schema()), sim_params(sim::sim_schema());
+  vehicle_params.load_file(vehicle_file);
   sim_params.load_file(runtime::config_dir() + "/sim.yaml");
   for (const auto& assignment : bridge.sets) {
-    if (assignment.rfind("vehicle.", 0) == 0) {
+    if (assignment.rfind("vehicle.", 0) == 0) {  // the simulated vehicle only: a deliberate model mismatch
       vehicle_params.set_from_string(assignment.substr(8), "--set");
     } else {
       sim_params.set_from_string(assignment, "--set");
     }
   }
-  sim::Simulator simulator(sim::vehicle_from(vehicle_params), sim::sim_from(sim_params));
+  sim::Simulator simulator(vehicle::vehicle_from(vehicle_params), sim::sim_from(sim_params));
   const sim::CrashDetector crashes(world, simulator.true_vehicle());
   simulator.reset(world.start.payload, world.start.yaw);
   const double step = simulator.params().step;

@@ -17,8 +17,8 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 target_include_directories(autotrans SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim autotrans_trajectory_check
                       autotrans_trajectory_plot autotrans_planner_core autotrans_scenario_families
-                      autotrans_control_reference autotrans_control_config
-                      opencv_core opencv_imgproc opencv_imgcodecs)
+                      autotrans_control_reference autotrans_control_config autotrans_trajectory_message
+                      autotrans_vehicle opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)

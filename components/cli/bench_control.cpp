@@ -30,13 +30,14 @@
 #include <sstream>
 #include <thread>
 
+#include "autotrans/control_config/vehicle_models.hpp"
 #include "autotrans/control_reference/figure_eight.hpp"
-#include "autotrans/control_reference/participant_config.hpp"
 #include "autotrans/control_reference/reference_sampler.hpp"
 #include "autotrans/runtime/node.hpp"
+#include "autotrans/trajectory_message/trajectory_message.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 #include "commands.hpp"
 #include "options.hpp"
-#include "../nmpc/participant/trajectory_message.hpp"
 
 namespace autotrans::cli {
 
@@ -230,8 +231,11 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
   node_options.log_level = "warn";
   runtime::Node node(node_options);
   auto trajectory_pub = node.publisher<msg::Trajectory>(node.ns("trajectory"), runtime::QosProfile::Latched);
+  planner::TrajectoryFile reference;
+  reference.backend = "figure_eight";
+  reference.trajectory = trajectory;
   msg::Trajectory message =
-      nmpc_participant::message_of(trajectory, static_cast<int64_t>(std::llround(options.hover * 1e9)), 0.0);
+      trajectory_message::to_message(reference, static_cast<int64_t>(std::llround(options.hover * 1e9)));
   message.scenario("figure-eight " + condition.id);
   trajectory_pub->publish(message);
 
@@ -280,7 +284,7 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
   }
   // Errors over the figure-eight: trajectory time 0 .. duration.
   const control_reference::ReferenceSampler sampler(
-      control_reference::model_of(control_reference::load_vehicle(runtime::config_dir())));
+      control_config::model_of(vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml")));
   double quad_sum = 0, payload_sum = 0;
   for (Sample s : read_truth(dir + "/truth.csv")) {
     const double tau = s.t - options.hover;

@@ -6,7 +6,7 @@
 // targets are reported, never asserted.
 //   autotrans bench planning [--families squares,gap,clutter] [--count N] [--seed S]
 //                            [--scenarios DIR] [--ipopt N] [--scaling] [--out DIR]
-//                            [--set key=value ...] [--planner-config FILE]
+//                            [--set key=value ...] [--planner-config FILE] [--vehicle-config FILE]
 // Exit: 0 the benchmark ran, 2 bad input.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -40,8 +40,10 @@ constexpr const char* kUsage = R"(usage: autotrans bench planning [options]
   --ipopt N            also plan the first N scenarios of each group with Ipopt (default 3; 0: off)
   --scaling            also measure time against trajectory length and obstacle density
   --out DIR            write scenarios, trajectories, results.csv, results.md, scaling.csv/.png
-  --set key=value      override a key of config/planner.yaml
+  --set key=value      override a key of config/planner.yaml (vehicle.KEY: of the vehicle file)
   --planner-config F   another planner configuration file
+  --vehicle-config F   another vehicle file (default config/vehicle.yaml; a scenario's own
+                       `vehicle:` file applies to it when this is not given)
 )";
 
 struct Run {
@@ -65,10 +67,10 @@ double stat_of(const planner::PlanOutcome& outcome, const char* key) {
   return it == outcome.file.stats.end() ? 0.0 : it->second;
 }
 
-Run plan_one(const std::string& group, const scenario::Scenario& problem, const planner::PlannerParams& params,
-             planner::Backend backend, const std::string& out_dir) {
+Run plan_one(const std::string& group, const scenario::Scenario& problem, const vehicle::Vehicle& vehicle,
+             const planner::PlannerParams& params, planner::Backend backend, const std::string& out_dir) {
   const scenario::World world(problem);
-  planner::Planner planner(world, params);
+  planner::Planner planner(world, vehicle, params);
   const planner::PlanOutcome outcome = planner.plan(backend);
   Run run;
   run.group = group;
@@ -205,7 +207,9 @@ int bench_planning(std::vector<std::string> args) {
   const bool scaling = take_flag(args, "--scaling");
   const std::string out_dir = take_option(args, "--out");
   std::string config = take_option(args, "--planner-config");
-  const std::vector<std::string> sets = take_all(args, "--set");
+  const std::string vehicle_config = take_option(args, "--vehicle-config");
+  std::vector<std::string> sets = take_all(args, "--set");
+  const std::vector<std::string> vehicle_sets = take_vehicle_sets(sets);
   reject_leftovers(args, "bench planning");
   if (count < 1 || count != std::floor(count)) throw ConfigError("", 0, "--count", "expected a whole number >= 1");
   if (ipopt_count < 0 || ipopt_count != std::floor(ipopt_count)) {
@@ -213,6 +217,13 @@ int bench_planning(std::vector<std::string> args) {
   }
   if (config.empty()) config = runtime::config_dir() + "/planner.yaml";
   const planner::PlannerParams params = planner::PlannerParams::from_file(config, sets);
+  // The families are generated for this vehicle; a scenario from --scenarios flies its own
+  // `vehicle:` file unless --vehicle-config says otherwise.
+  planner::FamilyOptions family_options;
+  family_options.vehicle = load_vehicle_for(scenario::Scenario{}, vehicle_config, vehicle_sets);
+  const auto vehicle_of = [&](const scenario::Scenario& problem) {
+    return problem.vehicle ? load_vehicle_for(problem, vehicle_config, vehicle_sets) : family_options.vehicle;
+  };
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
 
   // The problems, by group.
@@ -236,7 +247,8 @@ int bench_planning(std::vector<std::string> args) {
         throw ConfigError("", 0, "--families", error.what());
       }
       for (int index = 0; index < static_cast<int>(count); ++index) {
-        problems.emplace_back(name, planner::generate_scenario(family, static_cast<std::uint64_t>(seed), index));
+        problems.emplace_back(name,
+                              planner::generate_scenario(family, static_cast<std::uint64_t>(seed), index, family_options));
       }
     }
   }
@@ -249,13 +261,14 @@ int bench_planning(std::vector<std::string> args) {
   std::vector<Run> lbfgs, ipopt;
   std::map<std::string, int> ipopt_done;
   for (const auto& [group, problem] : problems) {
-    lbfgs.push_back(plan_one(group, problem, params, planner::Backend::kLbfgs, out_dir));
+    const vehicle::Vehicle vehicle = vehicle_of(problem);
+    lbfgs.push_back(plan_one(group, problem, vehicle, params, planner::Backend::kLbfgs, out_dir));
     const Run& run = lbfgs.back();
     std::printf("%-14s %-8s %8.2f ms  %s\n", problem.name.c_str(), run.valid ? "valid" : "FAILED", run.time_ms,
                 run.reason.c_str());
     if (ipopt_done[group] < static_cast<int>(ipopt_count)) {
       ++ipopt_done[group];
-      ipopt.push_back(plan_one(group, problem, params, planner::Backend::kIpopt, out_dir));
+      ipopt.push_back(plan_one(group, problem, vehicle, params, planner::Backend::kIpopt, out_dir));
       std::printf("%-14s %-8s %8.0f ms  (ipopt) %s\n", problem.name.c_str(), ipopt.back().valid ? "valid" : "FAILED",
                   ipopt.back().time_ms, ipopt.back().reason.c_str());
     }
@@ -290,7 +303,7 @@ int bench_planning(std::vector<std::string> args) {
         for (int index = 0; index < static_cast<int>(count); ++index) {
           const scenario::Scenario problem =
               planner::generate_scenario(family, static_cast<std::uint64_t>(seed), index, options_for(value));
-          const Run run = plan_one(label, problem, params, planner::Backend::kLbfgs, "");
+          const Run run = plan_one(label, problem, family_options.vehicle, params, planner::Backend::kLbfgs, "");
           times.push_back(run.time_ms);
           valid += run.valid;
           if (!run.valid) {
@@ -306,15 +319,15 @@ int bench_planning(std::vector<std::string> args) {
       }
       panels.emplace_back(label, points);
     };
-    study("squares: time vs length (m)", planner::ScenarioFamily::kSquares, {10, 20, 40}, [](double length) {
-      planner::FamilyOptions options;
+    study("squares: time vs length (m)", planner::ScenarioFamily::kSquares, {10, 20, 40}, [&](double length) {
+      planner::FamilyOptions options = family_options;
       options.length = length;
       options.square_count = static_cast<int>(std::lround(12 * length / 20));  // same density
       return options;
     });
     study("clutter: time vs trunks per m^2", planner::ScenarioFamily::kClutter, {0.1, 0.2, 0.3, 0.4},
-          [](double density) {
-            planner::FamilyOptions options;
+          [&](double density) {
+            planner::FamilyOptions options = family_options;
             options.clutter_density = density;
             return options;
           });

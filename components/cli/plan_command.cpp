@@ -1,9 +1,12 @@
 // `autotrans plan`: plans the payload trajectory of a scenario file and writes it
 // as autotrans-trajectory/1.
 //   autotrans plan --scenario FILE.yaml --out traj.json [--backend lbfgs|ipopt]
-//                  [--set key=value ...] [--planner-config FILE] [--png out.png]
-// --set takes any key of config/planner.yaml. Exit: 0 status ok, 3 status failed
-// (the reason says why; the file is written either way), 2 bad input.
+//                  [--set key=value ...] [--planner-config FILE] [--vehicle-config FILE]
+//                  [--png out.png]
+// --set takes any key of config/planner.yaml, or vehicle.KEY for the vehicle file. The
+// vehicle: --vehicle-config, else the scenario's `vehicle:` file, else config/vehicle.yaml;
+// the trajectory file records it. Exit: 0 status ok, 3 status failed (the reason says
+// why; the file is written either way), 2 bad input.
 #include <cstdio>
 
 #include "autotrans/planner/planner.hpp"
@@ -20,7 +23,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: autotrans plan --scenario FILE.yaml --out traj.json [--backend lbfgs|ipopt]\n"
-    "                      [--set key=value ...] [--planner-config FILE] [--png out.png]\n";
+    "                      [--set key=value ...] [--planner-config FILE] [--vehicle-config FILE]\n"
+    "                      [--png out.png]\n"
+    "  --set vehicle.KEY=VALUE overrides a key of the vehicle file\n";
 
 }  // namespace
 
@@ -34,7 +39,9 @@ int plan_command(std::vector<std::string> args) {
   const std::string png = take_option(args, "--png");
   std::string backend_name = take_option(args, "--backend");
   std::string config = take_option(args, "--planner-config");
-  const std::vector<std::string> sets = take_all(args, "--set");
+  const std::string vehicle_config = take_option(args, "--vehicle-config");
+  std::vector<std::string> sets = take_all(args, "--set");
+  const std::vector<std::string> vehicle_sets = take_vehicle_sets(sets);
   reject_leftovers(args, "plan");
   if (scenario_path.empty()) throw runtime::ConfigError("", 0, "--scenario", "required");
   if (out.empty()) throw runtime::ConfigError("", 0, "--out", "required");
@@ -50,7 +57,8 @@ int plan_command(std::vector<std::string> args) {
   // Everything is read and checked before planning starts.
   const planner::PlannerParams params = planner::PlannerParams::from_file(config, sets);
   const scenario::World world = load_world(scenario_path);
-  planner::Planner planner(world, params);
+  const vehicle::Vehicle vehicle = load_vehicle_for(world.scenario(), vehicle_config, vehicle_sets);
+  planner::Planner planner(world, vehicle, params);
   planner::PlanOutcome outcome = planner.plan(backend);
   planner::write_trajectory_file(out, outcome.file);
 
@@ -64,8 +72,8 @@ int plan_command(std::vector<std::string> args) {
               stat("time_ms.frontend"), stat("time_ms.backend"), stat("time_ms.map"));
   if (!outcome.file.trajectory.empty()) print_check_report(outcome.check, stdout);
   if (!png.empty()) {
-    planner::PlotOptions plot;
-    plot.v_max = planner::CheckLimits::for_scenario(world.scenario()).v_max;
+    planner::PlotOptions plot(vehicle);
+    plot.v_max = world.scenario().limits.v_max_or(vehicle.v_max);
     planner::plot_trajectory(world, outcome.file.trajectory, png, plot);
   }
   return outcome.exit_code;

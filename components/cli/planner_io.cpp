@@ -1,8 +1,33 @@
 #include "planner_io.hpp"
 
+#include "autotrans/runtime/node.hpp"
 #include "autotrans/runtime/params.hpp"
 
 namespace autotrans::cli {
+
+std::string vehicle_file_for(const scenario::Scenario& scenario, const std::string& explicit_file) {
+  if (!explicit_file.empty()) return explicit_file;
+  if (scenario.vehicle) return *scenario.vehicle;
+  return runtime::config_dir() + "/vehicle.yaml";
+}
+
+std::vector<std::string> take_vehicle_sets(std::vector<std::string>& sets) {
+  std::vector<std::string> vehicle_sets, rest;
+  for (const std::string& assignment : sets) {
+    if (assignment.rfind("vehicle.", 0) == 0) {
+      vehicle_sets.push_back(assignment.substr(8));
+    } else {
+      rest.push_back(assignment);
+    }
+  }
+  sets = rest;
+  return vehicle_sets;
+}
+
+vehicle::Vehicle load_vehicle_for(const scenario::Scenario& scenario, const std::string& explicit_file,
+                                  const std::vector<std::string>& vehicle_sets) {
+  return vehicle::load_vehicle_file(vehicle_file_for(scenario, explicit_file), vehicle_sets);
+}
 
 scenario::World load_world(const std::string& scenario_path) {
   try {

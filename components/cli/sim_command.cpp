@@ -16,6 +16,7 @@
 #include "autotrans/sim/truth_log.hpp"
 #include "autotrans/runtime/node.hpp"
 #include "commands.hpp"
+#include "planner_io.hpp"
 
 namespace autotrans::cli {
 
@@ -23,7 +24,7 @@ using runtime::ConfigError;
 
 int sim_command(std::vector<std::string> args) {
   std::string scenario_path, rotors = "hover", log_path;
-  std::string vehicle_config = runtime::config_dir() + "/vehicle.yaml";
+  std::string vehicle_config;  // --vehicle-config, else the scenario's vehicle file, else config/vehicle.yaml
   std::string sim_config = runtime::config_dir() + "/sim.yaml";
   double duration = -1;
   std::vector<std::string> sets;
@@ -62,8 +63,8 @@ int sim_command(std::vector<std::string> args) {
   } catch (const scenario::ScenarioError& error) {
     throw ConfigError(error.file(), error.line(), error.key(), error.what());
   }
-  runtime::Params vehicle_params(sim::vehicle_schema()), sim_params(sim::sim_schema());
-  vehicle_params.load_file(vehicle_config);
+  runtime::Params vehicle_params(vehicle::vehicle_schema()), sim_params(sim::sim_schema());
+  vehicle_params.load_file(vehicle_file_for(world_description, vehicle_config));
   sim_params.load_file(sim_config);
   for (const auto& assignment : sets) {
     if (assignment.rfind("vehicle.", 0) == 0) {
@@ -72,7 +73,7 @@ int sim_command(std::vector<std::string> args) {
       sim_params.set_from_string(assignment, "--set");
     }
   }
-  const sim::VehicleParams vehicle = sim::vehicle_from(vehicle_params);
+  const vehicle::Vehicle vehicle = vehicle::vehicle_from(vehicle_params);
   const sim::RotorSchedule schedule = sim::RotorSchedule::parse(rotors);
   sim::Simulator simulator(vehicle, sim::sim_from(sim_params));
   const sim::CrashDetector crashes(world_description, simulator.true_vehicle());

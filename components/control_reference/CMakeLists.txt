@@ -9,13 +9,6 @@ target_include_directories(autotrans_control_reference PUBLIC include)
 target_link_libraries(autotrans_control_reference PUBLIC autotrans_nmpc autotrans_flatness autotrans_trajectory Eigen3::Eigen)
 target_compile_options(autotrans_control_reference PRIVATE ${AUTOTRANS_WARNINGS})
 
-# Parameter files of the control participants and the vehicle config as library
-# structs (yaml-cpp through runtime::Params; no DDS).
-add_library(autotrans_control_config STATIC src/participant_config.cpp)
-target_include_directories(autotrans_control_config PUBLIC include)
-target_link_libraries(autotrans_control_config PUBLIC autotrans_params autotrans_sim autotrans_indi autotrans_nmpc)
-target_compile_options(autotrans_control_config PRIVATE ${AUTOTRANS_WARNINGS})
-
 autotrans_unit_test(control_reference_unit_tests
   SOURCES tests/reference_sampler_test.cpp tests/figure_eight_test.cpp
   LIBS autotrans_control_reference)

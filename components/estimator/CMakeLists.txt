@@ -11,10 +11,6 @@ target_compile_options(autotrans_estimator PRIVATE ${AUTOTRANS_WARNINGS})
 autotrans_unit_test(estimator_unit_tests
   SOURCES tests/force_window_test.cpp tests/external_force_estimator_test.cpp tests/load_and_fly_test.cpp
   LIBS autotrans_estimator autotrans_sim autotrans_control_config)
-if(TARGET estimator_unit_tests)
-  # the vehicle-config helper of the INDI tests
-  target_include_directories(estimator_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../indi/tests)
-endif()
 
 # Times one estimator update (not a test).
 add_executable(estimator_bench bench/estimator_bench.cpp)

@@ -1,7 +1,7 @@
 # The participant runtime: typed DDS publish/subscribe with QoS profiles,
 # validation, parameters, clock, lockstep, heartbeat, shutdown.
 # Parameter files alone (no DDS): for libraries such as sim/ and the planner.
-add_library(autotrans_params STATIC src/params.cpp)
+add_library(autotrans_params STATIC src/params.cpp src/participant_args.cpp)
 target_include_directories(autotrans_params PUBLIC include)
 target_link_libraries(autotrans_params PUBLIC yaml-cpp)
 target_compile_options(autotrans_params PRIVATE ${AUTOTRANS_WARNINGS})

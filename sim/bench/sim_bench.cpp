@@ -14,6 +14,7 @@
 #include "autotrans/sim/simulator.hpp"
 
 using namespace autotrans::sim;
+namespace vehicle = autotrans::vehicle;
 
 namespace {
 
@@ -39,12 +40,11 @@ int main(int argc, char** argv) {
     if (flag == "--seconds") seconds = std::stod(argv[i + 1]);
     if (flag == "--repeats") repeats = std::stoi(argv[i + 1]);
   }
-  autotrans::runtime::Params vehicle_params(vehicle_schema()), sim_params(sim_schema());
-  vehicle_params.load_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
+  autotrans::runtime::Params sim_params(sim_schema());
   sim_params.load_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/sim.yaml");
   sim_params.set_from_string("wind.mean_x=4.5", "bench");
   sim_params.set_from_string("wind.gust_sigma=1.0", "bench");
-  const VehicleParams vehicle = vehicle_from(vehicle_params);
+  const vehicle::Vehicle nominal = vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
   const SimParams params = sim_from(sim_params);
   const auto steps = static_cast<long>(seconds / params.step);
 
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   double checksum = 0;
   for (int r = 0; r < repeats; ++r) {
     {
-      Physics physics(vehicle, params.aero);
+      Physics physics(nominal, params.aero);
       physics.reset_hanging({0, 0, 1}, 0, Eigen::Vector4d::Zero());
       const Eigen::Vector4d hover = physics.hover_rotor_speeds();
       const auto start = std::chrono::steady_clock::now();
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       checksum += physics.state().payload_position.sum();
     }
     {
-      Simulator simulator(vehicle, params);
+      Simulator simulator(nominal, params);
       simulator.reset({0, 0, 1}, 0);
       const Eigen::Vector4d hover = simulator.rotor_command();
       const auto start = std::chrono::steady_clock::now();

@@ -2,7 +2,7 @@
 
 namespace autotrans::sim {
 
-CrashDetector::CrashDetector(const scenario::Scenario& scenario, const VehicleParams& vehicle)
+CrashDetector::CrashDetector(const scenario::Scenario& scenario, const vehicle::Vehicle& vehicle)
     : world_(scenario), quad_radius_(vehicle.quad_radius), payload_radius_(vehicle.payload_radius) {}
 
 std::optional<Crash> CrashDetector::check(const Physics& physics) const {

@@ -17,7 +17,7 @@ Eigen::Vector3d air_drag(double density, double drag_area, const Eigen::Vector3d
 
 }  // namespace
 
-Physics::Physics(const VehicleParams& vehicle, const Aerodynamics& aerodynamics)
+Physics::Physics(const vehicle::Vehicle& vehicle, const Aerodynamics& aerodynamics)
     : vehicle_(vehicle), aero_(aerodynamics), rotors_(vehicle.rotor), inertia_inverse_(vehicle.inertia.inverse()) {}
 
 void Physics::set_state(const PhysicsState& state) {

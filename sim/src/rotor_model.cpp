@@ -5,7 +5,7 @@
 
 namespace autotrans::sim {
 
-RotorModel::RotorModel(const RotorParams& params) : params_(params) {
+RotorModel::RotorModel(const vehicle::RotorParams& params) : params_(params) {
   const double ax = params.arm_length * std::cos(params.arm_angle);
   const double ay = params.arm_length * std::sin(params.arm_angle);
   // front-right, rear-left, front-left, rear-right

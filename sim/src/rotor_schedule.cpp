@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "autotrans/runtime/params.hpp"
-#include "autotrans/sim/vehicle.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::sim {
 
@@ -36,7 +36,7 @@ RotorSchedule RotorSchedule::parse(const std::string& spec) {
   if (parse_number(spec, &rpm)) {
     if (rpm < 0) throw ConfigError("", 0, "--rotors", "rotor speed must not be negative");
     schedule.times_.push_back(0.0);
-    schedule.speeds_.push_back(Eigen::Vector4d::Constant(rpm * kRpmToRadPerSecond));
+    schedule.speeds_.push_back(Eigen::Vector4d::Constant(rpm * vehicle::kRpmToRadPerSecond));
     return schedule;
   }
   std::ifstream file(spec);
@@ -64,7 +64,7 @@ RotorSchedule RotorSchedule::parse(const std::string& spec) {
     for (int i = 1; i < 5; ++i)
       if (values[i] < 0) throw ConfigError(spec, number, "rotor" + std::to_string(i - 1) + "_rpm", "negative speed");
     schedule.times_.push_back(values[0]);
-    schedule.speeds_.push_back(Eigen::Vector4d(values[1], values[2], values[3], values[4]) * kRpmToRadPerSecond);
+    schedule.speeds_.push_back(Eigen::Vector4d(values[1], values[2], values[3], values[4]) * vehicle::kRpmToRadPerSecond);
   }
   if (schedule.times_.empty()) throw ConfigError(spec, number, "row", "no rows");
   return schedule;

@@ -99,7 +99,7 @@ SimParams sim_from(const runtime::Params& p) {
     imu->accel_bias_walk = non_negative(prefix + "accel_bias_walk");
   }
   s.rotor_telemetry.rate_hz = rate("rotor_telemetry.rate_hz");
-  s.rotor_telemetry.noise = non_negative("rotor_telemetry.noise_rpm") * kRpmToRadPerSecond;
+  s.rotor_telemetry.noise = non_negative("rotor_telemetry.noise_rpm") * vehicle::kRpmToRadPerSecond;
   s.rotor_telemetry.delay = non_negative("rotor_telemetry.delay_s");
   s.mocap.rate_hz = rate("mocap.rate_hz");
   s.mocap.position_noise = non_negative("mocap.position_noise");

@@ -23,8 +23,8 @@ Eigen::Matrix3d cable_frame(const Eigen::Vector3d& cable_direction) {
   return frame;  // columns: cable axes in world
 }
 
-VehicleParams Simulator::make_true_vehicle(const VehicleParams& nominal, const SimParams& params) {
-  VehicleParams v = nominal;
+vehicle::Vehicle Simulator::make_true_vehicle(const vehicle::Vehicle& nominal, const SimParams& params) {
+  vehicle::Vehicle v = nominal;
   v.rotor.thrust_coefficient *= params.thrust_coefficient_scale;
   v.rotor.time_constant *= params.time_constant_scale;
   v.cable_mount += params.mount_offset;
@@ -34,7 +34,7 @@ VehicleParams Simulator::make_true_vehicle(const VehicleParams& nominal, const S
   return v;
 }
 
-Simulator::Simulator(const VehicleParams& nominal, const SimParams& params)
+Simulator::Simulator(const vehicle::Vehicle& nominal, const SimParams& params)
     : params_(params),
       true_vehicle_(make_true_vehicle(nominal, params)),
       physics_(true_vehicle_, params.aero),

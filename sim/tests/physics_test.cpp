@@ -6,13 +6,12 @@
 #include <cmath>
 
 using namespace autotrans::sim;
+namespace vehicle = autotrans::vehicle;
 
 namespace {
 
-VehicleParams vehicle() {
-  autotrans::runtime::Params params(vehicle_schema());
-  params.load_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
-  return vehicle_from(params);
+vehicle::Vehicle nominal_vehicle() {
+  return vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
 }
 
 constexpr double kDt = 0.001;
@@ -21,7 +20,7 @@ const Eigen::Vector3d kNoWind = Eigen::Vector3d::Zero();
 }  // namespace
 
 TEST(Physics, HoverAtAnalyticSpeedHoldsWithinOneCentimetre) {
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   Physics physics(v, Aerodynamics{});
   physics.reset_hanging({0, 0, 1}, 0.3, Eigen::Vector4d::Zero());
   // n = sqrt((m_Q + m_L) g / (4 k_f)) for every rotor.
@@ -45,7 +44,7 @@ TEST(Physics, HoverAtAnalyticSpeedHoldsWithinOneCentimetre) {
 }
 
 TEST(Physics, FreeFallWithRotorsOffAcceleratesBothBodiesAtMinusG) {
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   Physics physics(v, Aerodynamics{});
   physics.set_armed(false);
   physics.reset_hanging({0, 0, 10}, 0.0, Eigen::Vector4d::Zero());
@@ -62,7 +61,7 @@ TEST(Physics, FreeFallWithRotorsOffAcceleratesBothBodiesAtMinusG) {
 TEST(Physics, ReleasedSwingConservesEnergyAndCableLength) {
   // Rotors off, drag off: gravity is the only force doing work, so the energy of the
   // swinging, tumbling system is conserved while it falls.
-  VehicleParams v = vehicle();
+  vehicle::Vehicle v = nominal_vehicle();
   v.cable_mount = {0.02, -0.01, -0.03};  // an offset mount couples swing and rotation
   Physics physics(v, Aerodynamics{});
   physics.set_armed(false);
@@ -88,7 +87,7 @@ TEST(Physics, ReleasedSwingConservesEnergyAndCableLength) {
 }
 
 TEST(Physics, CableLengthStaysWithinOneMicrometreDuringManoeuvres) {
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   Physics physics(v, Aerodynamics{});
   physics.reset_hanging({0, 0, 1}, 0.0, Eigen::Vector4d::Zero());
   const Eigen::Vector4d hover = physics.hover_rotor_speeds();
@@ -116,7 +115,7 @@ TEST(Physics, CableLengthStaysWithinOneMicrometreDuringManoeuvres) {
 }
 
 TEST(Physics, ThrownPayloadGoesSlackFliesBallisticallyAndRetightens) {
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   Physics physics(v, Aerodynamics{});
   physics.reset_hanging({0, 0, 1}, 0.0, Eigen::Vector4d::Zero());
   const Eigen::Vector4d hover = physics.hover_rotor_speeds();
@@ -160,7 +159,7 @@ TEST(Physics, ThrownPayloadGoesSlackFliesBallisticallyAndRetightens) {
 TEST(Physics, QuadrotorDivingFasterThanGravitySlackensTheCable) {
   // The quadrotor moves down towards the hanging payload: holding them l apart
   // would take a pushing cable, so it goes slack.
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   Physics physics(v, Aerodynamics{});
   physics.reset_hanging({0, 0, 5}, 0.0, Eigen::Vector4d::Zero());
   PhysicsState s = physics.state();
@@ -173,7 +172,7 @@ TEST(Physics, QuadrotorDivingFasterThanGravitySlackensTheCable) {
 }
 
 TEST(Physics, SameInputsGiveBitIdenticalStates) {
-  const VehicleParams v = vehicle();
+  const vehicle::Vehicle v = nominal_vehicle();
   auto run = [&] {
     Physics physics(v, Aerodynamics{0.0, 0.05, 0.01, {0.1, 0.1, 0}});
     physics.reset_hanging({0, 0, 1}, 0.1, Eigen::Vector4d::Zero());

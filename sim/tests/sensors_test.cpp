@@ -7,6 +7,7 @@
 #include "autotrans/sim/simulator.hpp"
 
 using namespace autotrans::sim;
+namespace vehicle = autotrans::vehicle;
 using autotrans::runtime::ConfigError;
 using autotrans::runtime::Params;
 
@@ -21,10 +22,8 @@ double standard_deviation(const std::vector<double>& values) {
   return std::sqrt(variance / static_cast<double>(values.size() - 1));
 }
 
-VehicleParams nominal() {
-  Params params(vehicle_schema());
-  params.load_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
-  return vehicle_from(params);
+vehicle::Vehicle nominal() {
+  return vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
 }
 
 Params sim_params() {
@@ -99,7 +98,7 @@ TEST(Simulator, MocapLatencyAndRotorTelemetryNoise) {
     if (k > 10) rotor_error.push_back((*out.rotor_speeds)(0) - true_speeds(0));
   }
   // Hover: speeds constant, so the 2 ms delay does not matter; the noise does.
-  EXPECT_NEAR(standard_deviation(rotor_error) / (30 * kRpmToRadPerSecond), 1.0, 0.06);
+  EXPECT_NEAR(standard_deviation(rotor_error) / (30 * vehicle::kRpmToRadPerSecond), 1.0, 0.06);
 }
 
 TEST(Simulator, HoverWithDisturbancesOffStaysWithinOneCentimetre) {

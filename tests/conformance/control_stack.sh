@@ -20,14 +20,8 @@ cat > "$WORK/segment.json" <<'JSON'
  "yaw": {"mode": "constant", "value": 0.0}, "stats": {}}
 JSON
 
-COMMON=(--clock sim --lockstep --log-level warn)
-"$BIN/autotrans-estimator" "${COMMON[@]}" > "$WORK/estimator.out" 2>&1 &
-estimator=$!
-"$BIN/autotrans-nmpc" --set trajectory_file="$WORK/segment.json" --set trajectory_start_s=3 "${COMMON[@]}" \
-  > "$WORK/nmpc.out" 2>&1 &
-nmpc=$!
-"$BIN/autotrans-indi" --set mode=indi "${COMMON[@]}" > "$WORK/indi.out" 2>&1 &
-indi=$!
+start_control_stack "$WORK/segment.json" 3
+estimator=$ESTIMATOR_PID nmpc=$NMPC_PID indi=$INDI_PID
 
 sim_status=0
 "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 8 --lockstep \

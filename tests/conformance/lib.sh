@@ -29,6 +29,20 @@ wait_for_text() {
   done
   return 1
 }
+# Starts the control stack in lockstep: autotrans-estimator, autotrans-nmpc tracking the
+# trajectory FILE from clock time START_S, autotrans-indi in INDI mode; each writes
+# $WORK/<name>.out; their pids are ESTIMATOR_PID, NMPC_PID and INDI_PID.
+start_control_stack() {
+  local trajectory=$1 start=$2
+  local common=(--clock sim --lockstep --log-level warn)
+  "$BIN/autotrans-estimator" "${common[@]}" > "$WORK/estimator.out" 2>&1 &
+  ESTIMATOR_PID=$!
+  "$BIN/autotrans-nmpc" --set trajectory_file="$trajectory" --set trajectory_start_s="$start" "${common[@]}" \
+    > "$WORK/nmpc.out" 2>&1 &
+  NMPC_PID=$!
+  "$BIN/autotrans-indi" --set mode=indi "${common[@]}" > "$WORK/indi.out" 2>&1 &
+  INDI_PID=$!
+}
 dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^((sem\.)?fastrtps_|fast_datasharing)' || true; }
 finish() {
   echo "$PASSED passed, $FAILED failed"

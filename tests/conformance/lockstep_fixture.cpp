@@ -19,10 +19,9 @@
 #include "autotrans/runtime/lockstep.hpp"
 #include "autotrans/runtime/message_helpers.hpp"
 #include "autotrans/runtime/node.hpp"
-#include "autotrans/sim/vehicle.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 using namespace autotrans;
-namespace sim = autotrans::sim;
 using runtime::Node;
 using runtime::QosProfile;
 using runtime::vector3;
@@ -149,9 +148,7 @@ int run_controller(std::vector<std::string> args) {
 int run_motors(std::vector<std::string> args) {
   const double target_z = std::stod(option(args, "--target-z", "1.2"));
   auto options = runtime::node_options_from_args("motors", args);
-  autotrans::runtime::Params vehicle_params(sim::vehicle_schema());
-  vehicle_params.load_file(runtime::config_dir() + "/vehicle.yaml");
-  const sim::VehicleParams vehicle = sim::vehicle_from(vehicle_params);
+  const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   Node node(options);
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto motors = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);

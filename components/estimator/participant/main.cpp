@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "autotrans/control_reference/participant_config.hpp"
+#include "autotrans/control_config/vehicle_models.hpp"
+#include "autotrans/runtime/participant_args.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 #include "autotrans/estimator/external_force_estimator.hpp"
 #include "autotrans/runtime/message_helpers.hpp"
 #include "autotrans/runtime/node.hpp"
@@ -43,20 +45,16 @@ runtime::ParamSchema estimator_schema() {
 Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 int run(std::vector<std::string> args) {
-  runtime::Params params = control_reference::load_participant_params(
+  runtime::Params params = runtime::load_participant_params(
       estimator_schema(), runtime::config_dir() + "/estimator.yaml", args);
   auto node_options = runtime::node_options_from_args("estimator", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
-  const sim::VehicleParams vehicle = control_reference::load_vehicle(runtime::config_dir());
-  estimator::ExternalForceEstimatorParams p;
-  p.window.quad_mass = vehicle.quad_mass;
-  p.window.payload_mass = vehicle.payload_mass;
-  p.window.gravity = vehicle.gravity;
+  const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
+  estimator::ExternalForceEstimatorParams p = control_config::estimator_of(vehicle);
   p.window.size = static_cast<int>(params.integer("window.size"));
   p.window.huber_threshold = params.number("window.huber_threshold");
   p.window.regularization = params.number("window.regularization");
   p.window.regularization_threshold = params.number("window.regularization_threshold");
-  p.propeller = control_reference::propeller_of(vehicle);
   p.filter = indi::ButterworthParams{params.number("filter.cutoff_hz"), params.number("rate_hz")};
   p.solver.max_iterations = static_cast<int>(params.integer("solver.max_iterations"));
   p.solver.gradient_tolerance = params.number("solver.gradient_tolerance");
@@ -118,4 +116,4 @@ int run(std::vector<std::string> args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return control_reference::participant_main("autotrans-estimator", argc, argv, run); }
+int main(int argc, char** argv) { return runtime::participant_main("autotrans-estimator", argc, argv, run); }

@@ -26,7 +26,7 @@ sim::SimParams sim_params() {
 }  // namespace
 
 TEST(LoadAndFly, CombinedForceAlongZSettlesAtTheAddedWeight) {
-  const sim::VehicleParams vehicle = estimator::test_support::nominal_vehicle();
+  const vehicle::Vehicle vehicle = estimator::test_support::nominal_vehicle();
   sim::SimParams params = sim_params();
   const double added_mass = 0.05, added_at = 2.0, end = 5.0;
   params.added_mass = added_mass;

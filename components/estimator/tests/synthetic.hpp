@@ -5,21 +5,19 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include <string>
+
+#include "autotrans/control_config/vehicle_models.hpp"
 #include "autotrans/estimator/external_force_estimator.hpp"
-#include "test_vehicle.hpp"  // components/indi/tests: the vehicle config as INDI parameters
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::estimator::test_support {
 
-using indi::test_support::nominal_vehicle;
-
-inline ExternalForceEstimatorParams estimator_params(const sim::VehicleParams& v) {
-  ExternalForceEstimatorParams p;
-  p.window.quad_mass = v.quad_mass;
-  p.window.payload_mass = v.payload_mass;
-  p.window.gravity = v.gravity;
-  p.propeller = indi::test_support::propeller_of(v);
-  return p;
+inline vehicle::Vehicle nominal_vehicle() {
+  return vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
 }
+
+inline ExternalForceEstimatorParams estimator_params(const vehicle::Vehicle& v) { return control_config::estimator_of(v); }
 
 struct Truth {
   Eigen::Vector3d quad_force, payload_force;  // f_Q, f_L (f_L orthogonal to rho)

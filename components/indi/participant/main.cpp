@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "autotrans/control_reference/participant_config.hpp"
+#include "autotrans/control_config/vehicle_models.hpp"
+#include "autotrans/runtime/participant_args.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 #include "autotrans/indi/indi_controller.hpp"
 #include "autotrans/indi/rate_controller.hpp"
 #include "autotrans/runtime/node.hpp"
@@ -38,14 +40,13 @@ runtime::ParamSchema indi_schema() {
 Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
 int run(std::vector<std::string> args) {
-  runtime::Params params = control_reference::load_participant_params(
+  runtime::Params params = runtime::load_participant_params(
       indi_schema(), runtime::config_dir() + "/indi.yaml", args);
   auto node_options = runtime::node_options_from_args("indi", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
-  const sim::VehicleParams vehicle = control_reference::load_vehicle(runtime::config_dir());
+  const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   indi::IndiParams p;
-  p.loop.inertia = vehicle.inertia;
-  p.loop.propeller = control_reference::propeller_of(vehicle);
+  p.loop = control_config::rate_loop_of(vehicle);
   p.loop.rate_gain = Eigen::Vector3d(params.number("rate_gain.x"), params.number("rate_gain.y"),
                                      params.number("rate_gain.z"));
   p.filter = indi::ButterworthParams{params.number("filter.cutoff_hz"), params.number("rate_hz")};
@@ -107,4 +108,4 @@ int run(std::vector<std::string> args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return control_reference::participant_main("autotrans-indi", argc, argv, run); }
+int main(int argc, char** argv) { return runtime::participant_main("autotrans-indi", argc, argv, run); }

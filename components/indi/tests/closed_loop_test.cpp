@@ -34,7 +34,7 @@ struct StepResponse {
 // Hover, then at 0.3 s a yaw-rate step to 1 rad/s with roll and pitch rates held at
 // zero; the collective is the nominal hover thrust throughout. Runs 1.5 s.
 StepResponse fly_yaw_step(const Loop& loop) {
-  const autotrans::sim::VehicleParams vehicle = test_support::nominal_vehicle();
+  const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
   autotrans::sim::Simulator simulator(vehicle, sim_params());
   simulator.reset(Eigen::Vector3d(0, 0, 2), 0.0);
   const double step_time = 0.3, end = 1.5, window = 0.5;
@@ -66,7 +66,7 @@ StepResponse fly_yaw_step(const Loop& loop) {
 }  // namespace
 
 TEST(ClosedLoop, IndiRejectsTheUnknownMountTorqueThePlainControllerCannot) {
-  const autotrans::sim::VehicleParams vehicle = test_support::nominal_vehicle();
+  const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
   IndiController indi(IndiParams{test_support::rate_loop_of(vehicle), ButterworthParams{10.0, 500.0}});
   const RateController plain(test_support::rate_loop_of(vehicle));
 

@@ -12,7 +12,7 @@
 using namespace autotrans::indi;
 
 TEST(PropellerModel, MatchesTheSimulatorRotorModel) {
-  const autotrans::sim::VehicleParams vehicle = test_support::nominal_vehicle();
+  const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
   const PropellerModel ours(test_support::propeller_of(vehicle));
   const autotrans::sim::RotorModel simulator(vehicle.rotor);
   EXPECT_NEAR((ours.g1() - simulator.g1()).norm(), 0.0, 1e-12 * simulator.g1().norm());

@@ -14,12 +14,14 @@
 #include <cmath>
 #include <cstdio>
 
-#include "autotrans/control_reference/participant_config.hpp"
+#include "autotrans/control_config/vehicle_models.hpp"
 #include "autotrans/control_reference/reference_sampler.hpp"
 #include "autotrans/nmpc/nmpc.hpp"
 #include "autotrans/runtime/message_helpers.hpp"
 #include "autotrans/runtime/node.hpp"
-#include "trajectory_message.hpp"
+#include "autotrans/runtime/participant_args.hpp"
+#include "autotrans/trajectory_message/trajectory_message.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 using namespace autotrans;
 using runtime::ConfigError;
@@ -95,11 +97,12 @@ nmpc::State state_of(const msg::VehicleState& m) {
 }
 
 int run(std::vector<std::string> args) {
-  runtime::Params params = control_reference::load_participant_params(
+  runtime::Params params = runtime::load_participant_params(
       nmpc_schema(), runtime::config_dir() + "/nmpc.yaml", args);
   auto node_options = runtime::node_options_from_args("nmpc", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
-  const nmpc::ModelParams model = control_reference::model_of(control_reference::load_vehicle(runtime::config_dir()));
+  const vehicle::Vehicle flown = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
+  const nmpc::ModelParams model = control_config::model_of(flown);
   const nmpc::NmpcParams controller_params = nmpc_params(params, model);
   try {
     controller_params.validate();
@@ -126,6 +129,9 @@ int run(std::vector<std::string> args) {
   if (const std::string file = params.text("trajectory_file"); !file.empty()) {
     const planner::TrajectoryFile loaded = planner::read_trajectory_file(file);
     if (loaded.status != "ok") throw ConfigError(file, 0, "status", "the trajectory file did not succeed: " + loaded.reason);
+    // A trajectory planned for another cable, other masses or limits is not flown.
+    if (const auto mismatches = vehicle::planning_mismatches(loaded.vehicle, flown); !mismatches.empty())
+      throw ConfigError(file, 0, "vehicle", "planned for another vehicle than config/vehicle.yaml: " + mismatches.front());
     trajectory_from_file = loaded.trajectory;
     file_yaw = loaded.yaw.value;
   }
@@ -158,7 +164,7 @@ int run(std::vector<std::string> args) {
       trajectory_seq = t->header().seq();
       try {
         if (t->status() != msg::PLAN_OK) throw std::invalid_argument("status is not PLAN_OK");
-        trajectory = nmpc_participant::trajectory_of(*t);
+        trajectory = trajectory_message::from_message(*t);
         trajectory_start_ns = t->start_time_ns();
         trajectory_yaw = t->yaw_value();
         spdlog::info("tracking a trajectory of {} pieces, {:.2f} s, from t = {:.3f} s", trajectory.pieces().size(),
@@ -218,4 +224,4 @@ int run(std::vector<std::string> args) {
 
 }  // namespace
 
-int main(int argc, char** argv) { return control_reference::participant_main("autotrans-nmpc", argc, argv, run); }
+int main(int argc, char** argv) { return runtime::participant_main("autotrans-nmpc", argc, argv, run); }

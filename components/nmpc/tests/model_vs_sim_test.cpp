@@ -12,10 +12,9 @@
 
 namespace {
 
-autotrans::sim::VehicleParams vehicle() {
-  autotrans::runtime::Params params(autotrans::sim::vehicle_schema());
-  params.load_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
-  autotrans::sim::VehicleParams v = autotrans::sim::vehicle_from(params);
+autotrans::vehicle::Vehicle vehicle() {
+  autotrans::vehicle::Vehicle v =
+      autotrans::vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
   v.cable_mount = Eigen::Vector3d::Zero();
   return v;
 }
@@ -24,7 +23,7 @@ autotrans::sim::VehicleParams vehicle() {
 
 TEST(ModelVsSimulator, AccelerationsAndTensionAgree) {
   using namespace autotrans::nmpc;
-  const autotrans::sim::VehicleParams v = vehicle();
+  const autotrans::vehicle::Vehicle v = vehicle();
   ModelParams params;
   params.quad_mass = v.quad_mass;
   params.payload_mass = v.payload_mass;

@@ -4,7 +4,7 @@ add_library(autotrans_planner_core STATIC src/planner.cpp src/planner_params.cpp
 target_include_directories(autotrans_planner_core PUBLIC include)
 target_link_libraries(autotrans_planner_core PUBLIC
   autotrans_trajectory_optimizer autotrans_planner_ipopt autotrans_frontend autotrans_esdf autotrans_trajectory
-  autotrans_trajectory_check autotrans_scenario autotrans_params)
+  autotrans_trajectory_check autotrans_scenario autotrans_vehicle autotrans_params)
 target_compile_options(autotrans_planner_core PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(planner_core_unit_tests

@@ -34,6 +34,7 @@ target_compile_options(frontend_bench PRIVATE ${AUTOTRANS_WARNINGS})
 add_executable(family_search_bench bench/family_search_bench.cpp)
 target_link_libraries(family_search_bench PRIVATE autotrans_frontend autotrans_esdf autotrans_scenario_families)
 target_compile_options(family_search_bench PRIVATE ${AUTOTRANS_WARNINGS})
+target_compile_definitions(family_search_bench PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
 
 # The search on a generated gap scenario (needs the families and the ESDF).
 autotrans_unit_test(frontend_gap_family_test

@@ -11,8 +11,8 @@ target_include_directories(autotrans_planner_participant SYSTEM PUBLIC ${OCTOMAP
 target_link_libraries(autotrans_planner_participant PUBLIC autotrans_planner_core ${OCTOMAP_LIBRARIES})
 target_compile_options(autotrans_planner_participant PRIVATE ${AUTOTRANS_WARNINGS})
 
-add_executable(autotrans-planner src/main.cpp src/trajectory_message.cpp)
-target_link_libraries(autotrans-planner PRIVATE autotrans_planner_participant autotrans_runtime)
+add_executable(autotrans-planner src/main.cpp)
+target_link_libraries(autotrans-planner PRIVATE autotrans_planner_participant autotrans_trajectory_message autotrans_runtime)
 target_compile_options(autotrans-planner PRIVATE ${AUTOTRANS_WARNINGS})
 
 # Conformance helpers (tests/conformance/planner_participant.sh): a raw NaN goal, a map.
@@ -25,11 +25,7 @@ target_compile_options(planner_map_publisher PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(planner_participant_unit_tests
   SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp
-          tests/trajectory_message_test.cpp src/trajectory_message.cpp
   LIBS autotrans_planner_participant autotrans_runtime autotrans_scenario_families)
-if(TARGET planner_participant_unit_tests)
-  target_include_directories(planner_participant_unit_tests PRIVATE src)
-endif()
 
 # Replanning along flown trajectories, search seed against continuation (not a test).
 add_executable(replan_bench bench/replan_bench.cpp)

@@ -3,7 +3,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(autotrans_trajectory_plot STATIC src/trajectory_plot.cpp)
 target_include_directories(autotrans_trajectory_plot PUBLIC include)
 target_include_directories(autotrans_trajectory_plot SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(autotrans_trajectory_plot PUBLIC autotrans_trajectory autotrans_scenario
+target_link_libraries(autotrans_trajectory_plot PUBLIC autotrans_trajectory autotrans_scenario autotrans_vehicle
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_options(autotrans_trajectory_plot PRIVATE ${AUTOTRANS_WARNINGS})
 

@@ -295,6 +295,10 @@ void check_scenario(const Scenario& scenario, const std::string& file,
   inside_bounds(scenario.goal, "goal");
   if (scenario.limits.v_max) positive(*scenario.limits.v_max, "limits.v_max");
   if (scenario.limits.a_max) positive(*scenario.limits.a_max, "limits.a_max");
+  if (scenario.vehicle) {
+    std::error_code error;
+    if (!fs::is_regular_file(fs::path(*scenario.vehicle), error)) fail("vehicle", "no such file: " + *scenario.vehicle);
+  }
 
   for (std::size_t index = 0; index < scenario.obstacles.size(); ++index) {
     const Obstacle& obstacle = scenario.obstacles[index];
@@ -412,7 +416,7 @@ Scenario load_scenario(const std::string& path) {
   if (!root.IsMap()) reader.fail(root.IsDefined() && !root.IsNull() ? Reader::line_of(root) : 1, "",
                                  "expected a mapping (a scenario file)" + Reader::got(root));
   auto fields = reader.mapping(root, "", 1,
-                               {"format", "name", "seed", "bounds", "start", "goal", "limits",
+                               {"format", "name", "seed", "bounds", "start", "goal", "limits", "vehicle",
                                 "obstacles"});
   Scenario scenario;
   scenario.format = reader.text(fields.require("format"), "format");
@@ -439,6 +443,11 @@ Scenario load_scenario(const std::string& path) {
   }
 
   const fs::path directory = fs::absolute(fs::path(path)).parent_path();
+  if (const auto* vehicle = fields.find("vehicle")) {
+    const std::string written = reader.text(*vehicle, "vehicle");
+    if (written.empty()) reader.fail(vehicle->line, "vehicle", "must not be empty");
+    scenario.vehicle = (directory / written).lexically_normal().string();
+  }
   std::map<std::string, int> item_lines;
   if (const auto* obstacles = fields.find("obstacles")) {
     if (!obstacles->value.IsNull()) {
@@ -490,6 +499,10 @@ void save_scenario(const Scenario& scenario, const std::string& path) {
     out << "limits:\n";
     if (scenario.limits.v_max) out << "  v_max: " << format_number(*scenario.limits.v_max) << "\n";
     if (scenario.limits.a_max) out << "  a_max: " << format_number(*scenario.limits.a_max) << "\n";
+  }
+  if (scenario.vehicle) {
+    const fs::path target = fs::absolute(fs::path(*scenario.vehicle)).lexically_normal();
+    out << "vehicle: " << quoted(target.lexically_relative(directory).string()) << "\n";
   }
   out << "obstacles:" << (scenario.obstacles.empty() ? " []" : "") << "\n";
   for (const Obstacle& obstacle : scenario.obstacles) {

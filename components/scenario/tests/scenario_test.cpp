@@ -81,7 +81,7 @@ TEST(ScenarioLoad, FullExampleHasEveryField) {
   ASSERT_TRUE(s.limits.a_max.has_value());
   EXPECT_EQ(*s.limits.v_max, 2.5);
   EXPECT_EQ(*s.limits.a_max, 10.0);
-  EXPECT_EQ(s.limits.v_max_or(), 2.5);
+  EXPECT_EQ(s.limits.v_max_or(3.0), 2.5);
   EXPECT_EQ(s.limits.a_max_or(7.0), 10.0);
 
   ASSERT_EQ(s.obstacles.size(), 5u);
@@ -134,8 +134,9 @@ TEST(ScenarioLoad, OptionalFieldsDefault) {
   EXPECT_EQ(s.goal.yaw, 0.0);
   EXPECT_FALSE(s.limits.v_max.has_value());
   EXPECT_FALSE(s.limits.a_max.has_value());
-  EXPECT_EQ(s.limits.v_max_or(), 3.0);
-  EXPECT_EQ(s.limits.a_max_or(), 4.0);
+  EXPECT_FALSE(s.vehicle.has_value());
+  EXPECT_EQ(s.limits.v_max_or(3.0), 3.0);  // unset: the vehicle's own
+  EXPECT_EQ(s.limits.a_max_or(4.0), 4.0);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.goal.payload, Eigen::Vector3d(0.25, 1.5, 2.5));
 }
@@ -286,7 +287,7 @@ TEST(ScenarioErrors, UnknownKeyIsATypo) {
   expect_error("typo_top", replace_line(base_lines(), 10, "obstacle:"),
                {"obstacle", 10,
                 "unknown key (expected one of: format, name, seed, bounds, start, goal, limits, "
-                "obstacles)"});
+                "vehicle, obstacles)"});
   expect_error("typo_obstacle",
                base_lines("  - sphere: {center: [5, 5, 2], radius: 0.5}\n"
                           "  - cylinder: {center: [1, 2], radius: 0.5, height: [0, 1]}\n"),
@@ -465,6 +466,29 @@ TEST(ScenarioErrors, MessageFormat) {
   EXPECT_EQ(std::string(no_line.what()), "f.yaml: 'k': m");
   const ScenarioError no_key("f.yaml", 3, "", "m");
   EXPECT_EQ(std::string(no_key.what()), "f.yaml:3: m");
+}
+
+// `vehicle: FILE` (the extension of docs/formats.md): relative to the scenario file,
+// absolute once loaded, written relative to the new file, and a missing file is an error.
+TEST(ScenarioLoad, VehicleFileIsResolvedAndRoundTrips) {
+  const fs::path dir = temp_dir("vehicle");
+  write_text(dir / "vehicles" / "long_cable.yaml", "cable_length: 1.0\n");
+  write_text(dir / "case" / "with_vehicle.yaml", base_lines() + "vehicle: ../vehicles/long_cable.yaml\n");
+  const Scenario loaded = load_scenario((dir / "case" / "with_vehicle.yaml").string());
+  ASSERT_TRUE(loaded.vehicle.has_value());
+  EXPECT_EQ(*loaded.vehicle, (dir / "vehicles" / "long_cable.yaml").string());
+  const fs::path saved = dir / "other" / "deeper" / "saved.yaml";
+  fs::create_directories(saved.parent_path());
+  save_scenario(loaded, saved.string());
+  EXPECT_EQ(load_scenario(saved.string()), loaded);
+  std::ifstream in(saved);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("vehicle: \"../../vehicles/long_cable.yaml\""), std::string::npos) << text;
+  // Without the key there is no vehicle file: the tool's own applies.
+  write_text(dir / "plain.yaml", base_lines());
+  EXPECT_FALSE(load_scenario((dir / "plain.yaml").string()).vehicle.has_value());
+  expect_error("vehicle_missing", base_lines() + "vehicle: nowhere.yaml\n",
+               {"vehicle", 12, "no such file: " + (temp_dir("bad_vehicle_missing") / "nowhere.yaml").string()});
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
       const planner::TrajectoryFile file = planner::read_trajectory_file(json.string());
       if (file.status != "ok") continue;
       const scenario::World world(scenario::load_scenario(yaml.string()));
-      planner::CheckLimits limits = planner::CheckLimits::for_scenario(world.scenario());
+      planner::CheckLimits limits = planner::CheckLimits::for_vehicle(autotrans::vehicle::default_vehicle(), world.scenario());
       limits.sample_step = step;
       std::vector<double> times;
       planner::CheckReport report;

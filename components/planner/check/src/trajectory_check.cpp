@@ -82,8 +82,22 @@ struct Tracker {
 
 }  // namespace
 
-CheckLimits CheckLimits::for_scenario(const scenario::Scenario& scenario) {
-  CheckLimits limits;
+CheckLimits::CheckLimits(const vehicle::Vehicle& vehicle)
+    : quadrotor_mass(vehicle.quad_mass),
+      payload_mass(vehicle.payload_mass),
+      cable_length(vehicle.cable_length),
+      gravity(vehicle.gravity),
+      quadrotor_radius(vehicle.quad_radius),
+      payload_radius(vehicle.payload_radius),
+      thrust_min(vehicle.thrust_min),
+      thrust_max(vehicle.thrust_max),
+      tilt_max_deg(vehicle.tilt_max_deg),
+      v_max(vehicle.v_max),
+      a_max(vehicle.a_max),
+      taut_margin(vehicle.taut_margin) {}
+
+CheckLimits CheckLimits::for_vehicle(const vehicle::Vehicle& vehicle, const scenario::Scenario& scenario) {
+  CheckLimits limits(vehicle);
   limits.v_max = scenario.limits.v_max_or(limits.v_max);
   limits.a_max = scenario.limits.a_max_or(limits.a_max);
   return limits;

@@ -49,7 +49,7 @@ TEST(TrajectoryCheck, SlowRestToRestInFreeSpaceIsValid) {
   const scenario::World world(open_scene());
   const double duration = 8.0;  // peak speed 8 m * 35/16 / 8 s = 2.1875 m/s
   const CheckReport report =
-      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), duration), CheckLimits{});
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), duration), CheckLimits(vehicle::default_vehicle()));
   EXPECT_TRUE(report.valid) << (report.failures.empty() ? "" : report.failures.front());
   EXPECT_NEAR(report.max_speed, 8.0 * 35.0 / 16.0 / duration, 1e-9);
   EXPECT_EQ(report.samples, 8001);
@@ -60,8 +60,8 @@ TEST(TrajectoryCheck, SlowRestToRestInFreeSpaceIsValid) {
 TEST(TrajectoryCheck, ThrustAndTiltOfConstantAccelerationAreExact) {
   const scenario::World world(open_scene());
   const Vector3d a(2.0, 0.0, 0.5);
-  const CheckReport report = check_trajectory(world, constant_acceleration(Vector3d(1, 0, 1), a, 1.0), CheckLimits{});
-  const double mass = scenario::DefaultVehicle::quadrotor_mass + scenario::DefaultVehicle::payload_mass;
+  const CheckReport report = check_trajectory(world, constant_acceleration(Vector3d(1, 0, 1), a, 1.0), CheckLimits(vehicle::default_vehicle()));
+  const double mass = vehicle::default_vehicle().quad_mass + vehicle::default_vehicle().payload_mass;
   const double expected = mass * std::hypot(a.x(), a.z() + 9.81);
   EXPECT_NEAR(report.min_thrust, expected, 1e-5);
   EXPECT_NEAR(report.max_thrust, expected, 1e-5);
@@ -74,7 +74,7 @@ TEST(TrajectoryCheck, ThrustAndTiltOfConstantAccelerationAreExact) {
 TEST(TrajectoryCheck, TooFastIsRefusedWithTheWorstSpeed) {
   const scenario::World world(open_scene());
   const CheckReport report =
-      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 4.0), CheckLimits{});
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 4.0), CheckLimits(vehicle::default_vehicle()));
   ASSERT_FALSE(report.valid);
   bool found = false;
   for (const std::string& failure : report.failures) {
@@ -89,7 +89,7 @@ TEST(TrajectoryCheck, TooFastIsRefusedWithTheWorstSpeed) {
 TEST(TrajectoryCheck, AFallingPayloadIsNotTaut) {
   const scenario::World world(open_scene());
   const CheckReport report =
-      check_trajectory(world, constant_acceleration(Vector3d(1, 0, 3), Vector3d(0, 0, -9.5), 0.2), CheckLimits{});
+      check_trajectory(world, constant_acceleration(Vector3d(1, 0, 3), Vector3d(0, 0, -9.5), 0.2), CheckLimits(vehicle::default_vehicle()));
   ASSERT_FALSE(report.valid);
   EXPECT_NEAR(report.min_vertical_acceleration, -9.5, 1e-12);
   bool found = false;
@@ -104,7 +104,7 @@ TEST(TrajectoryCheck, AnObstacleOnlyTheCableMeetsIsAContact) {
   s.obstacles.push_back(scenario::AxisAlignedBox{Vector3d(3.9, -1, 1.25), Vector3d(4.1, 1, 1.35)});
   const scenario::World world(s);
   const CheckReport report =
-      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 8.0), CheckLimits{});
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(8, 0, 1), 8.0), CheckLimits(vehicle::default_vehicle()));
   ASSERT_FALSE(report.valid);
   EXPECT_LT(report.min_clearance_cable, 0.0);
   EXPECT_GT(report.min_clearance_payload, 0.0);
@@ -115,7 +115,7 @@ TEST(TrajectoryCheck, AnObstacleOnlyTheCableMeetsIsAContact) {
 TEST(TrajectoryCheck, EndingShortOfTheGoalIsRefused) {
   const scenario::World world(open_scene());
   const CheckReport report =
-      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(7.9, 0, 1), 8.0), CheckLimits{});
+      check_trajectory(world, rest_to_rest(Vector3d(0, 0, 1), Vector3d(7.9, 0, 1), 8.0), CheckLimits(vehicle::default_vehicle()));
   ASSERT_FALSE(report.valid);
   EXPECT_NE(report.failures.front().find("does not end at rest at goal.payload: 0.1 m away"), std::string::npos)
       << report.failures.front();
@@ -124,10 +124,10 @@ TEST(TrajectoryCheck, EndingShortOfTheGoalIsRefused) {
 TEST(TrajectoryCheck, ScenarioLimitsOverrideTheVehicle) {
   scenario::Scenario s = open_scene();
   s.limits.a_max = 10.0;
-  const CheckLimits limits = CheckLimits::for_scenario(s);
+  const CheckLimits limits = CheckLimits::for_vehicle(vehicle::default_vehicle(), s);
   EXPECT_EQ(limits.a_max, 10.0);
   EXPECT_EQ(limits.v_max, 3.0);
-  CheckLimits bad;
+  CheckLimits bad(vehicle::default_vehicle());
   bad.sample_step = 0;
   EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
@@ -157,9 +157,9 @@ TEST(TrajectoryCheck, SkippingFarSamplesGivesTheSameReportAsQueryingEverySample)
     s.goal.payload = to;
     const scenario::World world(s);
     const PayloadTrajectory flight = rest_to_rest(from, to, duration(rng));
-    CheckLimits all_samples;
+    CheckLimits all_samples(vehicle::default_vehicle());
     all_samples.skip_far_samples = false;
-    const CheckReport skipping = check_trajectory(world, flight, CheckLimits{});
+    const CheckReport skipping = check_trajectory(world, flight, CheckLimits(vehicle::default_vehicle()));
     const CheckReport every = check_trajectory(world, flight, all_samples);
     EXPECT_EQ(skipping.failures, every.failures) << "scene " << scene;
     EXPECT_EQ(skipping.valid, every.valid);
@@ -216,7 +216,7 @@ TEST(TrajectoryCheck, SampledDynamicsMatchThePlainDefinition) {
   std::uniform_real_distribution<double> coefficient(-1.0, 1.0), piece_duration(0.1037, 1.9);
   std::uniform_int_distribution<int> piece_count(1, 9);
   const scenario::World world(open_scene());
-  CheckLimits limits;
+  CheckLimits limits(vehicle::default_vehicle());
   const double g = limits.gravity, l = limits.cable_length;
   int with_failures = 0;
   double max_thrust_seen = 0.0;
@@ -285,16 +285,16 @@ TEST(TrajectoryCheck, ExplicitEndpointsReplaceTheScenarios) {
   const scenario::World world(open_scene());  // start (0, 0, 1), goal (8, 0, 1)
   const Vector3d from(2, 1, 1.5), to(6, -1, 2);
   const PayloadTrajectory flight = rest_to_rest(from, to, 6.0);
-  const CheckReport plain = check_trajectory(world, flight, CheckLimits{});
+  const CheckReport plain = check_trajectory(world, flight, CheckLimits(vehicle::default_vehicle()));
   EXPECT_FALSE(plain.valid);
   ASSERT_EQ(plain.failures.size(), 2u);  // neither starts nor ends where the scenario says
   EXPECT_NE(plain.failures[0].find("does not start at rest"), std::string::npos);
   EXPECT_NE(plain.failures[1].find("does not end at rest"), std::string::npos);
-  const CheckReport explicit_ends = check_trajectory(world, flight, CheckLimits{}, from, to);
+  const CheckReport explicit_ends = check_trajectory(world, flight, CheckLimits(vehicle::default_vehicle()), from, to);
   scenario::Scenario moved = open_scene();
   moved.start.payload = from;
   moved.goal.payload = to;
-  const CheckReport reference = check_trajectory(scenario::World(moved), flight, CheckLimits{});
+  const CheckReport reference = check_trajectory(scenario::World(moved), flight, CheckLimits(vehicle::default_vehicle()));
   EXPECT_TRUE(explicit_ends.valid) << (explicit_ends.failures.empty() ? "" : explicit_ends.failures.front());
   EXPECT_EQ(explicit_ends.failures, reference.failures);
   EXPECT_EQ(explicit_ends.min_clearance_cable, reference.min_clearance_cable);

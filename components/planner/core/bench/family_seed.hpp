@@ -26,7 +26,7 @@ struct FamilySeed {
       : problem(generate_scenario(family_from_name(family), family_seed, index)),
         world(std::make_unique<scenario::World>(problem)),
         esdf(std::make_unique<Esdf>(*world, problem.bounds.min, problem.bounds.max, params.esdf)),
-        settings(planner_settings(params, problem)) {
+        settings(planner_settings(params, vehicle::default_vehicle(), problem)) {
     const auto start = std::chrono::steady_clock::now();
     found = search_seed(params, settings.search, problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload,
                         DistanceFieldRef<Esdf>(*esdf));

@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
       cost(x, gradient);  // the check below reads the optimum's trajectory
     }
     const CheckReport report =
-        check_trajectory(*at.world, to_payload_trajectory(cost.minco()), CheckLimits::for_scenario(at.problem));
+        check_trajectory(*at.world, to_payload_trajectory(cost.minco()), CheckLimits::for_vehicle(autotrans::vehicle::default_vehicle(), at.problem));
     std::printf("check: %s; clearance payload %.3f cable %.3f quadrotor %.3f m, tilt max %.1f deg, speed max %.2f m/s\n",
                 report.valid ? "valid" : report.failures.front().c_str(), report.min_clearance_payload,
                 report.min_clearance_cable, report.min_clearance_quadrotor, report.max_tilt_deg, report.max_speed);

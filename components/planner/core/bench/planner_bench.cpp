@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   long iterations = 0;
   for (int k = 0; k < scenes; ++k) {
     const scenario::World world(random_boxes(seed + static_cast<unsigned>(k), boxes));
-    Planner planner(world, params);
+    Planner planner(world, autotrans::vehicle::default_vehicle(), params);
     const double cpu_start = thread_cpu_ms();
     const PlanOutcome outcome = planner.plan();
     cpu.push_back(thread_cpu_ms() - cpu_start);

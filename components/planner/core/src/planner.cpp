@@ -13,7 +13,6 @@ namespace autotrans::planner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Vehicle = scenario::DefaultVehicle;
 
 double milliseconds_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -21,20 +20,20 @@ double milliseconds_since(Clock::time_point start) {
 
 // The first body of the system hanging at rest at `payload` (cable straight down) that
 // touches a solid of the exact world, in words; nullopt when all are clear.
-std::optional<std::string> hanging_contact(const scenario::World& world,
+std::optional<std::string> hanging_contact(const scenario::World& world, const vehicle::Vehicle& vehicle,
                                            const Eigen::Vector3d& payload) {
-  const Eigen::Vector3d quadrotor = payload + Vehicle::cable_length * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d quadrotor = payload + vehicle.cable_length * Eigen::Vector3d::UnitZ();
   const auto describe = [](const char* body, const scenario::Contact& contact) {
     char line[256];
     std::snprintf(line, sizeof line, "the %s touches %s (%.3f m deep)", body,
                   contact.obstacle.c_str(), contact.depth);
     return std::string(line);
   };
-  if (auto contact = world.sphere_contact(payload, Vehicle::payload_radius)) {
+  if (auto contact = world.sphere_contact(payload, vehicle.payload_radius)) {
     return describe("payload sphere", *contact);
   }
   if (auto contact = world.segment_contact(payload, quadrotor)) return describe("cable", *contact);
-  if (auto contact = world.sphere_contact(quadrotor, Vehicle::quadrotor_radius)) {
+  if (auto contact = world.sphere_contact(quadrotor, vehicle.quad_radius)) {
     return describe("quadrotor sphere", *contact);
   }
   return std::nullopt;
@@ -203,31 +202,34 @@ MincoSeed minco_seed_for(const PlannerParams& params, const KinodynamicAstarPara
                              search.gravity, field);
 }
 
-PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem) {
+PlannerSettings planner_settings(const PlannerParams& params, const vehicle::Vehicle& vehicle,
+                                 const scenario::Scenario& problem) {
   const double f = params.limit_fraction;
-  const double v_max = problem.limits.v_max_or(Vehicle::v_max);
-  const double a_max = problem.limits.a_max_or(Vehicle::a_max);
+  const double v_max = problem.limits.v_max_or(vehicle.v_max);
+  const double a_max = problem.limits.a_max_or(vehicle.a_max);
   PlannerSettings out{params.astar, params.optimizer};
   KinodynamicAstarParams& s = out.search;
   s.bounds_min = problem.bounds.min;
   s.bounds_max = problem.bounds.max;
   s.v_max = f * v_max;
   s.a_max = f * a_max;
-  s.tension_epsilon = Vehicle::taut_margin / f;
-  s.gravity = Vehicle::gravity;
-  s.cable_length = Vehicle::cable_length;
-  s.payload_radius = Vehicle::payload_radius;
-  s.quadrotor_radius = Vehicle::quadrotor_radius;
+  s.tension_epsilon = vehicle.taut_margin / f;
+  s.gravity = vehicle.gravity;
+  s.cable_length = vehicle.cable_length;
+  s.payload_radius = vehicle.payload_radius;
+  s.quadrotor_radius = vehicle.quad_radius;
   TrajectoryCostParams& c = out.optimizer.cost;
-  c.system = SystemParams{Vehicle::quadrotor_mass, Vehicle::payload_mass, Vehicle::cable_length, Vehicle::gravity};
-  c.payload_radius = Vehicle::payload_radius;
-  c.quadrotor_radius = Vehicle::quadrotor_radius;
-  c.limits.thrust_min = Vehicle::thrust_min / f;
-  c.limits.thrust_max = f * Vehicle::thrust_max;
-  c.limits.max_tilt = f * Vehicle::tilt_max_deg * std::numbers::pi / 180.0;
+  c.system = SystemParams{vehicle.quad_mass, vehicle.payload_mass, vehicle.cable_length, vehicle.gravity};
+  c.payload_radius = vehicle.payload_radius;
+  c.quadrotor_radius = vehicle.quad_radius;
+  c.limits.thrust_min = vehicle.thrust_min / f;
+  c.limits.thrust_max = f * vehicle.thrust_max;
+  // f * degrees * pi / 180 in this order (not f * tilt_max()): the same bits as before the
+  // vehicle was read at run time.
+  c.limits.max_tilt = f * vehicle.tilt_max_deg * std::numbers::pi / 180.0;
   c.limits.max_speed = f * v_max;
   c.limits.max_acceleration = f * a_max;
-  c.limits.taut_margin = Vehicle::taut_margin / f;
+  c.limits.taut_margin = vehicle.taut_margin / f;
   return out;
 }
 
@@ -283,8 +285,8 @@ RetriedOptimization optimize_with_retries(TrajectoryOptimizerParams params, cons
   }
 }
 
-Planner::Planner(const scenario::World& world, const PlannerParams& params)
-    : world_(world), params_(params) {
+Planner::Planner(const scenario::World& world, const vehicle::Vehicle& vehicle, const PlannerParams& params)
+    : world_(world), vehicle_(vehicle), params_(params) {
   params_.validate();
   const Clock::time_point start = Clock::now();
   const scenario::Bounds& bounds = world_.scenario().bounds;
@@ -304,6 +306,7 @@ PlanOutcome Planner::plan(Backend backend) {
   file.backend = to_string(backend);
   file.yaw.value = problem.start.yaw;
   file.stats["time_ms.map"] = map_ms_;
+  file.vehicle = vehicle::planning_record(vehicle_);
   const auto fail = [&](const std::string& reason) -> PlanOutcome& {
     file.status = "failed";
     file.reason = reason;
@@ -312,15 +315,15 @@ PlanOutcome Planner::plan(Backend backend) {
     return outcome;
   };
 
-  if (auto contact = hanging_contact(world_, problem.start.payload)) {
+  if (auto contact = hanging_contact(world_, vehicle_, problem.start.payload)) {
     return fail("start in collision: " + *contact);
   }
-  if (auto contact = hanging_contact(world_, problem.goal.payload)) {
+  if (auto contact = hanging_contact(world_, vehicle_, problem.goal.payload)) {
     return fail("goal in an obstacle: " + *contact);
   }
 
   // Front end.
-  PlannerSettings settings = planner_settings(params_, problem);
+  PlannerSettings settings = planner_settings(params_, vehicle_, problem);
   KinodynamicAstarParams& search = settings.search;
   const SeedSearch seed_search = search_seed(params_, search, problem.start.payload, Eigen::Vector3d::Zero(),
                                              problem.goal.payload, DistanceFieldRef<Esdf>(*esdf_));
@@ -350,7 +353,7 @@ PlanOutcome Planner::plan(Backend backend) {
   TrajectoryOptimizerParams& optimizer_params = settings.optimizer;
   TrajectoryCostParams& cost = optimizer_params.cost;
 
-  CheckLimits check_limits = CheckLimits::for_scenario(problem);
+  CheckLimits check_limits = CheckLimits::for_vehicle(vehicle_, problem);
   check_limits.sample_step = params_.check_sample_step;
   const bool ipopt_from_seed = params_.ipopt_start == PlannerParams::IpoptStart::kSeed;
   const auto solve_ipopt = [&](const OptimizationSeed& start_point) -> PlanOutcome& {

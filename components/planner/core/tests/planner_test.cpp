@@ -26,7 +26,7 @@ std::string failures(const PlanOutcome& outcome) {
 
 void expect_success(const scenario::Scenario& problem) {
   const scenario::World world(problem);
-  Planner planner(world, config());
+  Planner planner(world, vehicle::default_vehicle(), config());
   const PlanOutcome outcome = planner.plan();
   EXPECT_EQ(outcome.exit_code, 0) << problem.name << ": " << failures(outcome);
   EXPECT_EQ(outcome.file.status, "ok");
@@ -120,7 +120,7 @@ TEST(Planner, RetriesStartFromTheResultOnceThenFromTheSeed) {
 // tolerance), each by the factor, and leaves the others; a failure the extremes do not show
 // stiffens every term.
 TEST(Planner, RetriesStiffenTheTermsTheCheckFoundBroken) {
-  const CheckLimits limits;
+  const CheckLimits limits(vehicle::default_vehicle());
   CheckReport report;  // extremes just inside every limit's tolerance
   report.min_clearance_payload = report.min_clearance_cable = report.min_clearance_quadrotor = 0.0;
   report.min_thrust = 0.99 * limits.thrust_min;
@@ -180,7 +180,7 @@ TEST(Planner, GapFamilyScenesThatNeedTheFallbackPlanAndPassTheCheck) {
     const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, family_seed, index);
     const scenario::World world(problem);
     const Esdf esdf(world, problem.bounds.min, problem.bounds.max, config().esdf);
-    const PlannerSettings settings = planner_settings(config(), problem);
+    const PlannerSettings settings = planner_settings(config(), vehicle::default_vehicle(), problem);
     const SeedSearch seed = search_seed(config(), settings.search, problem.start.payload, Eigen::Vector3d::Zero(),
                                         problem.goal.payload, DistanceFieldRef<Esdf>(esdf));
     ASSERT_TRUE(seed.search.ok()) << problem.name << ": " << seed.search.message;
@@ -204,7 +204,7 @@ TEST(Planner, StagedGuidedFallbackFindsAFarDoorOnTheCoarseGrid) {
   PlannerParams single = config();
   single.guided_coarse_expansions = 0;
   const Esdf esdf(world, problem.bounds.min, problem.bounds.max, staged.esdf);
-  const PlannerSettings settings = planner_settings(staged, problem);
+  const PlannerSettings settings = planner_settings(staged, vehicle::default_vehicle(), problem);
   const auto seed_with = [&](const PlannerParams& params) {
     return search_seed(params, settings.search, problem.start.payload, Eigen::Vector3d::Zero(), problem.goal.payload,
                        DistanceFieldRef<Esdf>(esdf));
@@ -242,7 +242,7 @@ TEST(Planner, StagedGuidedFallbackFindsAFarDoorOnTheCoarseGrid) {
 void expect_failure(const scenario::Scenario& problem, const std::string& reason_prefix,
                     Backend backend = Backend::kLbfgs) {
   const scenario::World world(problem);
-  Planner planner(world, config());
+  Planner planner(world, vehicle::default_vehicle(), config());
   const PlanOutcome outcome = planner.plan(backend);
   EXPECT_EQ(outcome.exit_code, 3);
   EXPECT_EQ(outcome.file.status, "failed");
@@ -264,7 +264,7 @@ TEST(Planner, MillimetreMovesPlanAndPassTheCheck) {
     const scenario::World world(s);
     PlannerParams without = config();
     without.shortest_piece_duration = 0.0;
-    EXPECT_NE(Planner(world, without).plan().exit_code, 0) << "the floor is what makes this plan";
+    EXPECT_NE(Planner(world, vehicle::default_vehicle(), without).plan().exit_code, 0) << "the floor is what makes this plan";
   }
 }
 
@@ -284,7 +284,7 @@ TEST(Planner, LowSlotAheadAndADoorBeyondTheGuideMarginPlansThroughTheDoor) {
                  scenario::AxisAlignedBox{{4.9, 4, 0}, {5.1, 5, 3}}};
   expect_success(s);
   const scenario::World world(s);
-  const PlanOutcome outcome = Planner(world, config()).plan();
+  const PlanOutcome outcome = Planner(world, vehicle::default_vehicle(), config()).plan();
   const PayloadTrajectory& trajectory = outcome.file.trajectory;
   double crossing_y = -10.0;
   for (double t = 0.0; t <= trajectory.duration(); t += 0.005) {
@@ -322,7 +322,7 @@ std::vector<std::string> weak_penalties(int retries) {
 
 TEST(Planner, WeakPenaltiesFailWithoutRetriesAndSucceedWithThem) {
   const scenario::World world(wall_with_gap());
-  Planner once(world, PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(0)));
+  Planner once(world, vehicle::default_vehicle(), PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(0)));
   const PlanOutcome failed = once.plan();
   EXPECT_EQ(failed.exit_code, 3);
   EXPECT_EQ(failed.file.reason.rfind("optimiser did not reach feasibility: ", 0), 0u)
@@ -331,7 +331,7 @@ TEST(Planner, WeakPenaltiesFailWithoutRetriesAndSucceedWithThem) {
   ASSERT_FALSE(failed.check.failures.empty());
   EXPECT_NE(failed.file.reason.find(failed.check.failures.front()), std::string::npos);
 
-  Planner retrying(world, PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(5)));
+  Planner retrying(world, vehicle::default_vehicle(), PlannerParams::from_file(kSource + "/config/planner.yaml", weak_penalties(5)));
   const PlanOutcome outcome = retrying.plan();
   EXPECT_EQ(outcome.exit_code, 0) << failures(outcome);
   EXPECT_TRUE(outcome.check.valid);
@@ -357,7 +357,7 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   const scenario::Scenario s = sphere_beside_the_line();
   const scenario::World world(s);
   // Both backends start from the same seed.
-  Planner planner(world, PlannerParams::from_file(kSource + "/config/planner.yaml", {}));
+  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(kSource + "/config/planner.yaml", {}));
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome ipopt = planner.plan(Backend::kIpopt);
   ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
@@ -379,8 +379,8 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
 TEST(Planner, IpoptFromTheLbfgsAnswerChecksItsLocalOptimality) {
   const scenario::World world(sphere_beside_the_line());
   const std::string config = kSource + "/config/planner.yaml";
-  Planner planner(world, PlannerParams::from_file(config, {}));
-  Planner checker(world, PlannerParams::from_file(config, {"ipopt.start=lbfgs"}));
+  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {}));
+  Planner checker(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {"ipopt.start=lbfgs"}));
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome from_seed = planner.plan(Backend::kIpopt);
   const PlanOutcome from_answer = checker.plan(Backend::kIpopt);

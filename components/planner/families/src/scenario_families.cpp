@@ -11,17 +11,18 @@ namespace autotrans::planner {
 namespace {
 
 using Eigen::Vector3d;
-using scenario::DefaultVehicle;
 
 constexpr double kHeight = 4.0;      // m, ceiling of every family
 constexpr double kHalfWidth = 4.0;   // m, the volume spans y in [-4, 4]
 constexpr double kCruise = 1.3;      // m, payload height at start and goal
 
 // The hanging system at rest keeps `clearance` from every solid.
-bool rest_is_clear(const scenario::World& world, const Vector3d& payload, double clearance) {
-  const Vector3d quadrotor = payload + Vector3d(0, 0, DefaultVehicle::cable_length);
-  return world.signed_distance(payload) >= DefaultVehicle::payload_radius + clearance &&
-         world.signed_distance(quadrotor) >= DefaultVehicle::quadrotor_radius + clearance &&
+bool rest_is_clear(const scenario::World& world, const Vector3d& payload, const FamilyOptions& options) {
+  const double clearance = options.clearance;
+  const vehicle::Vehicle& v = options.vehicle;
+  const Vector3d quadrotor = payload + Vector3d(0, 0, v.cable_length);
+  return world.signed_distance(payload) >= v.payload_radius + clearance &&
+         world.signed_distance(quadrotor) >= v.quad_radius + clearance &&
          world.segment_clearance(payload, quadrotor) >= clearance;
 }
 
@@ -150,8 +151,7 @@ scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, 
     }
     scenario::validate_scenario(s);
     const scenario::World world(s);
-    if (rest_is_clear(world, s.start.payload, options.clearance) &&
-        rest_is_clear(world, s.goal.payload, options.clearance)) {
+    if (rest_is_clear(world, s.start.payload, options) && rest_is_clear(world, s.goal.payload, options)) {
       return s;
     }
   }

@@ -28,7 +28,6 @@ namespace {
 using namespace autotrans;
 using planner::KinodynamicAstar;
 using planner::KinodynamicAstarParams;
-using Vehicle = scenario::DefaultVehicle;
 
 std::string arg_text(int argc, char** argv, const std::string& key, const std::string& fallback) {
   for (int i = 1; i < argc; ++i) {
@@ -50,6 +49,7 @@ int main(int argc, char** argv) {
   const int count = static_cast<int>(arg_value(argc, argv, "count", 20));
   const auto seed = static_cast<std::uint64_t>(arg_value(argc, argv, "seed", 1));
   constexpr double kFraction = 0.95;  // config/planner.yaml limit_fraction
+  const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml");
 
   int successes = 0;
   std::vector<double> times;
@@ -72,12 +72,12 @@ int main(int argc, char** argv) {
     p.check_joint_swing = arg_value(argc, argv, "joints", 0) != 0;
     p.bounds_min = problem.bounds.min;
     p.bounds_max = problem.bounds.max;
-    p.v_max = kFraction * problem.limits.v_max_or(Vehicle::v_max);
-    p.a_max = kFraction * problem.limits.a_max_or(Vehicle::a_max);
-    p.tension_epsilon = Vehicle::taut_margin / kFraction;
-    p.cable_length = Vehicle::cable_length;
-    p.payload_radius = Vehicle::payload_radius;
-    p.quadrotor_radius = Vehicle::quadrotor_radius;
+    p.v_max = kFraction * problem.limits.v_max_or(vehicle.v_max);
+    p.a_max = kFraction * problem.limits.a_max_or(vehicle.a_max);
+    p.tension_epsilon = vehicle.taut_margin / kFraction;
+    p.cable_length = vehicle.cable_length;
+    p.payload_radius = vehicle.payload_radius;
+    p.quadrotor_radius = vehicle.quad_radius;
     KinodynamicAstar search(p);
 
     const auto t0 = std::chrono::steady_clock::now();

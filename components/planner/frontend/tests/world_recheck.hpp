@@ -6,6 +6,7 @@
 
 #include "autotrans/planner/kinodynamic_astar.hpp"
 #include "autotrans/scenario/world.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::planner::test {
 
@@ -20,12 +21,13 @@ inline KinodynamicAstarParams planner_like_params(const scenario::Scenario& prob
   p.heuristic_weight = 3.0;
   p.bounds_min = problem.bounds.min;
   p.bounds_max = problem.bounds.max;
-  p.v_max = 0.95 * problem.limits.v_max_or(scenario::DefaultVehicle::v_max);
-  p.a_max = 0.95 * problem.limits.a_max_or(scenario::DefaultVehicle::a_max);
-  p.tension_epsilon = scenario::DefaultVehicle::taut_margin / 0.95;
-  p.cable_length = scenario::DefaultVehicle::cable_length;
-  p.payload_radius = scenario::DefaultVehicle::payload_radius;
-  p.quadrotor_radius = scenario::DefaultVehicle::quadrotor_radius;
+  const vehicle::Vehicle v = vehicle::default_vehicle();
+  p.v_max = 0.95 * problem.limits.v_max_or(v.v_max);
+  p.a_max = 0.95 * problem.limits.a_max_or(v.a_max);
+  p.tension_epsilon = v.taut_margin / 0.95;
+  p.cable_length = v.cable_length;
+  p.payload_radius = v.payload_radius;
+  p.quadrotor_radius = v.quad_radius;
   return p;
 }
 

@@ -67,13 +67,13 @@ Outcome plan(const scenario::Scenario& problem) {
   seed.durations = resampled.durations;
 
   TrajectoryOptimizerParams params;
-  params.cost.limits.max_speed = 0.95 * scenario::DefaultVehicle::v_max;
-  params.cost.limits.max_acceleration = 0.95 * scenario::DefaultVehicle::a_max;
+  params.cost.limits.max_speed = 0.95 * vehicle::default_vehicle().v_max;
+  params.cost.limits.max_acceleration = 0.95 * vehicle::default_vehicle().a_max;
   const ClearanceFieldRef<Esdf> field(esdf);
   TrajectoryOptimizer optimizer(params, field);
   Outcome outcome{optimizer.optimize(seed), {}};
   outcome.check =
-      check_trajectory(world, outcome.result.trajectory, CheckLimits::for_scenario(problem));
+      check_trajectory(world, outcome.result.trajectory, CheckLimits::for_vehicle(vehicle::default_vehicle(), problem));
   return outcome;
 }
 
@@ -88,7 +88,7 @@ TEST(TrajectoryOptimizer, WallWithAWindowGivesATrajectoryTheCheckerAccepts) {
   EXPECT_TRUE(outcome.check.valid) << failures(outcome.check);
   EXPECT_GT(outcome.result.iterations, 0);
   EXPECT_GE(outcome.check.min_clearance_quadrotor, 0.0);
-  EXPECT_LE(outcome.check.max_speed, 1.02 * scenario::DefaultVehicle::v_max);
+  EXPECT_LE(outcome.check.max_speed, 1.02 * vehicle::default_vehicle().v_max);
 }
 
 TEST(TrajectoryOptimizer, BoxInTheWayGivesATrajectoryTheCheckerAccepts) {

@@ -3,7 +3,7 @@
 // with a message when absent); the trips are the six config/scenarios/geb079 start-goal
 // pairs, the planning bounds are theirs. Per trip:
 //  - whole: the OctoMap rasterised and turned into an ESDF over the whole bounds (what
-//    every map update cost before session 6);
+//    every map update cost before the local box, commit b2ee542);
 //  - local: MapField::cover for the start and goal (map_margin): the ESDF of the local
 //    box, what the participant builds now;
 //  - the plan as the participant makes it (plan_from_state on the local field, its world
@@ -36,6 +36,8 @@ namespace {
 
 using namespace autotrans;
 using Clock = std::chrono::steady_clock;
+// The default vehicle (config/vehicle.yaml holds the same).
+const vehicle::Vehicle kVehicle = vehicle::default_vehicle();
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -61,14 +63,14 @@ std::string plan_on(const planner::MapField& field, const scenario::Scenario& tr
   request.head.col(0) = trip.start.payload;
   request.goal = trip.goal.payload;
   request.min_field_clearance = map_clearance;  // as the participant's map mode
-  const planner::ReplanResult result = planner::plan_from_state(request, world, field.esdf(), params);
+  const planner::ReplanResult result = planner::plan_from_state(request, world, field.esdf(), kVehicle, params);
   no_path = !result.ok() && result.file.reason.rfind("no path", 0) == 0;
   char line[200];
   if (!result.ok()) {
     std::snprintf(line, sizeof line, "failed: %.60s", result.file.reason.c_str());
     return line;
   }
-  planner::CheckLimits limits = planner::CheckLimits::for_scenario(trip);
+  planner::CheckLimits limits = planner::CheckLimits::for_vehicle(kVehicle, trip);
   limits.sample_step = params.check_sample_step;
   const planner::CheckReport report = planner::check_trajectory(exact, result.file.trajectory, limits);
   const double clearance =
@@ -125,7 +127,7 @@ int main(int argc, char** argv) {
       const scenario::Scenario trip = scenario::load_scenario(file);
       std::vector<double> whole, local;
       planner::OccupancyGrid grid;
-      planner::MapField field(trip.bounds, margin, params.esdf);
+      planner::MapField field(trip.bounds, margin, kVehicle.cable_length + kVehicle.quad_radius, params.esdf);
       for (int r = 0; r < repeats; ++r) {
         Clock::time_point start = Clock::now();
         map.rasterize(trip.bounds.min, trip.bounds.max, params.esdf.resolution, grid);
@@ -149,7 +151,7 @@ int main(int argc, char** argv) {
         request.head.col(0) = trip.start.payload;
         request.goal = trip.goal.payload;
         const Clock::time_point start = Clock::now();
-        const planner::ReplanResult result = planner::plan_from_state(request, exact, field.esdf(), params);
+        const planner::ReplanResult result = planner::plan_from_state(request, exact, field.esdf(), kVehicle, params);
         char line[96];
         std::snprintf(line, sizeof line, "; scenario mode %s %.1f ms wall", result.ok() ? "ok" : "failed", ms_since(start));
         plan += line;

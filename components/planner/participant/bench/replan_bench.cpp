@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     for (int index = 0; index < scenes; ++index) {
       const autotrans::scenario::Scenario problem = generate_scenario(family, seed, index);
       const autotrans::scenario::World world(problem);
-      const PlanOutcome flown = Planner(world, params).plan();
+      const PlanOutcome flown = Planner(world, autotrans::vehicle::default_vehicle(), params).plan();
       if (flown.exit_code != 0) continue;
       const Esdf esdf(world, problem.bounds.min, problem.bounds.max, params.esdf);
       const PayloadTrajectory& trajectory = flown.file.trajectory;
@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
             request.continuation_time = t;
           }
           const auto start = std::chrono::steady_clock::now();
-          const ReplanResult result = plan_from_state(request, world, esdf, params);
+          const ReplanResult result = plan_from_state(request, world, esdf, autotrans::vehicle::default_vehicle(), params);
           milliseconds[with_continuation].push_back(
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
           valid[with_continuation] += result.ok() ? 1 : 0;

@@ -19,6 +19,11 @@
 // replan (plan_from_state's continuation), so a swing under way is continued.
 // A failed plan keeps the current trajectory and says why in the status.
 //
+// The vehicle planned for is config/vehicle.yaml (of AUTOTRANS_CONFIG_DIR), the one the
+// controllers and the simulator read; a --scenario that names another vehicle file whose
+// planning quantities differ is refused at start (exit 2), so plan and flight cannot
+// disagree on the cable or the limits.
+//
 //   autotrans-planner [--scenario FILE] [--set KEY=VALUE ...] [runtime flags]
 // KEY is a config/planner.yaml key, or participant.KEY for config/planner_participant.yaml.
 #include <array>
@@ -31,8 +36,10 @@
 #include "autotrans/planner/participant_params.hpp"
 #include "autotrans/planner/replan.hpp"
 #include "autotrans/runtime/node.hpp"
+#include "autotrans/runtime/participant_args.hpp"
 #include "autotrans/scenario/scenario.hpp"
-#include "trajectory_message.hpp"
+#include "autotrans/trajectory_message/trajectory_message.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 using namespace autotrans;
 using planner::BoundaryState;
@@ -77,15 +84,16 @@ Eigen::Vector3d vec(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 // The participant's state between periods; runs on the spin thread only.
 class PlannerParticipant {
  public:
-  PlannerParticipant(runtime::Node& node, const Options& options, planner::PlannerParams planner_params,
-                     planner::ParticipantParams params)
-      : node_(node), planner_params_(std::move(planner_params)), params_(params) {
+  PlannerParticipant(runtime::Node& node, const Options& options, const vehicle::Vehicle& vehicle,
+                     planner::PlannerParams planner_params, planner::ParticipantParams params)
+      : node_(node), vehicle_(vehicle), planner_params_(std::move(planner_params)), params_(params) {
     if (!options.scenario.empty()) {
       try {
         world_ = std::make_unique<scenario::World>(scenario::load_scenario(options.scenario));
       } catch (const scenario::ScenarioError& error) {
         throw ConfigError(error.file(), error.line(), error.key(), error.what());
       }
+      if (const auto& named = world_->scenario().vehicle) vehicle::require_same_vehicle(*named, vehicle_, options.scenario);
       const auto start = std::chrono::steady_clock::now();
       const scenario::Bounds& b = world_->scenario().bounds;
       esdf_ = std::make_unique<planner::Esdf>(*world_, b.min, b.max, planner_params_.esdf);
@@ -96,7 +104,8 @@ class PlannerParticipant {
       region.bounds = {params_.bounds_min, params_.bounds_max};
       region.start.payload = region.goal.payload = 0.5 * (params_.bounds_min + params_.bounds_max);
       world_ = std::make_unique<scenario::World>(region);
-      map_field_.emplace(region.bounds, params_.map_margin, planner_params_.esdf);
+      map_field_.emplace(region.bounds, params_.map_margin, vehicle_.cable_length + vehicle_.quad_radius,
+                         planner_params_.esdf);
       maps_ = node.subscribe<msg::MapUpdate>(node.ns("map"), QosProfile::Latched);
     }
     goals_ = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
@@ -117,7 +126,8 @@ class PlannerParticipant {
       handled_goal_ = {goal->header().stamp_ns(), goal->header().seq()};
       const Eigen::Vector3d target = vec(goal->payload_position());
       ensure_field(needed_points(state, t_now, target.allFinite() ? std::optional(target) : std::nullopt));
-      if (auto rejection = planner::goal_rejection(target, world_->scenario().bounds, field(), params_.goal_clearance)) {
+      if (auto rejection = planner::goal_rejection(target, world_->scenario().bounds, field(), vehicle_,
+                                                    params_.goal_clearance)) {
         ++goals_rejected_;
         return report(msg::PLANNER_GOAL_REJECTED, *rejection, goal->header().seq());
       }
@@ -128,7 +138,7 @@ class PlannerParticipant {
     ensure_field(needed_points(state, t_now, std::nullopt));
     bool current_clear = true;  // the current trajectory may seed the new one (plan_from_state)
     if (!why && current_ && map_changed &&
-        planner::min_surface_clearance(*current_, field(), t_now) < params_.collision_clearance) {
+        planner::min_surface_clearance(*current_, field(), vehicle_, t_now) < params_.collision_clearance) {
       why = "the map shows the trajectory in collision";
       current_clear = false;
     }
@@ -236,7 +246,7 @@ class PlannerParticipant {
                         (current_ ? "; keeping the current trajectory" : "; no trajectory published"),
                     goal_->header().seq());
     }
-    auto sample = planner::to_message(result.file, switch_ns);
+    auto sample = trajectory_message::to_message(result.file, switch_ns);
     if (!trajectory_pub_->publish(sample)) {
       return report(msg::PLANNER_FAILED, "the trajectory could not be published", goal_->header().seq());
     }
@@ -251,7 +261,7 @@ class PlannerParticipant {
   planner::ReplanResult plan(const planner::ReplanRequest& request) const {
     planner::ReplanResult result;
     try {
-      result = planner::plan_from_state(request, *world_, field(), planner_params_);
+      result = planner::plan_from_state(request, *world_, field(), vehicle_, planner_params_);
     } catch (const std::exception& error) {  // e.g. a head outside the bounds of the check's scenario
       result.file.status = "failed";
       result.file.reason = std::string("cannot plan from the current state: ") + error.what();
@@ -281,6 +291,7 @@ class PlannerParticipant {
   }
 
   runtime::Node& node_;
+  vehicle::Vehicle vehicle_;
   planner::PlannerParams planner_params_;
   planner::ParticipantParams params_;
   std::unique_ptr<scenario::World> world_;
@@ -312,8 +323,9 @@ int run(std::vector<std::string> args) {
       planner::PlannerParams::from_file(runtime::config_dir() + "/planner.yaml", options.planner_sets);
   const auto params = planner::ParticipantParams::from_file(runtime::config_dir() + "/planner_participant.yaml",
                                                             options.participant_sets);
+  const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   runtime::Node node(node_options);
-  PlannerParticipant participant(node, options, planner_params, params);
+  PlannerParticipant participant(node, options, vehicle, planner_params, params);
   node.set_state(msg::PARTICIPANT_RUNNING, "waiting for a goal");
   node.every(std::chrono::nanoseconds(static_cast<int64_t>(params.replan_period * 1e9)), [&] { participant.step(); });
   node.spin();
@@ -323,11 +335,4 @@ int run(std::vector<std::string> args) {
 }  // namespace
 
 // Exit codes: 0 stopped by a signal, 2 configuration error, 1 any other error.
-int main(int argc, char** argv) {
-  try {
-    return run({argv + 1, argv + argc});
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "autotrans-planner: %s\n", error.what());
-    return dynamic_cast<const ConfigError*>(&error) ? 2 : 1;
-  }
-}
+int main(int argc, char** argv) { return autotrans::runtime::participant_main("autotrans-planner", argc, argv, run); }

@@ -8,7 +8,8 @@
 
 namespace autotrans::planner {
 
-scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, const scenario::Bounds& bounds) {
+scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, double hanging_height,
+                            const scenario::Bounds& bounds) {
   if (points.empty()) throw std::invalid_argument("map_region: no points");
   Eigen::Vector3d lo = points.front(), hi = points.front();
   for (const Eigen::Vector3d& p : points) {
@@ -16,7 +17,7 @@ scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double m
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  hi.z() += scenario::DefaultVehicle::cable_length + scenario::DefaultVehicle::quadrotor_radius;
+  hi.z() += hanging_height;
   const Eigen::Vector3d grow = Eigen::Vector3d::Constant(margin);
   scenario::Bounds region{(lo - grow).cwiseMax(bounds.min), (hi + grow).cwiseMin(bounds.max)};
   region.min = region.min.cwiseMin(bounds.max);  // points beyond the bounds: a face of them
@@ -36,15 +37,17 @@ std::vector<Eigen::Vector3d> sampled_positions(const PayloadTrajectory& trajecto
   return out;
 }
 
-MapField::MapField(const scenario::Bounds& bounds, double margin, const EsdfParams& esdf)
-    : bounds_(bounds), margin_(margin), esdf_params_(esdf) {
+MapField::MapField(const scenario::Bounds& bounds, double margin, double hanging_height, const EsdfParams& esdf)
+    : bounds_(bounds), margin_(margin), hanging_height_(hanging_height), esdf_params_(esdf) {
   if (!(std::isfinite(margin) && margin > 0.0)) throw std::invalid_argument("MapField: margin must be finite and > 0");
+  if (!(std::isfinite(hanging_height) && hanging_height >= 0.0))
+    throw std::invalid_argument("MapField: hanging_height must be finite and >= 0");
   esdf.validate();
 }
 
 bool MapField::cover(const OctomapMap& map, const std::vector<Eigen::Vector3d>& points) {
   if (map.empty()) throw std::logic_error("MapField::cover: no map yet");
-  const scenario::Bounds wanted = points.empty() ? bounds_ : map_region(points, margin_, bounds_);
+  const scenario::Bounds wanted = points.empty() ? bounds_ : map_region(points, margin_, hanging_height_, bounds_);
   if (esdf_ && !stale_ && contains(region_, wanted)) return false;
   const auto start = std::chrono::steady_clock::now();
   map.rasterize(wanted.min, wanted.max, esdf_params_.resolution, grid_);

@@ -14,17 +14,15 @@ namespace autotrans::planner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-using Vehicle = scenario::DefaultVehicle;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The default vehicle's bubbles with the optimiser's default cable sphere radius.
-const WholeBodyBubbles& vehicle_bubbles() {
-  static const WholeBodyBubbles bubbles(Vehicle::cable_length, Vehicle::payload_radius, Vehicle::quadrotor_radius,
-                                        TrajectoryCostParams{}.cable_bubble_radius);
-  return bubbles;
+// The vehicle's bubbles with the optimiser's default cable sphere radius.
+WholeBodyBubbles vehicle_bubbles(const vehicle::Vehicle& vehicle) {
+  return WholeBodyBubbles(vehicle.cable_length, vehicle.payload_radius, vehicle.quad_radius,
+                          TrajectoryCostParams{}.cable_bubble_radius);
 }
 
 // The first reason the result is not valid (see replan.hpp) and the terms a retry
@@ -59,21 +57,23 @@ BoundaryState state_at(const PayloadTrajectory& trajectory, double t) {
   return state;
 }
 
-double hanging_clearance(const Esdf& esdf, const Eigen::Vector3d& payload) {
+double hanging_clearance(const Esdf& esdf, const vehicle::Vehicle& vehicle, const Eigen::Vector3d& payload) {
   const DistanceFieldRef<Esdf> field(esdf);
-  return vehicle_bubbles().min_surface_clearance(field, payload, -Eigen::Vector3d::UnitZ());
+  return vehicle_bubbles(vehicle).min_surface_clearance(field, payload, -Eigen::Vector3d::UnitZ());
 }
 
-double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& esdf, double from_time, double step) {
+double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& esdf, const vehicle::Vehicle& vehicle,
+                             double from_time, double step) {
   const double end = trajectory.duration();
   double worst = std::numeric_limits<double>::infinity();
   if (trajectory.empty() || from_time > end) return worst;
   const DistanceFieldRef<Esdf> field(esdf);
-  const WholeBodyBubbles& bubbles = vehicle_bubbles();
+  const WholeBodyBubbles bubbles = vehicle_bubbles(vehicle);
+  const double g = vehicle.gravity;
   for (double t = std::max(0.0, from_time);; t = std::min(end, t + step)) {
     const Eigen::Vector3d a = trajectory.derivative(t, 2);
     const Eigen::Vector3d rho =
-        a.z() > -Vehicle::gravity ? cable_direction(a, Vehicle::gravity) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
+        a.z() > -g ? cable_direction(a, g) : Eigen::Vector3d(-Eigen::Vector3d::UnitZ());
     worst = std::min(worst, bubbles.min_surface_clearance(field, trajectory.position(t), rho));
     if (t >= end) break;
   }
@@ -98,7 +98,7 @@ OptimizationSeed continuation_seed(const ReplanRequest& request, const PlannerPa
 }
 
 ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World& world, const Esdf& esdf,
-                             const PlannerParams& params) {
+                             const vehicle::Vehicle& vehicle, const PlannerParams& params) {
   const Clock::time_point start = Clock::now();
   const scenario::Scenario& problem = world.scenario();
   ReplanResult result;
@@ -106,6 +106,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
   file.scenario = problem.name;
   file.backend = to_string(Backend::kLbfgs);
   file.yaw.value = request.yaw;
+  file.vehicle = vehicle::planning_record(vehicle);
   const auto fail = [&](const std::string& reason) -> ReplanResult& {
     file.status = "failed";
     file.reason = reason;
@@ -117,9 +118,9 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     return fail("min_field_clearance must be finite and >= 0");
   }
 
-  PlannerSettings settings = planner_settings(params, problem);
+  PlannerSettings settings = planner_settings(params, vehicle, problem);
   const Eigen::Vector3d head_position = request.head.col(0);
-  CheckLimits limits = CheckLimits::for_scenario(problem);
+  CheckLimits limits = CheckLimits::for_vehicle(vehicle, problem);
   limits.sample_step = params.check_sample_step;
   const bool moving_head = request.head.col(1).norm() > limits.start_tolerance ||
                            request.head.col(2).norm() > limits.start_tolerance;
@@ -134,7 +135,7 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
     RetriedOptimization run = optimize_with_retries(
         settings.optimizer, field, seed, policy,
         [&](const OptimizationResult& optimum) {
-          result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, 0.0);
+          result.min_clearance = min_surface_clearance(optimum.trajectory, esdf, vehicle, 0.0);
           // The independent check, with the head position as the start.
           const CheckReport report = check_trajectory(world, optimum.trajectory, limits, head_position, request.goal);
           return first_failure(report, limits, moving_head, result.min_clearance, request.min_field_clearance);
@@ -201,10 +202,10 @@ ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World
 namespace autotrans::planner {
 
 std::optional<std::string> goal_rejection(const Eigen::Vector3d& goal, const scenario::Bounds& bounds,
-                                          const Esdf& esdf, double min_clearance) {
+                                          const Esdf& esdf, const vehicle::Vehicle& vehicle, double min_clearance) {
   char line[320];
   if (!goal.allFinite()) return std::string("goal rejected: a coordinate is not finite; send finite numbers");
-  const double r = Vehicle::payload_radius;
+  const double r = vehicle.payload_radius;
   if ((goal.array() - r < bounds.min.array()).any() || (goal.array() + r > bounds.max.array()).any()) {
     std::snprintf(line, sizeof line,
                   "goal rejected: (%.3f, %.3f, %.3f) is outside the bounds [%.2f, %.2f] x [%.2f, %.2f] x [%.2f, %.2f] "
@@ -213,7 +214,7 @@ std::optional<std::string> goal_rejection(const Eigen::Vector3d& goal, const sce
                   bounds.min.z(), bounds.max.z(), r);
     return std::string(line);
   }
-  const double clearance = hanging_clearance(esdf, goal);
+  const double clearance = hanging_clearance(esdf, vehicle, goal);
   if (clearance < min_clearance) {
     std::snprintf(line, sizeof line,
                   "goal rejected: (%.3f, %.3f, %.3f) is inside an obstacle: the hanging payload, cable and quadrotor "

@@ -14,6 +14,9 @@
 namespace autotrans::planner {
 namespace {
 
+// The hanging system of a 0.5 m cable with a 0.2 m quadrotor sphere: m above the payload.
+constexpr double kHanging = 0.7;
+
 // Occupied voxels whose centre lies inside [lo, hi].
 int occupied_inside(const OccupancyGrid& grid, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   int count = 0;
@@ -94,15 +97,14 @@ namespace {
 TEST(MapRegion, GrowsThePointsBoxByTheMarginAndTheHangingHeightWithinTheBounds) {
   const scenario::Bounds bounds{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(10, 10, 5)};
   const scenario::Bounds region =
-      map_region({Eigen::Vector3d(1, 2, 1), Eigen::Vector3d(4, -1, 1.5)}, 1.0, bounds);
+      map_region({Eigen::Vector3d(1, 2, 1), Eigen::Vector3d(4, -1, 1.5)}, 1.0, kHanging, bounds);
   EXPECT_TRUE(region.min.isApprox(Eigen::Vector3d(0, -2, 0)));
-  const double hanging = scenario::DefaultVehicle::cable_length + scenario::DefaultVehicle::quadrotor_radius;
-  EXPECT_TRUE(region.max.isApprox(Eigen::Vector3d(5, 3, 2.5 + hanging)));
+  EXPECT_TRUE(region.max.isApprox(Eigen::Vector3d(5, 3, 2.5 + kHanging)));
   EXPECT_TRUE(contains(bounds, region));
   EXPECT_FALSE(contains(region, bounds));
-  EXPECT_EQ(map_region({Eigen::Vector3d(0, 0, 1)}, 50.0, bounds), bounds);
-  EXPECT_THROW((void)map_region({}, 1.0, bounds), std::invalid_argument);
-  EXPECT_THROW((void)map_region({Eigen::Vector3d(0, 0, std::nan(""))}, 1.0, bounds), std::invalid_argument);
+  EXPECT_EQ(map_region({Eigen::Vector3d(0, 0, 1)}, 50.0, kHanging, bounds), bounds);
+  EXPECT_THROW((void)map_region({}, 1.0, kHanging, bounds), std::invalid_argument);
+  EXPECT_THROW((void)map_region({Eigen::Vector3d(0, 0, std::nan(""))}, 1.0, kHanging, bounds), std::invalid_argument);
 }
 
 // The local field is conservative: the region's faces are walls, so wherever both fields
@@ -113,7 +115,7 @@ TEST(MapRegion, ALocalFieldNeverReadsMoreClearanceThanTheWholeOne) {
   OctomapMap map;
   ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
   const scenario::Bounds bounds{Eigen::Vector3d(-4, -2, 0), Eigen::Vector3d(4, 2, 3)};
-  const scenario::Bounds region = map_region({Eigen::Vector3d(-0.8, 0, 1)}, 1.5, bounds);  // x <= 0.7: the block 0.3 m beyond
+  const scenario::Bounds region = map_region({Eigen::Vector3d(-0.8, 0, 1)}, 1.5, kHanging, bounds);  // x <= 0.7: the block 0.3 m beyond
   ASSERT_LT(region.max.x(), 1.0);
   OccupancyGrid whole_grid, local_grid;
   map.rasterize(bounds.min, bounds.max, 0.1, whole_grid);
@@ -150,13 +152,13 @@ TEST(MapField, RebuildsOnlyForANewMapOrABoxItDoesNotHold) {
   OctomapMap map;
   ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
   const scenario::Bounds bounds{Eigen::Vector3d(-6, -3, 0), Eigen::Vector3d(6, 3, 3)};
-  MapField field(bounds, 1.0, EsdfParams{});
+  MapField field(bounds, 1.0, kHanging, EsdfParams{});
   EXPECT_FALSE(field.ready());
   EXPECT_THROW((void)field.esdf(), std::logic_error);
   EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(2.5, 0, 1)}));
   EXPECT_TRUE(field.ready());
   EXPECT_FALSE(field.whole());
-  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(2.5, 0, 1)}, 1.0, bounds));
+  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(2.5, 0, 1)}, 1.0, kHanging, bounds));
   // The block lies inside: the field sees it like a whole-bounds one.
   EXPECT_LT(field.esdf().distance(Eigen::Vector3d(1.25, 0, 1)), 0.0);
   EXPECT_NEAR(field.esdf().distance(Eigen::Vector3d(0.5, 0, 1)), 0.5, 0.06);
@@ -166,14 +168,14 @@ TEST(MapField, RebuildsOnlyForANewMapOrABoxItDoesNotHold) {
   // A new map version: rebuilt, over the box now needed.
   field.map_changed();
   EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(2.0, 0, 1)}));
-  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(2.0, 0, 1)}, 1.0, bounds));
+  EXPECT_EQ(field.region(), map_region({Eigen::Vector3d(2.0, 0, 1)}, 1.0, kHanging, bounds));
   // A goal beyond the box: rebuilt larger.
   EXPECT_TRUE(field.cover(map, {Eigen::Vector3d(2.0, 0, 1), Eigen::Vector3d(-4, 0, 1)}));
   EXPECT_EQ(field.builds(), 3);
   EXPECT_TRUE(field.cover_whole(map));
   EXPECT_TRUE(field.whole());
   EXPECT_FALSE(field.cover(map, {Eigen::Vector3d(5, 2, 1)}));  // inside the whole bounds
-  EXPECT_THROW(MapField(bounds, 0.0, EsdfParams{}), std::invalid_argument);
+  EXPECT_THROW(MapField(bounds, 0.0, kHanging, EsdfParams{}), std::invalid_argument);
   EXPECT_THROW((void)field.cover(OctomapMap{}, {}), std::logic_error);
 }
 

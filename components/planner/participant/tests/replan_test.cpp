@@ -43,7 +43,7 @@ TEST(PlanFromState, ContinuesTheHeadStateAndEndsAtTheGoalAtRest) {
   request.head.col(2) << 0.3, -0.2, 0.1;
   request.head.col(3) << 0.5, 0.0, 0.2;
   request.goal << 2.5, 0.5, 1.2;
-  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  const ReplanResult result = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   expect_continues_and_settles(result, request);
   EXPECT_GE(result.min_clearance, 0.0);
 }
@@ -61,7 +61,7 @@ TEST(PlanFromState, MovingHeadMillimetresFromTheGoalSettlesThere) {
   request.head.col(1) << 0.035, 0.02, 0.044;
   request.head.col(2) << -0.198, -0.053, -0.131;
   request.head.col(3) << 0.791, 0.044, 0.167;
-  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  const ReplanResult result = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   expect_continues_and_settles(result, request);
   EXPECT_GE(result.file.trajectory.duration(), 0.5);  // two pieces of at least 0.25 s
 }
@@ -74,7 +74,7 @@ TEST(PlanFromState, GoalAtTheRestingHeadIsAHold) {
   ReplanRequest request;
   request.goal << 1.0, -1.0, 1.3;
   request.head.col(0) = request.goal;
-  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  const ReplanResult result = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   expect_continues_and_settles(result, request);
   const PayloadTrajectory& hold = result.file.trajectory;
   for (double t = 0.0; t <= hold.duration(); t += 0.01) EXPECT_LT((hold.position(t) - request.goal).norm(), 1e-6);
@@ -88,7 +88,7 @@ TEST(PlanFromState, ContinuationCarriesASwingThroughTheSlot) {
   const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, 0);
   const scenario::World world(problem);
   const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
-  const PlanOutcome flown = Planner(world, params).plan();
+  const PlanOutcome flown = Planner(world, vehicle::default_vehicle(), params).plan();
   ASSERT_EQ(flown.exit_code, 0) << flown.file.reason;
   const Esdf esdf(world, problem.bounds.min, problem.bounds.max, params.esdf);
   for (const double t : {2.0, 5.5, 6.5, 7.0}) {
@@ -97,7 +97,7 @@ TEST(PlanFromState, ContinuationCarriesASwingThroughTheSlot) {
     request.goal = problem.goal.payload;
     request.continuation = &flown.file.trajectory;
     request.continuation_time = t;
-    const ReplanResult result = plan_from_state(request, world, esdf, params);
+    const ReplanResult result = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
     expect_continues_and_settles(result, request);
     EXPECT_EQ(result.file.stats.at("seed"), 1.0) << t;
     EXPECT_GE(result.min_clearance, 0.0) << t;
@@ -113,7 +113,7 @@ TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {
   ReplanRequest request;
   request.head.col(0) << 0.0, 0.0, 1.0;
   request.goal << 2.5, 0.0, 1.0;
-  const ReplanResult result = plan_from_state(request, world, esdf, params);
+  const ReplanResult result = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   EXPECT_FALSE(result.ok());
   EXPECT_NE(result.file.reason.find("no path from the current state"), std::string::npos) << result.file.reason;
 }
@@ -131,18 +131,18 @@ TEST(PlanFromState, MapModeResultsKeepTheRequiredFieldClearance) {
   ReplanRequest request;
   request.head.col(0) << 0.0, 0.0, 1.0;
   request.goal << 2.0, 0.0, 1.0;
-  const ReplanResult free_to_touch = plan_from_state(request, world, esdf, params);
+  const ReplanResult free_to_touch = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   ASSERT_TRUE(free_to_touch.ok()) << free_to_touch.file.reason;
   EXPECT_GE(free_to_touch.min_clearance, 0.0);
   EXPECT_LT(free_to_touch.min_clearance, 0.5);  // it passes the pillar
 
   request.min_field_clearance = 1.0;
-  const ReplanResult refused = plan_from_state(request, world, esdf, params);
+  const ReplanResult refused = plan_from_state(request, world, esdf, vehicle::default_vehicle(), params);
   EXPECT_FALSE(refused.ok());
   EXPECT_NE(refused.file.reason.find("(1.000 m required)"), std::string::npos) << refused.file.reason;
 
   request.min_field_clearance = std::nan("");
-  EXPECT_NE(plan_from_state(request, world, esdf, params).file.reason.find("min_field_clearance"), std::string::npos);
+  EXPECT_NE(plan_from_state(request, world, esdf, vehicle::default_vehicle(), params).file.reason.find("min_field_clearance"), std::string::npos);
 }
 
 // x_L(t) = (t, 0, 1) for t in [0, 2] as one degree-5 piece.
@@ -159,25 +159,25 @@ TEST(MinSurfaceClearance, SeesAWallAcrossThePathAndNothingAfterIt) {
   const scenario::World world(room({box({1.0, -5.0, 0.0}, {1.2, 5.0, 4.0})}));
   const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, EsdfParams{});
   const PayloadTrajectory line = straight_line();
-  EXPECT_LT(min_surface_clearance(line, esdf, 0.0), -0.1);  // the payload passes through it
+  EXPECT_LT(min_surface_clearance(line, esdf, vehicle::default_vehicle(), 0.0), -0.1);  // the payload passes through it
   // From t = 1.9 (x = 1.9) the quadrotor sphere (r 0.18) is 0.52 m from the wall's face at 1.2.
-  EXPECT_NEAR(min_surface_clearance(line, esdf, 1.9), 0.52, 0.21);  // ESDF bound 2.1 h
-  EXPECT_TRUE(std::isinf(min_surface_clearance(line, esdf, 2.5)));
+  EXPECT_NEAR(min_surface_clearance(line, esdf, vehicle::default_vehicle(), 1.9), 0.52, 0.21);  // ESDF bound 2.1 h
+  EXPECT_TRUE(std::isinf(min_surface_clearance(line, esdf, vehicle::default_vehicle(), 2.5)));
 }
 
 TEST(GoalRejection, NamesObstacleAndBoundsAndAcceptsAFreeGoal) {
   const scenario::World world(room({box({1.0, 1.0, 0.0}, {2.0, 2.0, 4.0})}));
   const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, EsdfParams{});
   const scenario::Bounds& bounds = world.scenario().bounds;
-  const auto inside = goal_rejection({1.5, 1.5, 1.0}, bounds, esdf, 0.1);
+  const auto inside = goal_rejection({1.5, 1.5, 1.0}, bounds, esdf, vehicle::default_vehicle(), 0.1);
   ASSERT_TRUE(inside);
   EXPECT_NE(inside->find("inside an obstacle"), std::string::npos) << *inside;
-  const auto outside = goal_rejection({6.0, 0.0, 1.0}, bounds, esdf, 0.1);
+  const auto outside = goal_rejection({6.0, 0.0, 1.0}, bounds, esdf, vehicle::default_vehicle(), 0.1);
   ASSERT_TRUE(outside);
   EXPECT_NE(outside->find("outside the bounds"), std::string::npos) << *outside;
-  EXPECT_FALSE(goal_rejection({-2.0, -2.0, 1.0}, bounds, esdf, 0.1));
+  EXPECT_FALSE(goal_rejection({-2.0, -2.0, 1.0}, bounds, esdf, vehicle::default_vehicle(), 0.1));
   // 0.12 m payload radius: a goal 0.1 m above the floor is outside.
-  EXPECT_TRUE(goal_rejection({-2.0, -2.0, 0.1}, bounds, esdf, 0.1));
+  EXPECT_TRUE(goal_rejection({-2.0, -2.0, 0.1}, bounds, esdf, vehicle::default_vehicle(), 0.1));
 }
 
 }  // namespace

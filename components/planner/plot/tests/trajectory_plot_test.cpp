@@ -26,7 +26,7 @@ TEST(TrajectoryPlot, DrawsObstaclesWhereTheyAreAndThePathInSpeedColours) {
   piece.coefficients.col(0) = s.start.payload;
   piece.coefficients(0, 1) = 0.5;
   const std::string path = ::testing::TempDir() + "/plot.png";
-  PlotOptions options;
+  PlotOptions options(vehicle::default_vehicle());
   options.body_snapshots = 0;
   plot_trajectory(world, PayloadTrajectory({piece}), path, options);
   const cv::Mat image = cv::imread(path);
@@ -57,7 +57,8 @@ TEST(TrajectoryPlot, AnUnwritablePathIsAnError) {
   s.bounds = {Vector3d(0, 0, 0), Vector3d(2, 2, 2)};
   s.start = {Vector3d(1, 1, 1), 0};
   s.goal = {Vector3d(1, 1, 1), 0};
-  EXPECT_THROW(plot_trajectory(scenario::World(s), PayloadTrajectory(), "/nonexistent-dir/p.png"),
+  EXPECT_THROW(plot_trajectory(scenario::World(s), PayloadTrajectory(), "/nonexistent-dir/p.png",
+                               PlotOptions(vehicle::default_vehicle())),
                std::runtime_error);
 }
 

@@ -123,6 +123,11 @@ TrajectoryFile parse_trajectory(const std::string& text, const std::string& orig
     if (!root["stats"].is_object()) r.fail("stats", "must be an object");
     r.stats(root["stats"], "", file.stats);
   }
+  if (root.contains("vehicle")) {
+    const json& vehicle = root["vehicle"];
+    if (!vehicle.is_object()) r.fail("vehicle", "must be an object");
+    for (const auto& [key, value] : vehicle.items()) file.vehicle[key] = r.number(value, "vehicle." + key);
+  }
   return file;
 }
 
@@ -158,6 +163,14 @@ std::string format_trajectory(const TrajectoryFile& file) {
     (*node)[key.substr(begin)] = value;
   }
   root["stats"] = std::move(stats);
+  if (!file.vehicle.empty()) {
+    json vehicle = json::object();
+    for (const auto& [key, value] : file.vehicle) {
+      if (!std::isfinite(value)) throw std::invalid_argument("trajectory: vehicle." + key + " is not finite");
+      vehicle[key] = value;
+    }
+    root["vehicle"] = std::move(vehicle);
+  }
   return root.dump(1) + "\n";
 }
 

@@ -86,6 +86,7 @@ TEST(TrajectoryFile, WritesAndReadsBackBitIdentical) {
   file.trajectory = two_pieces();
   file.yaw.value = 0.3;
   file.stats = {{"time_ms.total", 12.3}, {"time_ms.frontend", 2.1}, {"iterations", 143}, {"cost", 1.0 / 3.0}};
+  file.vehicle = {{"cable_length", 1.0}, {"quad_radius", 0.18}, {"payload_mass", 0.1 + 0.183}};
   const std::string path = ::testing::TempDir() + "/trajectory_roundtrip.json";
   write_trajectory_file(path, file);
   const TrajectoryFile back = read_trajectory_file(path);
@@ -94,6 +95,7 @@ TEST(TrajectoryFile, WritesAndReadsBackBitIdentical) {
   EXPECT_EQ(back.backend, "lbfgs");
   EXPECT_EQ(back.yaw.value, 0.3);
   EXPECT_EQ(back.stats, file.stats);
+  EXPECT_EQ(back.vehicle, file.vehicle);
   ASSERT_EQ(back.trajectory.pieces().size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(back.trajectory.pieces()[i].duration, file.trajectory.pieces()[i].duration);
@@ -117,6 +119,7 @@ TEST(TrajectoryFile, ReadsTheSpecExample) {
   EXPECT_DOUBLE_EQ(file.trajectory.position(0.0).z(), 1.0);
   EXPECT_DOUBLE_EQ(file.stats.at("time_ms.backend"), 10.2);
   EXPECT_EQ(file.stats.count("note"), 0u);
+  EXPECT_TRUE(file.vehicle.empty());  // a file without the vehicle object stays readable
 }
 
 // Each bad file names the field that is wrong.
@@ -146,6 +149,10 @@ TEST(TrajectoryFile, BadInputNamesTheField) {
   EXPECT_EQ(field_of(R"({"format": "autotrans-trajectory/1", "status": "ok", "pieces": [)" + piece +
                      R"(], "yaw": {"mode": "tangent", "value": 0}})"), "yaw.mode");
   EXPECT_EQ(field_of("{\"format\": "), "");
+  EXPECT_EQ(field_of(R"({"format": "autotrans-trajectory/1", "status": "ok", "pieces": [)" + piece +
+                     R"(], "vehicle": [1, 2]})"), "vehicle");
+  EXPECT_EQ(field_of(R"({"format": "autotrans-trajectory/1", "status": "ok", "pieces": [)" + piece +
+                     R"(], "vehicle": {"cable_length": "long"}})"), "vehicle.cable_length");
 }
 
 TEST(TrajectoryFile, AFailedWriteLeavesTheOldFileIntact) {

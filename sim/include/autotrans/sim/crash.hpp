@@ -20,7 +20,7 @@ struct Crash {
 class CrashDetector {
  public:
   // Throws scenario::ScenarioError when an OctoMap file of the scenario cannot be read.
-  CrashDetector(const scenario::Scenario& scenario, const VehicleParams& vehicle);
+  CrashDetector(const scenario::Scenario& scenario, const vehicle::Vehicle& vehicle);
   std::optional<Crash> check(const Physics& physics) const;
   const scenario::World& world() const { return world_; }
 

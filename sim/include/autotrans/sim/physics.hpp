@@ -26,7 +26,7 @@
 #include <Eigen/Geometry>
 
 #include "autotrans/sim/rotor_model.hpp"
-#include "autotrans/sim/vehicle.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::sim {
 
@@ -58,7 +58,7 @@ struct StepInfo {
 
 class Physics {
  public:
-  Physics(const VehicleParams& vehicle, const Aerodynamics& aerodynamics);
+  Physics(const vehicle::Vehicle& vehicle, const Aerodynamics& aerodynamics);
 
   // Hanging at rest: payload at payload_position, quadrotor l above the mount.
   void reset_hanging(const Eigen::Vector3d& payload_position, double yaw, const Eigen::Vector4d& rotor_speeds);
@@ -76,7 +76,7 @@ class Physics {
     external_payload_ = on_payload;
   }
 
-  const VehicleParams& vehicle() const { return vehicle_; }
+  const vehicle::Vehicle& vehicle() const { return vehicle_; }
   const RotorModel& rotors() const { return rotors_; }
 
   // Derived quantities of the current state.
@@ -108,7 +108,7 @@ class Physics {
   double project_onto_cable(PhysicsState& s, bool remove_separation_only) const;
   Eigen::Vector4d clamp_command(const Eigen::Vector4d& command) const;
 
-  VehicleParams vehicle_;
+  vehicle::Vehicle vehicle_;
   Aerodynamics aero_;
   RotorModel rotors_;
   Eigen::Matrix3d inertia_inverse_;

@@ -9,13 +9,13 @@
 
 #include <Eigen/Core>
 
-#include "autotrans/sim/vehicle.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::sim {
 
 class RotorModel {
  public:
-  explicit RotorModel(const RotorParams& params);
+  explicit RotorModel(const vehicle::RotorParams& params);
 
   // Rotor positions in the body frame (x forward, y left), m.
   const Eigen::Matrix<double, 2, 4>& positions() const { return positions_; }
@@ -31,10 +31,10 @@ class RotorModel {
   // Squared speeds that produce [f; tau] in steady state (G1^-1), unclamped.
   Eigen::Vector4d squared_speeds_for(const Eigen::Vector4d& wrench) const { return g1_inverse_ * wrench; }
 
-  const RotorParams& params() const { return params_; }
+  const vehicle::RotorParams& params() const { return params_; }
 
  private:
-  RotorParams params_;
+  vehicle::RotorParams params_;
   Eigen::Matrix<double, 2, 4> positions_;
   Eigen::Vector4d spin_;
   Eigen::Matrix4d g1_, g2_, g1_inverse_;

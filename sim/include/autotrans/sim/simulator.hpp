@@ -73,7 +73,7 @@ struct StepOutput {
 
 class Simulator {
  public:
-  Simulator(const VehicleParams& nominal, const SimParams& params);
+  Simulator(const vehicle::Vehicle& nominal, const SimParams& params);
 
   // At rest, cable hanging, payload at payload_position, rotors at hover speed.
   void reset(const Eigen::Vector3d& payload_position, double yaw);
@@ -86,17 +86,17 @@ class Simulator {
   const Physics& physics() const { return physics_; }
   Physics& physics() { return physics_; }
   const SimParams& params() const { return params_; }
-  const VehicleParams& true_vehicle() const { return true_vehicle_; }
+  const vehicle::Vehicle& true_vehicle() const { return true_vehicle_; }
   const Eigen::Vector3d& wind() const { return wind_velocity_; }
   // The exact state, as ground truth.
   StateEstimate truth() const;
 
  private:
-  static VehicleParams make_true_vehicle(const VehicleParams& nominal, const SimParams& params);
+  static vehicle::Vehicle make_true_vehicle(const vehicle::Vehicle& nominal, const SimParams& params);
   bool due(double rate_hz) const;
 
   SimParams params_;
-  VehicleParams true_vehicle_;
+  vehicle::Vehicle true_vehicle_;
   Physics physics_;
   Wind wind_;
   ImuModel imu_, cable_imu_;

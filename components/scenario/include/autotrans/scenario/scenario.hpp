@@ -31,23 +31,6 @@ namespace autotrans::scenario {
 
 inline constexpr const char* kFormat = "autotrans-scenario/1";
 
-// The spec's default vehicle, used where a tool needs one and no vehicle file says
-// otherwise. SI units.
-struct DefaultVehicle {
-  static constexpr double quadrotor_mass = 1.150;     // m_Q, kg
-  static constexpr double payload_mass = 0.283;       // m_L (nominal), kg
-  static constexpr double cable_length = 0.668;       // l, m
-  static constexpr double gravity = 9.81;             // g, m/s^2
-  static constexpr double quadrotor_radius = 0.18;    // r_Q, sphere about x_Q, m
-  static constexpr double payload_radius = 0.12;      // r_L, sphere about x_L, m
-  static constexpr double thrust_min = 0.5;           // collective thrust, N
-  static constexpr double thrust_max = 40.0;          // N
-  static constexpr double tilt_max_deg = 60.0;        // thrust axis from +z, degrees
-  static constexpr double v_max = 3.0;                // payload speed, m/s
-  static constexpr double a_max = 4.0;                // payload acceleration, m/s^2
-  static constexpr double taut_margin = 0.5;          // a_L.z >= -g + taut_margin, m/s^2
-};
-
 class ScenarioError : public std::runtime_error {
  public:
   ScenarioError(std::string file, int line, std::string key, const std::string& message);
@@ -131,16 +114,13 @@ struct RestState {
   bool operator==(const RestState&) const = default;
 };
 
-// Overrides of the vehicle's limits for this problem; unset means the vehicle's own.
+// Overrides of the vehicle's limits for this problem; unset means the vehicle's own
+// (vehicle::Vehicle::v_max, a_max).
 struct Limits {
   std::optional<double> v_max;  // payload speed, m/s
   std::optional<double> a_max;  // payload acceleration, m/s^2
-  double v_max_or(double vehicle_v_max = DefaultVehicle::v_max) const {
-    return v_max.value_or(vehicle_v_max);
-  }
-  double a_max_or(double vehicle_a_max = DefaultVehicle::a_max) const {
-    return a_max.value_or(vehicle_a_max);
-  }
+  double v_max_or(double vehicle_v_max) const { return v_max.value_or(vehicle_v_max); }
+  double a_max_or(double vehicle_a_max) const { return a_max.value_or(vehicle_a_max); }
   bool operator==(const Limits&) const = default;
 };
 
@@ -152,6 +132,10 @@ struct Scenario {
   RestState start;
   RestState goal;
   Limits limits;
+  // `vehicle: FILE` (an extension of the format, docs/formats.md): the vehicle file this
+  // problem is for, relative to the scenario file there and absolute here (as octomap
+  // files); unset: the tool's vehicle (config/vehicle.yaml unless told otherwise).
+  std::optional<std::string> vehicle;
   std::vector<Obstacle> obstacles;
   bool operator==(const Scenario&) const = default;
 };

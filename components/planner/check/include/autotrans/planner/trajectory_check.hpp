@@ -15,22 +15,25 @@
 #include "autotrans/planner/trajectory.hpp"
 #include "autotrans/scenario/scenario.hpp"
 #include "autotrans/scenario/world.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::planner {
 
+// What a trajectory is checked against: a vehicle's masses, geometry and limits (zero
+// until set from one; validate() refuses zeros), and the check's own tolerances.
 struct CheckLimits {
-  double quadrotor_mass = scenario::DefaultVehicle::quadrotor_mass;  // kg
-  double payload_mass = scenario::DefaultVehicle::payload_mass;      // kg
-  double cable_length = scenario::DefaultVehicle::cable_length;      // m
-  double gravity = scenario::DefaultVehicle::gravity;                // m/s^2
-  double quadrotor_radius = scenario::DefaultVehicle::quadrotor_radius;  // m
-  double payload_radius = scenario::DefaultVehicle::payload_radius;      // m
-  double thrust_min = scenario::DefaultVehicle::thrust_min;          // N
-  double thrust_max = scenario::DefaultVehicle::thrust_max;          // N
-  double tilt_max_deg = scenario::DefaultVehicle::tilt_max_deg;      // deg
-  double v_max = scenario::DefaultVehicle::v_max;                    // m/s
-  double a_max = scenario::DefaultVehicle::a_max;                    // m/s^2
-  double taut_margin = scenario::DefaultVehicle::taut_margin;        // a_L.z >= -g + margin, m/s^2
+  double quadrotor_mass = 0;    // kg
+  double payload_mass = 0;      // kg
+  double cable_length = 0;      // m
+  double gravity = 0;           // m/s^2
+  double quadrotor_radius = 0;  // m
+  double payload_radius = 0;    // m
+  double thrust_min = 0;        // N
+  double thrust_max = 0;        // N
+  double tilt_max_deg = 0;      // deg
+  double v_max = 0;             // m/s
+  double a_max = 0;             // m/s^2
+  double taut_margin = 0;       // a_L.z >= -g + margin, m/s^2
   // Each dynamic limit may be exceeded by this fraction (penalty methods approach
   // their bounds from outside): thrust in [0.98 f_min, 1.02 f_max], tilt <= 1.02
   // tilt_max, speed <= 1.02 v_max, acceleration <= 1.02 a_max, a_L.z + g >= 0.98 margin.
@@ -44,8 +47,11 @@ struct CheckLimits {
   // clearance (see check_trajectory); the result is the same as querying every sample.
   bool skip_far_samples = true;
 
-  // The default vehicle with the scenario's limit overrides.
-  static CheckLimits for_scenario(const scenario::Scenario& scenario);
+  CheckLimits() = default;
+  // The vehicle's quantities and its own limits.
+  explicit CheckLimits(const vehicle::Vehicle& vehicle);
+  // The vehicle with the scenario's limit overrides (limits.v_max, limits.a_max).
+  static CheckLimits for_vehicle(const vehicle::Vehicle& vehicle, const scenario::Scenario& scenario);
   void validate() const;  // throws std::invalid_argument naming the field
 };
 

@@ -2,7 +2,8 @@
 // The AutoTrans planner facade: scenario world -> ESDF -> kinodynamic A* seed -> MINCO
 // spatio-temporal optimisation -> independent check (with bounded retries at higher penalty
 // weights) -> an autotrans-trajectory/1 result. World frame ENU, SI units; the vehicle is
-// the spec's default vehicle (scenario::DefaultVehicle) with the scenario's limit overrides.
+// a vehicle::Vehicle given at run time (config/vehicle.yaml, or the file a scenario names)
+// with the scenario's limit overrides, and the result records it (TrajectoryFile::vehicle).
 //
 // Parameters: config/planner.yaml is the single source of truth (PlannerParams::from_file;
 // the struct defaults equal that file, a test asserts it).
@@ -34,6 +35,7 @@
 #include "autotrans/planner/trajectory_check.hpp"
 #include "autotrans/planner/trajectory_optimizer.hpp"
 #include "autotrans/scenario/world.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::runtime {
 class ParamSchema;
@@ -144,13 +146,15 @@ struct PlanOutcome {
 };
 
 // The search and optimiser settings of one problem: the configured ones aimed at
-// limit_fraction of the default vehicle's limits, with the scenario's overrides and
-// bounds. One rule for the facade and for replanning from a moving state.
+// limit_fraction of the vehicle's limits, with the scenario's overrides and bounds, and
+// the vehicle's masses, cable length and radii. One rule for the facade and for
+// replanning from a moving state.
 struct PlannerSettings {
   KinodynamicAstarParams search;
   TrajectoryOptimizerParams optimizer;
 };
-PlannerSettings planner_settings(const PlannerParams& params, const scenario::Scenario& problem);
+PlannerSettings planner_settings(const PlannerParams& params, const vehicle::Vehicle& vehicle,
+                                 const scenario::Scenario& problem);
 
 // The front end's seed: the search with the configured input grid (at most
 // fallback_after_expansions expansions when a fallback follows), then, after "no path",
@@ -221,7 +225,7 @@ class Planner {
  public:
   // Builds the ESDF over the scenario bounds (its time is stats time_ms.map). Throws
   // std::invalid_argument for invalid params.
-  Planner(const scenario::World& world, const PlannerParams& params);
+  Planner(const scenario::World& world, const vehicle::Vehicle& vehicle, const PlannerParams& params);
   ~Planner();
 
   // From the scenario's start to its goal, both at rest. Reasons on failure: "ipopt backend
@@ -231,9 +235,11 @@ class Planner {
 
   const Esdf& esdf() const { return *esdf_; }
   const PlannerParams& params() const { return params_; }
+  const vehicle::Vehicle& vehicle() const { return vehicle_; }
 
  private:
   scenario::World world_;
+  vehicle::Vehicle vehicle_;
   PlannerParams params_;
   std::unique_ptr<Esdf> esdf_;
   double map_ms_ = 0.0;

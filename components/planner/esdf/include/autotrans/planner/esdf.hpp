@@ -95,7 +95,7 @@ class Esdf {
   // The field the matching constructor would build, built into this object's storage:
   // the values, the rasterised region and the transform's scratch are reused, so a
   // rebuild no larger than an earlier one allocates nothing and touches no fresh pages
-  // (that cost is a large part of a fresh build: docs/benchmarks.md, session 7). The same
+  // (that cost is a large part of a fresh build: docs/benchmarks.md, "ESDF"). The same
   // exceptions as the constructors, thrown before anything changes: on bad input the
   // field stays as it was.
   void rebuild(const WorldOccupancy& solids, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "autotrans/scenario/scenario.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::planner {
 
@@ -37,6 +38,8 @@ struct FamilyOptions {
   double clutter_density = 0.25;  // clutter: trunks per m^2 of floor between start and goal
   double floating_density = 0.15;  // floating: obstacles per m^3 of the volume between start and goal
   double clearance = 0.3;         // m, of the hanging system at start and goal
+  // The vehicle whose hanging system (cable length, radii) start and goal keep clear.
+  vehicle::Vehicle vehicle = vehicle::default_vehicle();
 };
 
 // Scenario number `index` of a family; the same (family, seed, index, options) give

@@ -26,7 +26,10 @@ namespace autotrans::planner {
 // rasterised map counts everything outside it as occupied (OctomapMap::rasterize), so a
 // trajectory planned in it stays in it, and an obstacle beyond it is never missed near
 // it: conservative. Throws std::invalid_argument for no points or a non-finite one.
-scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, const scenario::Bounds& bounds);
+// hanging_height: m, the quadrotor sphere's top above the payload at rest (cable length +
+// quadrotor radius).
+scenario::Bounds map_region(const std::vector<Eigen::Vector3d>& points, double margin, double hanging_height,
+                            const scenario::Bounds& bounds);
 
 // True when `inner` lies in `outer` (closed boxes).
 bool contains(const scenario::Bounds& outer, const scenario::Bounds& inner);
@@ -38,8 +41,9 @@ std::vector<Eigen::Vector3d> sampled_positions(const PayloadTrajectory& trajecto
 
 class MapField {
  public:
-  // margin: m, > 0 (map_region); throws std::invalid_argument otherwise.
-  MapField(const scenario::Bounds& bounds, double margin, const EsdfParams& esdf);
+  // margin: m, > 0, and hanging_height: m, >= 0 (map_region); throws std::invalid_argument
+  // otherwise.
+  MapField(const scenario::Bounds& bounds, double margin, double hanging_height, const EsdfParams& esdf);
 
   // The map got a newer version: the next cover rebuilds.
   void map_changed() { stale_ = true; }
@@ -60,6 +64,7 @@ class MapField {
  private:
   scenario::Bounds bounds_;
   double margin_;
+  double hanging_height_;
   EsdfParams esdf_params_;
   scenario::Bounds region_;
   std::unique_ptr<Esdf> esdf_;

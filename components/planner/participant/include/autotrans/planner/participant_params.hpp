@@ -40,7 +40,7 @@ struct ParticipantParams {
   // occupied voxels (a free centre's value is the distance to the nearest occupied centre
   // minus h / 2; that voxel's corner is sqrt(3) h / 2 from it), and interpolation adds
   // more between centres. At 0 the geb079 north_room trip came 3 mm into the map's
-  // leaves; at 0.05 all six trips keep 8 mm or more (docs/benchmarks.md, session 7).
+  // leaves; at 0.05 all six trips keep 8 mm or more (docs/benchmarks.md, "Map updates").
   double map_clearance = 0.05;
 
   // Throws std::invalid_argument naming the field ("ParticipantParams.look_ahead").

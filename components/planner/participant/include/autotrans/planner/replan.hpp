@@ -47,21 +47,24 @@ struct ReplanResult {
   bool ok() const { return file.status == "ok"; }
 };
 
-// world: its scenario gives bounds, limits and name; its obstacles the exact check.
+// world: its scenario gives bounds, limit overrides and name; its obstacles the exact
+// check. vehicle: masses, cable, radii and limits planned for (recorded in the result).
 // Stats add "seed": 1 when the continuation's seed gave the result, 0 when the search's did.
 ReplanResult plan_from_state(const ReplanRequest& request, const scenario::World& world, const Esdf& esdf,
-                             const PlannerParams& params);
+                             const vehicle::Vehicle& vehicle, const PlannerParams& params);
 
 // Worst whole-body surface clearance (m; min over bubbles of ESDF distance - radius) of
-// the payload trajectory over [from_time, duration] sampled every step seconds (and at
-// the end). The cable direction follows from a_L (eq. (5)); a slack sample (a_L.z <= -g)
-// takes the hanging direction. +infinity when from_time is past the end.
-double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& esdf, double from_time,
-                             double step = 0.01);
+// the vehicle's body along the payload trajectory over [from_time, duration] sampled
+// every step seconds (and at the end). The bubbles are the vehicle's radii and cable with
+// the optimiser's default cable sphere radius. The cable direction follows from a_L
+// (eq. (5)); a slack sample (a_L.z <= -g) takes the hanging direction. +infinity when
+// from_time is past the end.
+double min_surface_clearance(const PayloadTrajectory& trajectory, const Esdf& esdf, const vehicle::Vehicle& vehicle,
+                             double from_time, double step = 0.01);
 
-// The hanging system (cable straight down) at `payload` in the ESDF: worst surface
+// The vehicle hanging (cable straight down) at `payload` in the ESDF: worst surface
 // clearance of its bubbles, m.
-double hanging_clearance(const Esdf& esdf, const Eigen::Vector3d& payload);
+double hanging_clearance(const Esdf& esdf, const vehicle::Vehicle& vehicle, const Eigen::Vector3d& payload);
 
 // x_L and its first three derivatives at time t of the trajectory (clamped): a head.
 BoundaryState state_at(const PayloadTrajectory& trajectory, double t);
@@ -74,6 +77,6 @@ namespace autotrans::planner {
 // nullopt: a coordinate not finite, the payload sphere not inside the bounds, or the
 // hanging system's surface clearance in the ESDF below min_clearance (m).
 std::optional<std::string> goal_rejection(const Eigen::Vector3d& goal, const scenario::Bounds& bounds,
-                                          const Esdf& esdf, double min_clearance);
+                                          const Esdf& esdf, const vehicle::Vehicle& vehicle, double min_clearance);
 
 }  // namespace autotrans::planner

@@ -14,24 +14,32 @@
 
 #include "autotrans/planner/trajectory.hpp"
 #include "autotrans/scenario/world.hpp"
+#include "autotrans/vehicle/vehicle.hpp"
 
 namespace autotrans::planner {
 
 struct PlotOptions {
+  // The body drawn is the vehicle's (cable length, radii, g); v_max starts as its speed limit.
+  explicit PlotOptions(const vehicle::Vehicle& vehicle)
+      : v_max(vehicle.v_max),
+        cable_length(vehicle.cable_length),
+        payload_radius(vehicle.payload_radius),
+        quadrotor_radius(vehicle.quad_radius),
+        gravity(vehicle.gravity) {}
   double pixels_per_metre = 40.0;  // scale of both views (shrunk to fit max_width)
   int max_width = 2400;            // px, of the whole picture
   int body_snapshots = 6;          // instants at which the whole body is drawn
-  double v_max = 3.0;              // m/s, red end of the speed colours
-  double cable_length = scenario::DefaultVehicle::cable_length;
-  double payload_radius = scenario::DefaultVehicle::payload_radius;
-  double quadrotor_radius = scenario::DefaultVehicle::quadrotor_radius;
-  double gravity = scenario::DefaultVehicle::gravity;
+  double v_max;                    // m/s, red end of the speed colours
+  double cable_length;             // m
+  double payload_radius;           // m
+  double quadrotor_radius;         // m
+  double gravity;                  // m/s^2
 };
 
 // Writes the PNG (to a temporary file renamed into place); throws std::runtime_error
 // naming the path when it cannot be written. An empty trajectory draws the scene,
 // start and goal only.
 void plot_trajectory(const scenario::World& world, const PayloadTrajectory& trajectory,
-                     const std::string& png_path, const PlotOptions& options = {});
+                     const std::string& png_path, const PlotOptions& options);
 
 }  // namespace autotrans::planner

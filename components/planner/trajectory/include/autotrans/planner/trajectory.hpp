@@ -70,6 +70,10 @@ struct TrajectoryFile {
   // stats: numbers by dotted key ("time_ms.total", "iterations", "cost"); readers
   // keep keys they do not know.
   std::map<std::string, double> stats;
+  // The vehicle the trajectory was planned for (an extension of the format, top-level
+  // object "vehicle", docs/formats.md): its planning quantities by the vehicle file's key
+  // names (vehicle::planning_record). Empty: not recorded (files written before it was).
+  std::map<std::string, double> vehicle;
 };
 
 // A file that is not a valid autotrans-trajectory/1: names the file and the field

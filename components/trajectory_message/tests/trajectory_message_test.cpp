@@ -1,10 +1,16 @@
 // TrajectoryFile <-> msg::Trajectory, field for field.
 #include <gtest/gtest.h>
 
-#include "trajectory_message.hpp"
+#include "autotrans/trajectory_message/trajectory_message.hpp"
 
-namespace autotrans::planner {
+#include <stdexcept>
+
+namespace autotrans::trajectory_message {
 namespace {
+
+using planner::PayloadTrajectory;
+using planner::PolynomialPiece;
+using planner::TrajectoryFile;
 
 TEST(TrajectoryMessage, RoundTripIsExact) {
   std::vector<PolynomialPiece> pieces(2);
@@ -37,5 +43,15 @@ TEST(TrajectoryMessage, RoundTripIsExact) {
   }
 }
 
+TEST(TrajectoryMessage, WrongCoefficientCountIsRefused) {
+  msg::Trajectory sample;
+  msg::TrajectoryPiece piece;
+  piece.duration(1.0);
+  piece.degree(7);
+  piece.coeffs(std::vector<double>(23, 0.0));  // 3 x 8 = 24 expected
+  sample.pieces().push_back(piece);
+  EXPECT_THROW(from_message(sample), std::invalid_argument);
+}
+
 }  // namespace
-}  // namespace autotrans::planner
+}  // namespace autotrans::trajectory_message

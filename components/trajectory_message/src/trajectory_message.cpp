@@ -1,8 +1,14 @@
-#include "trajectory_message.hpp"
+#include "autotrans/trajectory_message/trajectory_message.hpp"
 
 #include <cstdint>
+#include <stdexcept>
 
-namespace autotrans::planner {
+namespace autotrans::trajectory_message {
+
+using planner::PayloadTrajectory;
+using planner::PolynomialPiece;
+using planner::TrajectoryFile;
+
 namespace {
 
 double stat(const TrajectoryFile& file, const char* key) {
@@ -45,10 +51,13 @@ msg::Trajectory to_message(const TrajectoryFile& file, int64_t start_time_ns) {
 
 PayloadTrajectory from_message(const msg::Trajectory& sample) {
   std::vector<PolynomialPiece> pieces;
+  pieces.reserve(sample.pieces().size());
   for (const msg::TrajectoryPiece& m : sample.pieces()) {
     PolynomialPiece piece;
     piece.duration = m.duration();
     const int columns = m.degree() + 1;
+    if (m.coeffs().size() != static_cast<size_t>(3 * columns))
+      throw std::invalid_argument("trajectory piece: coefficient count is not 3 (degree + 1)");
     piece.coefficients.resize(3, columns);
     for (int axis = 0; axis < 3; ++axis)
       for (int j = 0; j < columns; ++j) piece.coefficients(axis, j) = m.coeffs()[static_cast<size_t>(axis * columns + j)];
@@ -57,4 +66,4 @@ PayloadTrajectory from_message(const msg::Trajectory& sample) {
   return PayloadTrajectory(std::move(pieces));
 }
 
-}  // namespace autotrans::planner
+}  // namespace autotrans::trajectory_message
