@@ -8,6 +8,7 @@ clock: wall                # wall (real flight, real-time simulation) or sim (ti
 lockstep: false            # with clock: sim, answer every simulator step (docs/lockstep.md)
 lockstep_timeout_s: 10.0   # wall time to wait for a step's inputs before going on and counting a miss
 heartbeat_period_s: 1.0    # health heartbeat period
+watchdog_s: 5.0            # main loop without progress this long: the heartbeat says degraded ("main loop stalled")
 log_level: info            # trace, debug, info, warn, error, off
 transport: default         # default: shared memory + UDP; udp: UDP only
 discovery_announcement_period_s: 0.5  # participant announcements after the first ten (50 ms apart); lease 20 s

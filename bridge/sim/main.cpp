@@ -114,9 +114,12 @@ int run(std::vector<std::string> args) {
   const auto depth_every = static_cast<uint64_t>(std::llround(1.0 / (simulator.params().depth.rate_hz * step)));
   sim::DepthFrame frame;
   auto motor_commands = node.subscribe<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  // A member is gone after three of its heartbeats (1 s apart by default) did not come.
+  const double member_timeout_s = std::max(3.0, 3.0 * node_options.heartbeat_period_s);
   runtime::LockstepMaster master(node, std::chrono::nanoseconds(bridge::to_ns(step)), bridge.lockstep,
                                  bridge.participants,
-                                 std::chrono::nanoseconds(bridge::to_ns(node_options.lockstep_timeout_s)));
+                                 std::chrono::nanoseconds(bridge::to_ns(node_options.lockstep_timeout_s)),
+                                 std::chrono::nanoseconds(bridge::to_ns(member_timeout_s)));
   if (bridge.lockstep && !master.wait_for_participants(std::chrono::seconds(60))) {
     std::string missing;
     for (const auto& name : master.missing()) missing += " " + name;
@@ -133,6 +136,7 @@ int run(std::vector<std::string> args) {
   const auto start = std::chrono::steady_clock::now();
   uint64_t incomplete = 0;
   std::optional<sim::Crash> crash;
+  std::string required_lost;
   const uint64_t last_step = bridge.duration > 0 ? static_cast<uint64_t>(std::llround(bridge.duration / step))
                                                  : std::numeric_limits<uint64_t>::max();
   for (uint64_t k = 0; k < last_step && !node.stopping(); ++k) {
@@ -145,7 +149,12 @@ int run(std::vector<std::string> args) {
       truth_pub->publish(truth);
     }
     if (!bridge.lockstep) std::this_thread::sleep_until(start + std::chrono::nanoseconds(bridge::to_ns(t)));
-    if (!master.step(k).complete) ++incomplete;
+    const runtime::LockstepMaster::StepReport report = master.step(k);
+    if (!report.complete) ++incomplete;
+    if (report.required_lost) {
+      for (const auto& name : report.lost) required_lost += (required_lost.empty() ? "" : ", ") + name;
+      break;
+    }
     if (auto command = motor_commands->latest()) {
       const auto& n = command->rotor_speeds();
       simulator.set_rotor_command(Eigen::Vector4d(n[0], n[1], n[2], n[3]));
@@ -193,9 +202,19 @@ int run(std::vector<std::string> args) {
     node.set_state(msg::PARTICIPANT_DEGRADED, what);
     return 3;
   }
-  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected\n",
+  std::string lost;
+  for (const auto& name : master.lost()) lost += (lost.empty() ? "" : ", ") + name;
+  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected%s\n",
               static_cast<unsigned long long>(simulator.steps()), simulator.time(),
-              static_cast<unsigned long long>(incomplete), static_cast<unsigned long long>(motor_commands->rejected()));
+              static_cast<unsigned long long>(incomplete), static_cast<unsigned long long>(motor_commands->rejected()),
+              lost.empty() ? "" : (", participants lost: " + lost).c_str());
+  if (!required_lost.empty()) {
+    const std::string what = "required participant " + required_lost + " is gone; the run stopped at t = " +
+                             std::to_string(simulator.time()) + " s, incomplete";
+    spdlog::error("{}", what);
+    node.set_state(msg::PARTICIPANT_DEGRADED, what);
+    return 1;
+  }
   return incomplete == 0 ? 0 : 1;
 }
 

@@ -11,6 +11,9 @@
 //
 // The chain plant -> filter -> controller -> plant crosses three processes, so the
 // log is only reproducible if every step waits for exactly the right samples.
+//
+//   stall       (wall clock) a 100 ms task whose run number --at blocks for --seconds:
+//               the main loop stops making progress while the heartbeat thread runs.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -46,15 +49,18 @@ int run_plant(std::vector<std::string> args) {
   const long steps = std::stol(option(args, "--steps", "3000"));
   const std::string log_path = option(args, "--log", "plant.csv");
   const bool realtime = option(args, "--realtime", "false") == "true";
+  const std::string optional = option(args, "--optional", "");  // a member that may leave: filter or controller
   auto options = runtime::node_options_from_args("plant", args);
   options.clock = runtime::ClockSource::Master;
   options.lockstep = !realtime;  // the master's endpoints use the lockstep QoS too
   Node node(options);
   auto state_publisher = node.publisher<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto command = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
-  runtime::LockstepMaster master(node, std::chrono::milliseconds(1), !realtime,
-                                 {node.vehicle() + "/filter", node.vehicle() + "/controller"},
-                                 std::chrono::seconds(10));
+  std::vector<std::string> required;
+  for (const std::string name : {"filter", "controller"})
+    if (name != optional) required.push_back(node.vehicle() + "/" + name);
+  runtime::LockstepMaster master(node, std::chrono::milliseconds(1), !realtime, required, std::chrono::seconds(10),
+                                 std::chrono::seconds(3));
   if (!realtime && !master.wait_for_participants(std::chrono::seconds(30))) {
     std::fprintf(stderr, "plant: participants missing\n");
     return 1;
@@ -78,7 +84,14 @@ int run_plant(std::vector<std::string> args) {
     state.cable_direction().z(-1.0);
     state_publisher->publish(state);
     if (realtime) std::this_thread::sleep_until(start + std::chrono::milliseconds(k));
-    if (!master.step(static_cast<uint64_t>(k)).complete) ++incomplete;
+    const auto report = master.step(static_cast<uint64_t>(k));
+    if (!report.complete) ++incomplete;
+    if (report.required_lost) {
+      std::fprintf(stderr, "plant: step %ld: required participant %s is gone; run incomplete\n", k,
+                   report.lost.front().c_str());
+      std::fclose(log);
+      return 1;
+    }
     double force[3] = {0, 0, 0};
     if (auto c = command->latest()) force[0] = c->body_rates().x(), force[1] = c->body_rates().y(),
                                     force[2] = c->collective_thrust();
@@ -91,8 +104,10 @@ int run_plant(std::vector<std::string> args) {
                  velocity[1], velocity[2], force[0], force[1], force[2]);
   }
   std::fclose(log);
-  std::printf("plant: %ld steps, %ld incomplete, final position %.4f %.4f %.4f\n", steps, incomplete, position[0],
-              position[1], position[2]);
+  std::string lost;
+  for (const auto& name : master.lost()) lost += " " + name;
+  std::printf("plant: %ld steps, %ld incomplete, final position %.4f %.4f %.4f%s%s\n", steps, incomplete, position[0],
+              position[1], position[2], lost.empty() ? "" : ", lost:", lost.c_str());
   return incomplete == 0 || realtime ? 0 : 1;
 }
 
@@ -168,6 +183,25 @@ int run_motors(std::vector<std::string> args) {
   return 0;
 }
 
+// A participant whose task blocks once (the watchdog test, tests/conformance/watchdog.sh).
+int run_stall(std::vector<std::string> args) {
+  const int at = std::stoi(option(args, "--at", "10"));
+  const double seconds = std::stod(option(args, "--seconds", "4"));
+  auto options = runtime::node_options_from_args("stall", args);
+  Node node(options);
+  int runs = 0;
+  node.every(std::chrono::milliseconds(100), [&] {
+    if (++runs != at) return;
+    std::printf("stalling for %.1f s\n", seconds);
+    std::fflush(stdout);
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+    std::printf("moving again\n");
+    std::fflush(stdout);
+  });
+  node.spin();
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,6 +217,7 @@ int main(int argc, char** argv) {
     if (role == "filter") return run_filter(args);
     if (role == "controller") return run_controller(args);
     if (role == "motors") return run_motors(args);
+    if (role == "stall") return run_stall(args);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());
     return 2;

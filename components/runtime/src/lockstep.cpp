@@ -5,12 +5,14 @@
 namespace autotrans::runtime {
 
 LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period, bool lockstep,
-                               std::vector<std::string> required, std::chrono::nanoseconds timeout)
+                               std::vector<std::string> required, std::chrono::nanoseconds timeout,
+                               std::chrono::nanoseconds member_timeout)
     : node_(node),
       period_ns_(step_period.count()),
       lockstep_(lockstep),
       required_(std::move(required)),
-      timeout_(timeout) {
+      timeout_(timeout),
+      member_timeout_(member_timeout) {
   if (node.options().clock != ClockSource::Master)
     throw std::logic_error("LockstepMaster needs a node with ClockSource::Master");
   if (period_ns_ <= 0) throw std::invalid_argument("LockstepMaster: step period must be positive");
@@ -19,6 +21,25 @@ LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period,
       "lockstep/announce", QosProfile::Latched, [this](const msg::LockstepAnnounce& a) { on_announce(a); });
   ack_subscription_ =
       node_.subscribe<msg::StepAck>("lockstep/ack", QosProfile::Lockstep, [this](const msg::StepAck& a) { on_ack(a); });
+  heartbeat_subscription_ = node_.subscribe<msg::Heartbeat>(
+      "health", QosProfile::Status, [this](const msg::Heartbeat& h) { on_heartbeat(h); });
+}
+
+LockstepMaster::~LockstepMaster() {
+  announce_subscription_->close();
+  ack_subscription_->close();
+  heartbeat_subscription_->close();
+}
+
+void LockstepMaster::on_heartbeat(const msg::Heartbeat& heartbeat) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = members_.find(heartbeat.vehicle() + "/" + heartbeat.participant());
+  if (it != members_.end()) it->second.last_heard = std::chrono::steady_clock::now();
+}
+
+std::vector<std::string> LockstepMaster::lost() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return lost_;
 }
 
 void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce) {
@@ -33,6 +54,7 @@ void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce) {
         return;
       }
       Member& member = members_[announce.participant()];
+      member.last_heard = std::chrono::steady_clock::now();
       member.period_ns = announce.period_ns();
       member.offset_ns = announce.offset_ns();
       spdlog::info("lockstep: {} joined (every {} ms)", announce.participant(), announce.period_ns() * 1e-6);
@@ -133,7 +155,22 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   };
   while (!node_.stopping()) {
     if (std::all_of(due.begin(), due.end(), answered)) break;
-    if (std::chrono::steady_clock::now() >= end) break;
+    const auto now = std::chrono::steady_clock::now();
+    // A due member not heard of for member_timeout is dead: drop it now rather than
+    // wait out the step's timeout at every step it is due.
+    for (const auto& name : due) {
+      auto it = members_.find(name);
+      if (it == members_.end() || answered(name) || now - it->second.last_heard < member_timeout_) continue;
+      members_.erase(it);
+      lost_.push_back(name);
+      report.lost.push_back(name);
+      const bool required = std::find(required_.begin(), required_.end(), name) != required_.end();
+      report.required_lost = report.required_lost || required;
+      spdlog::error("lockstep step {}: {} is gone (no heartbeat for {:.1f} s){}", step, name,
+                    1e-9 * static_cast<double>(member_timeout_.count()),
+                    required ? "; it is required, the run cannot go on" : "; dropped from the run");
+    }
+    if (now >= end) break;
     cv_.wait_for(lock, std::chrono::milliseconds(20));
   }
   for (const auto& name : due)
@@ -144,7 +181,7 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   lock.unlock();
   const bool arrived = node_.wait_received(needed, timeout_);
   node_.set_visible(needed);
-  report.complete = report.late.empty() && arrived;
+  report.complete = report.late.empty() && report.lost.empty() && arrived;
   if (!report.complete) {
     node_.counters().deadlines_missed++;
     std::string names;

@@ -26,6 +26,8 @@ ParamSchema runtime_schema() {
       .boolean("lockstep", false, "answer every simulator step (needs clock: sim)")
       .number("lockstep_timeout_s", 10.0, 0.01, 3600.0, "wall time to wait for a step's inputs")
       .number("heartbeat_period_s", 1.0, 0.05, 60.0, "period of the health heartbeat")
+      .number("watchdog_s", 5.0, 0.1, 3600.0,
+              "the main loop counts as stalled (heartbeat: degraded) after this long without progress, s")
       .text("log_level", "info", {"trace", "debug", "info", "warn", "error", "off"}, "spdlog level")
       .text("transport", "default", {"default", "udp"}, "default: shared memory and UDP; udp: UDP only")
       .number("discovery_announcement_period_s", 0.5, 0.05, 10.0,
@@ -89,6 +91,7 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
     throw ConfigError(params.origin("lockstep"), 0, "lockstep", "lockstep needs clock: sim");
   options.lockstep_timeout_s = params.number("lockstep_timeout_s");
   options.heartbeat_period_s = params.number("heartbeat_period_s");
+  options.watchdog_s = params.number("watchdog_s");
   options.log_level = params.text("log_level");
   options.transport = params.text("transport");
   options.discovery_announcement_period_s = params.number("discovery_announcement_period_s");
@@ -290,6 +293,7 @@ bool Node::wait_received(const std::vector<std::pair<std::string, uint64_t>>& re
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (!satisfied()) {
     if (stopping()) return false;
+    note_progress();  // waiting for inputs is progress: the loop is alive
     if (received_cv_.wait_until(lock, std::min(end, std::chrono::steady_clock::now() + std::chrono::milliseconds(50))) ==
             std::cv_status::timeout &&
         std::chrono::steady_clock::now() >= end)
@@ -298,13 +302,21 @@ bool Node::wait_received(const std::vector<std::pair<std::string, uint64_t>>& re
   return true;
 }
 
+void Node::note_progress() {
+  loop_progress_ns_ = std::max<int64_t>(1, std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                               std::chrono::steady_clock::now().time_since_epoch())
+                                               .count());
+}
+
 void Node::spin() {
   set_state(msg::PARTICIPANT_RUNNING, "");
+  note_progress();
   if (options_.clock == ClockSource::Sim) {
     spin_sim();
   } else {
     spin_wall();
   }
+  loop_progress_ns_ = 0;
   set_state(msg::PARTICIPANT_STOPPING, "");
 }
 
@@ -315,10 +327,12 @@ void Node::spin_wall() {
     auto next = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
     for (auto& task : tasks_) next = std::min(next, task.next_wall);
     std::this_thread::sleep_until(next);
+    note_progress();
     const auto now = std::chrono::steady_clock::now();
     for (auto& task : tasks_) {
       if (now < task.next_wall || stopping()) continue;
       task.run();
+      note_progress();
       task.next_wall += task.period;
       if (std::chrono::steady_clock::now() >= task.next_wall + task.period) {
         // More than a whole period late: count it and start afresh instead of bursting.
@@ -346,6 +360,7 @@ void Node::spin_sim() {
   std::map<std::string, uint64_t> required;  // every delivery announced so far
   const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(options_.lockstep_timeout_s * 1e9));
   while (!stopping()) {
+    note_progress();
     msg::Clock clock;
     {
       std::unique_lock<std::mutex> lock(clock_mutex_);
@@ -369,7 +384,10 @@ void Node::spin_sim() {
       }
       set_visible({required.begin(), required.end()});
       for (auto& task : tasks_)
-        if (t % task.period.count() == 0) task.run();
+        if (t % task.period.count() == 0) {
+          task.run();
+          note_progress();
+        }
       msg::StepAck ack;
       ack.participant(me);
       ack.step(clock.step());
@@ -387,6 +405,7 @@ void Node::spin_sim() {
       if (first) task.next_sim_ns = t;
       if (t >= task.next_sim_ns) {
         task.run();
+        note_progress();
         const int64_t period = task.period.count();
         task.next_sim_ns = (t / period + 1) * period;
       }
@@ -415,6 +434,25 @@ void Node::publish_heartbeat() {
     std::lock_guard<std::mutex> lock(state_mutex_);
     heartbeat.state(state_);
     heartbeat.detail(state_detail_);
+  }
+  // The watchdog: this thread's own liveness says nothing about the main loop's.
+  if (const int64_t progress = loop_progress_ns_.load(); progress != 0) {
+    const double stalled_s =
+        1e-9 * static_cast<double>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                       std::chrono::steady_clock::now().time_since_epoch())
+                                       .count() -
+                                   progress);
+    if (stalled_s > options_.watchdog_s) {
+      char line[96];
+      std::snprintf(line, sizeof line, "main loop stalled for %.1f s (watchdog %.1f s)", stalled_s, options_.watchdog_s);
+      if (!watchdog_reported_) spdlog::error("{}", line);
+      watchdog_reported_ = true;
+      heartbeat.state(msg::PARTICIPANT_DEGRADED);
+      heartbeat.detail(std::string(line) + (heartbeat.detail().empty() ? "" : "; " + heartbeat.detail()));
+    } else if (watchdog_reported_) {
+      spdlog::info("main loop moving again");
+      watchdog_reported_ = false;
+    }
   }
   heartbeat.participant(options_.name);
   heartbeat.vehicle(options_.vehicle);

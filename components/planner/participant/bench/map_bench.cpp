@@ -111,7 +111,7 @@ int main(int argc, char** argv) {
   try {
     octomap::OcTree tree(data);
     planner::OctomapMap map;
-    if (auto error = map.apply(planner::octomap_blob(tree), true, 1, 0)) {
+    if (auto error = map.apply(planner::octomap_blob(tree), true, 1, 0, tree.getResolution())) {
       std::fprintf(stderr, "map_bench: %s\n", error->c_str());
       return 1;
     }

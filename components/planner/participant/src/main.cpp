@@ -106,6 +106,7 @@ class PlannerParticipant {
       world_ = std::make_unique<scenario::World>(region);
       map_field_.emplace(region.bounds, params_.map_margin, vehicle_.cable_length + vehicle_.quad_radius,
                          planner_params_.esdf);
+      octomap_ = planner::OctomapMap(planner::MapUpdateLimits{region.bounds});
       maps_ = node.subscribe<msg::MapUpdate>(node.ns("map"), QosProfile::Latched);
     }
     goals_ = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
@@ -167,7 +168,8 @@ class PlannerParticipant {
     const auto update = maps_->latest();
     if (!update || (!octomap_.empty() && update->version() == octomap_.version())) return false;
     if (update->version() == refused_version_) return false;
-    if (auto error = octomap_.apply(update->octomap_binary(), update->full(), update->version(), update->base_version())) {
+    if (auto error = octomap_.apply(update->octomap_binary(), update->full(), update->version(), update->base_version(),
+                                    update->resolution())) {
       refused_version_ = update->version();
       spdlog::warn("{}", *error);
       return false;

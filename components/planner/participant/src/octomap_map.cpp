@@ -24,9 +24,24 @@ std::unique_ptr<octomap::OcTree> read_tree(const std::vector<std::uint8_t>& blob
   return tree;
 }
 
+// Indices i of the finest voxels [i h, (i + 1) h) that overlap both [lo, hi] and the
+// region's [region_lo, region_hi] along one axis (empty when last < first). Leaf faces lie
+// on the lattice up to OctoMap's float coordinates (about 1e-6 h), hence the 1e-3 voxel
+// tolerance.
+void overlapping_voxels(double lo, double hi, double region_lo, double region_hi, double h, long long& first,
+                        long long& last) {
+  const double from = std::max(lo, region_lo), to = std::min(hi, region_hi);
+  first = static_cast<long long>(std::floor(from / h + 1e-3));
+  last = static_cast<long long>(std::ceil(to / h - 1e-3)) - 1;
+  if (to <= from) last = first - 1;
+}
+
 }  // namespace
 
 OctomapMap::OctomapMap() = default;
+OctomapMap::OctomapMap(const MapUpdateLimits& limits) : limits_(limits) {}
+OctomapMap::OctomapMap(OctomapMap&&) noexcept = default;
+OctomapMap& OctomapMap::operator=(OctomapMap&&) noexcept = default;
 OctomapMap::~OctomapMap() = default;
 
 std::size_t OctomapMap::occupied_leaves() const {
@@ -38,9 +53,14 @@ std::size_t OctomapMap::occupied_leaves() const {
 }
 
 std::optional<std::string> OctomapMap::apply(const std::vector<std::uint8_t>& blob, bool full, std::uint64_t version,
-                                             std::uint64_t base_version) {
+                                             std::uint64_t base_version, double resolution) {
+  const std::string name = std::string(full ? "map" : "incremental map") + " version " + std::to_string(version);
+  if (blob.empty()) return name + ": the OctoMap binary is empty";
   std::unique_ptr<octomap::OcTree> update = read_tree(blob);
-  if (!update) return std::string("map version ") + std::to_string(version) + ": the OctoMap binary cannot be read";
+  if (!update) return name + ": the OctoMap binary cannot be read";
+  if (!(std::abs(update->getResolution() - resolution) <= 1e-9 * resolution))
+    return name + ": the OctoMap's resolution " + std::to_string(update->getResolution()) + " m is not the message's " +
+           std::to_string(resolution) + " m";
   if (full) {
     tree_ = std::move(update);
     version_ = version;
@@ -51,21 +71,39 @@ std::optional<std::string> OctomapMap::apply(const std::vector<std::uint8_t>& bl
            std::to_string(base_version) + ", the planner holds " + (tree_ ? std::to_string(version_) : "none");
   if (std::abs(update->getResolution() - tree_->getResolution()) > 1e-9)
     return "incremental map version " + std::to_string(version) + " has another resolution than its base";
-  // Each changed leaf replaces the base's value on every finest voxel it covers.
+  // Each changed leaf replaces the base's value on every finest voxel it covers inside
+  // the region; counted first, so an update beyond the limit changes nothing.
   const double h = tree_->getResolution();
+  const auto voxel_ranges = [&](const octomap::OcTree::leaf_iterator& it, long long first[3], long long last[3]) {
+    const octomap::point3d c = it.getCoordinate();
+    const double half = 0.5 * it.getSize();
+    const double centre[3] = {c.x(), c.y(), c.z()};
+    for (int a = 0; a < 3; ++a)
+      overlapping_voxels(centre[a] - half, centre[a] + half, limits_.region.min[a], limits_.region.max[a], h, first[a],
+                         last[a]);
+  };
+  double changed = 0.0;
   for (auto it = update->begin_leafs(), end = update->end_leafs(); it != end; ++it) {
-    const bool occupied = update->isNodeOccupied(*it);
-    const int cells = static_cast<int>(std::lround(it.getSize() / h));
-    const octomap::point3d corner = it.getCoordinate() - octomap::point3d(1, 1, 1) * static_cast<float>(it.getSize() / 2);
-    for (int i = 0; i < cells; ++i)
-      for (int j = 0; j < cells; ++j)
-        for (int k = 0; k < cells; ++k) {
-          const octomap::point3d centre = corner + octomap::point3d(static_cast<float>((i + 0.5) * h),
-                                                                    static_cast<float>((j + 0.5) * h),
-                                                                    static_cast<float>((k + 0.5) * h));
-          tree_->setNodeValue(centre, occupied ? tree_->getClampingThresMaxLog() : tree_->getClampingThresMinLog(),
-                            true);
-        }
+    long long first[3], last[3];
+    voxel_ranges(it, first, last);
+    double voxels = 1.0;
+    for (int a = 0; a < 3; ++a) voxels *= static_cast<double>(std::max(0LL, last[a] - first[a] + 1));
+    changed += voxels;
+    if (changed > limits_.max_changed_voxels)
+      return name + " changes more than " + std::to_string(static_cast<long long>(limits_.max_changed_voxels)) +
+             " voxels inside the planning bounds (a leaf of " + std::to_string(it.getSize()) +
+             " m); a change that large must come as a full map";
+  }
+  for (auto it = update->begin_leafs(), end = update->end_leafs(); it != end; ++it) {
+    const float value = update->isNodeOccupied(*it) ? tree_->getClampingThresMaxLog() : tree_->getClampingThresMinLog();
+    long long first[3], last[3];
+    voxel_ranges(it, first, last);
+    for (long long i = first[0]; i <= last[0]; ++i)
+      for (long long j = first[1]; j <= last[1]; ++j)
+        for (long long k = first[2]; k <= last[2]; ++k)
+          tree_->setNodeValue(octomap::point3d(static_cast<float>((i + 0.5) * h), static_cast<float>((j + 0.5) * h),
+                                               static_cast<float>((k + 0.5) * h)),
+                              value, true);
   }
   tree_->updateInnerOccupancy();
   version_ = version;

@@ -1,6 +1,10 @@
 // OctoMap blobs (full and incremental) to an occupancy grid, and the planner participant's
 // local field over them (map_region, MapField).
 #include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "autotrans/runtime/validation.hpp"
 #include <octomap/OcTree.h>
 
 #include <cmath>
@@ -44,7 +48,7 @@ const Eigen::Vector3d kLo(-2, -2, 0), kHi(2, 2, 3);
 
 TEST(OctomapMap, FullMapOccupiesExactlyTheLeafVoxelsAndTheWalls) {
   OctomapMap map;
-  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0, 0.1));
   EXPECT_EQ(map.version(), 1u);
   OccupancyGrid grid;
   map.rasterize(kLo, kHi, 0.1, grid);
@@ -56,16 +60,16 @@ TEST(OctomapMap, FullMapOccupiesExactlyTheLeafVoxelsAndTheWalls) {
 
 TEST(OctomapMap, IncrementalUpdateNeedsItsBaseVersion) {
   OctomapMap map;
-  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0, 0.1));
   octomap::OcTree change(0.1);
   change.updateNode(octomap::point3d(-1.05f, 0.05f, 1.05f), true);   // a new occupied leaf
   change.updateNode(octomap::point3d(1.05f, -0.45f, 0.05f), false);  // a block leaf becomes free
   change.updateNode(octomap::point3d(1.05f, -0.45f, 0.05f), false);
   change.updateNode(octomap::point3d(1.05f, -0.45f, 0.05f), false);
-  const auto wrong = map.apply(octomap_blob(change), false, 3, 2);
+  const auto wrong = map.apply(octomap_blob(change), false, 3, 2, 0.1);
   ASSERT_TRUE(wrong);
   EXPECT_NE(wrong->find("applies to version 2, the planner holds 1"), std::string::npos) << *wrong;
-  ASSERT_FALSE(map.apply(octomap_blob(change), false, 2, 1));
+  ASSERT_FALSE(map.apply(octomap_blob(change), false, 2, 1, 0.1));
   EXPECT_EQ(map.version(), 2u);
   OccupancyGrid grid;
   map.rasterize(kLo, kHi, 0.1, grid);
@@ -77,10 +81,64 @@ TEST(OctomapMap, IncrementalUpdateNeedsItsBaseVersion) {
   EXPECT_FALSE(grid.occupied[grid.index(freed.x(), freed.y(), freed.z())]);
 }
 
+// The hostile incremental update of issue 20: 61 bytes whose root is one leaf, which
+// covers 65536^3 finest voxels. Refused after counting the voxels inside the planning
+// bounds (here 4 x 4 x 3 m at 0.1 m: 48,000, under the limit, so it applies), or in
+// milliseconds when even those are above the limit; the map keeps its version either way.
+TEST(OctomapMap, AnUpdateCoveringTheWholeTreeIsBoundedByTheRegion) {
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.1\ndata\n";
+  std::vector<std::uint8_t> root_leaf(header.begin(), header.end());
+  root_leaf.push_back(0);
+  root_leaf.push_back(0);
+  ASSERT_EQ(root_leaf.size(), 61u);
+
+  MapUpdateLimits limits;
+  limits.region = {kLo, kHi};
+  OctomapMap bounded(limits);
+  ASSERT_FALSE(bounded.apply(octomap_blob(block()), true, 1, 0, 0.1));
+  const auto start = std::chrono::steady_clock::now();
+  const auto applied = bounded.apply(root_leaf, false, 2, 1, 0.1);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_FALSE(applied) << *applied;
+  EXPECT_EQ(bounded.version(), 2u);
+  EXPECT_LT(seconds, 30.0);  // unbounded, it would not end; bounded, about 0.1 s here
+
+  limits.max_changed_voxels = 10000;  // below the region's 48,000 voxels
+  OctomapMap strict(limits);
+  ASSERT_FALSE(strict.apply(octomap_blob(block()), true, 1, 0, 0.1));
+  const auto refused = strict.apply(root_leaf, false, 2, 1, 0.1);
+  ASSERT_TRUE(refused);
+  EXPECT_NE(refused->find("changes more than 10000 voxels inside the planning bounds"), std::string::npos) << *refused;
+  EXPECT_EQ(strict.version(), 1u);
+  OccupancyGrid grid;
+  strict.rasterize(kLo, kHi, 0.1, grid);
+  EXPECT_EQ(occupied_inside(grid, kLo, kHi), 1000);  // the block, unchanged
+}
+
+// The blob's resolution must be the message's, for full and incremental updates alike.
+TEST(OctomapMap, ResolutionOtherThanTheMessagesIsRefused) {
+  OctomapMap map;
+  const auto full = map.apply(octomap_blob(block()), true, 1, 0, 0.2);
+  ASSERT_TRUE(full);
+  EXPECT_NE(full->find("resolution 0.100000 m is not the message's 0.200000 m"), std::string::npos) << *full;
+  EXPECT_TRUE(map.empty());
+  EXPECT_TRUE(map.apply({}, true, 1, 0, 0.1));
+}
+
+// A real blob passes the runtime's check of the OctoMap header against the message.
+TEST(OctomapMap, RealBlobPassesTheContractsHeaderCheck) {
+  msg::MapUpdate update;
+  update.version(1);
+  update.full(true);
+  update.resolution(0.1);
+  update.octomap_binary(octomap_blob(block()));
+  EXPECT_FALSE(runtime::validation_error(update));
+}
+
 TEST(OctomapMap, UnreadableBlobIsRefusedAndLeavesTheMap) {
   OctomapMap map;
-  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));
-  const auto error = map.apply({1, 2, 3, 4}, true, 2, 0);
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0, 0.1));
+  const auto error = map.apply({1, 2, 3, 4}, true, 2, 0, 0.1);
   ASSERT_TRUE(error);
   EXPECT_NE(error->find("cannot be read"), std::string::npos);
   EXPECT_EQ(map.version(), 1u);
@@ -113,7 +171,7 @@ TEST(MapRegion, GrowsThePointsBoxByTheMarginAndTheHangingHeightWithinTheBounds) 
 // wall, it reads the same.
 TEST(MapRegion, ALocalFieldNeverReadsMoreClearanceThanTheWholeOne) {
   OctomapMap map;
-  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0, 0.1));  // x in [1, 1.5]
   const scenario::Bounds bounds{Eigen::Vector3d(-4, -2, 0), Eigen::Vector3d(4, 2, 3)};
   const scenario::Bounds region = map_region({Eigen::Vector3d(-0.8, 0, 1)}, 1.5, kHanging, bounds);  // x <= 0.7: the block 0.3 m beyond
   ASSERT_LT(region.max.x(), 1.0);
@@ -150,7 +208,7 @@ namespace {
 // bounds. The field is the rasterised map's ESDF over that box.
 TEST(MapField, RebuildsOnlyForANewMapOrABoxItDoesNotHold) {
   OctomapMap map;
-  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0));  // x in [1, 1.5]
+  ASSERT_FALSE(map.apply(octomap_blob(block()), true, 1, 0, 0.1));  // x in [1, 1.5]
   const scenario::Bounds bounds{Eigen::Vector3d(-6, -3, 0), Eigen::Vector3d(6, 3, 3)};
   MapField field(bounds, 1.0, kHanging, EsdfParams{});
   EXPECT_FALSE(field.ready());

@@ -18,9 +18,16 @@ namespace autotrans::runtime {
 class LockstepMaster {
  public:
   // node must use ClockSource::Master. required: participants ("<vehicle>/<name>")
-  // that must have joined before the first step.
+  // that must have joined before the first step. member_timeout: a member whose
+  // heartbeat (`health`, from its own thread, every heartbeat_period_s) has not been
+  // seen for this long, wall time, is dead: it is dropped from the protocol within
+  // that time of its last heartbeat instead of costing every step it is due the full
+  // `timeout` (a process killed without announcing that it leaves).
   LockstepMaster(Node& node, std::chrono::nanoseconds step_period, bool lockstep,
-                 std::vector<std::string> required, std::chrono::nanoseconds timeout);
+                 std::vector<std::string> required, std::chrono::nanoseconds timeout,
+                 std::chrono::nanoseconds member_timeout = std::chrono::seconds(3));
+  // Stops the callbacks into this object before it goes (the node outlives it).
+  ~LockstepMaster();
 
   // Blocks until every required participant announced itself and can hear the
   // clock. False on timeout or shutdown; missing() names who is absent.
@@ -30,6 +37,8 @@ class LockstepMaster {
   struct StepReport {
     bool complete = true;                 // every due participant answered in time
     std::vector<std::string> late;        // who did not
+    std::vector<std::string> lost;        // members found dead at this step (dropped)
+    bool required_lost = false;           // one of them was required: the run cannot go on
   };
   // Sets the node's time to step * period, publishes Clock for it and, in lockstep,
   // waits for the step to be answered. Call after publishing the step's own samples
@@ -38,6 +47,8 @@ class LockstepMaster {
 
   // Participants currently in the protocol.
   std::vector<std::string> participants() const;
+  // Members dropped because they died, in the order found.
+  std::vector<std::string> lost() const;
   int64_t period_ns() const { return period_ns_; }
 
  private:
@@ -47,22 +58,27 @@ class LockstepMaster {
     uint64_t acked_step = 0;
     bool acked_any = false;
     bool active = false;  // counted from the step after it joined
+    std::chrono::steady_clock::time_point last_heard{};  // joined, or its latest heartbeat
   };
   void on_announce(const msg::LockstepAnnounce& announce);
   void on_ack(const msg::StepAck& ack);
+  void on_heartbeat(const msg::Heartbeat& heartbeat);
 
   Node& node_;
   int64_t period_ns_;
   bool lockstep_;
   std::vector<std::string> required_;
   std::chrono::nanoseconds timeout_;
+  std::chrono::nanoseconds member_timeout_;
   std::shared_ptr<Publisher<msg::Clock>> clock_publisher_;
+  std::shared_ptr<Subscription<msg::Heartbeat>> heartbeat_subscription_;
   std::shared_ptr<Subscription<msg::LockstepAnnounce>> announce_subscription_;
   std::shared_ptr<Subscription<msg::StepAck>> ack_subscription_;
 
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, Member> members_;
+  std::vector<std::string> lost_;
   // What acknowledgements of the previous step reported, for the next clock.
   std::map<std::string, uint64_t> pending_deliveries_;
 };

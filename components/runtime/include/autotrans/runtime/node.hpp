@@ -54,6 +54,10 @@ struct NodeOptions {
   bool lockstep = false;            // with Sim: answer every step (docs/lockstep.md)
   double lockstep_timeout_s = 10.0; // wall time to wait for a step's inputs before going on
   double heartbeat_period_s = 1.0;
+  // The main loop (spin) counts as stalled when it made no progress for this long (wall
+  // time): a task that never returns. The heartbeat then says PARTICIPANT_DEGRADED with
+  // "main loop stalled for N s" until it moves again.
+  double watchdog_s = 5.0;
   std::string log_level = "info";
   std::string transport = "default";  // "default": shared memory + UDP; "udp": UDP only
   double discovery_announcement_period_s = 0.5;  // periodic participant announcements, s
@@ -146,6 +150,9 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   uint64_t rejected() const { return rejected_.load(); }
   const std::string& topic() const { return topic_; }
   size_t matched() const;
+  // No callback runs after close() returns, and none will: for an owner of the
+  // callback's captures that dies before the node does (LockstepMaster).
+  void close();
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
@@ -155,6 +162,8 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   Node& node_;
   std::string topic_;
   Callback callback_;
+  std::mutex callback_mutex_;  // held while the callback runs; close() takes it
+  bool closed_ = false;
   SubscriptionOptions options_;
   mutable std::mutex mutex_;
   std::optional<T> latest_;
@@ -267,6 +276,10 @@ class Node {
   NodeCounters counters_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<int64_t> sim_time_ns_{0};
+  // Watchdog: steady-clock time of the main loop's last progress, 0 while not spinning.
+  std::atomic<int64_t> loop_progress_ns_{0};
+  void note_progress();
+  bool watchdog_reported_ = false;  // heartbeat thread only
 
   // Lockstep state.
   mutable std::mutex lockstep_mutex_;
@@ -375,7 +388,16 @@ size_t Subscription<T>::matched() const {
 }
 
 template <class T>
+void Subscription<T>::close() {
+  std::lock_guard<std::mutex> lock(callback_mutex_);
+  closed_ = true;
+  callback_ = {};
+}
+
+template <class T>
 void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data_reader) {
+  std::lock_guard<std::mutex> callback_lock(callback_mutex_);
+  if (closed_) return;
   T sample;
   eprosima::fastdds::dds::SampleInfo info;
   while (data_reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {

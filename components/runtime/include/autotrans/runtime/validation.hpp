@@ -2,10 +2,13 @@
 //
 // finite_error(): the first non-finite floating-point field, by path
 //   ("pieces[2].coeffs[5]"), for every contract type, generated from the IDL.
-// range_error(): the physical sanity checks a reader applies (unit quaternions and
-//   cable directions, non-negative rotor speeds and thrust, consistent sequence
-//   lengths). Publishers refuse non-finite samples; subscribers drop samples failing
-//   either check, count them and say why.
+// range_error(): the sanity checks a reader applies before anything acts on a sample:
+//   unit quaternions and cable directions, non-negative rotor speeds and thrust,
+//   consistent sequence lengths, enum values the contract defines, sizes within the
+//   bounds of kLimits (so one sample cannot make its reader do unbounded work), and the
+//   OctoMap header of a map blob against the message (docs/contract.md, "Validation").
+//   Publishers refuse non-finite samples; subscribers drop samples failing either
+//   check, count them and say why.
 #pragma once
 
 #include <cmath>
@@ -58,7 +61,21 @@ std::optional<std::string> finite_error(const T& sample) {
   return check.error;
 }
 
+// The largest values a reader accepts.
+struct SampleLimits {
+  double position_m = 1e4;                 // |coordinate| of a goal, m
+  std::size_t trajectory_pieces = 1000;    // pieces of one trajectory
+  unsigned trajectory_degree = 15;         // polynomial degree of a piece
+  double map_resolution_min_m = 1e-3;      // OctoMap leaf size, m
+  double map_resolution_max_m = 10.0;
+  std::size_t map_bytes = 64u << 20;       // OctoMap blob, bytes
+};
+inline constexpr SampleLimits kLimits{};
+
 // Range checks, per type. Types without physical constraints pass.
+std::optional<std::string> range_error(const msg::Goal& sample);
+std::optional<std::string> range_error(const msg::PlannerStatus& sample);
+std::optional<std::string> range_error(const msg::Heartbeat& sample);
 std::optional<std::string> range_error(const msg::VehicleState& sample);
 std::optional<std::string> range_error(const msg::RotorSpeeds& sample);
 std::optional<std::string> range_error(const msg::MotorCommand& sample);
