@@ -11,6 +11,9 @@ map_margin: 3.0             # without --scenario the ESDF covers the vehicle, th
                             # when a plan finds no path in it
 map_clearance: 0.05         # without --scenario a plan keeps this whole-body clearance in the ESDF (it reads up to
                             # 0.037 m more than the distance to the occupied voxels' faces at h = 0.1 m), m
+goal_memory_s: 60.0         # a restarted planner takes up the goal it had accepted if at most this old, s (0: forget);
+                            # kept from acceptance until a clean stop, so a clean restart never flies to an old goal
+goal_file: ""               # where (empty: /tmp/autotrans-goal-<domain>-<vehicle>)
 bounds:                     # planning region when the map comes from the mapper (no --scenario), m
   min: {x: -10.0, y: -10.0, z: 0.0}
   max: {x: 10.0, y: 10.0, z: 5.0}

@@ -5,7 +5,7 @@
 find_package(octomap REQUIRED)
 
 add_library(autotrans_planner_participant STATIC src/replan.cpp src/octomap_map.cpp src/map_field.cpp
-            src/participant_params.cpp)
+            src/participant_params.cpp src/goal_memory.cpp)
 target_include_directories(autotrans_planner_participant PUBLIC include)
 target_include_directories(autotrans_planner_participant SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(autotrans_planner_participant PUBLIC autotrans_planner_core ${OCTOMAP_LIBRARIES})
@@ -24,7 +24,7 @@ target_link_libraries(planner_map_publisher PRIVATE autotrans_planner_participan
 target_compile_options(planner_map_publisher PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(planner_participant_unit_tests
-  SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp
+  SOURCES tests/replan_test.cpp tests/octomap_map_test.cpp tests/participant_params_test.cpp tests/goal_memory_test.cpp
   LIBS autotrans_planner_participant autotrans_runtime autotrans_scenario_families)
 
 # Replanning along flown trajectories, search seed against continuation (not a test).

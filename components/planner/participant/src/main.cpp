@@ -18,6 +18,8 @@
 // Unless the map put it in collision, the trajectory being flown is the first seed of the
 // replan (plan_from_state's continuation), so a swing under way is continued.
 // A failed plan keeps the current trajectory and says why in the status.
+// The accepted goal is remembered (goal_memory.hpp): a planner restarted after a crash
+// takes it up again if it is at most goal_memory_s old; a clean stop forgets it.
 //
 // The vehicle planned for is config/vehicle.yaml (of AUTOTRANS_CONFIG_DIR), the one the
 // controllers and the simulator read; a --scenario that names another vehicle file whose
@@ -31,6 +33,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "autotrans/planner/goal_memory.hpp"
 #include "autotrans/planner/map_field.hpp"
 #include "autotrans/planner/octomap_map.hpp"
 #include "autotrans/planner/participant_params.hpp"
@@ -110,6 +113,28 @@ class PlannerParticipant {
       maps_ = node.subscribe<msg::MapUpdate>(node.ns("map"), QosProfile::Latched);
     }
     goals_ = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
+    goal_file_ = params_.goal_file.empty() ? "/tmp/autotrans-goal-" + std::to_string(node.options().domain_id) + "-" +
+                                                 node.vehicle()
+                                           : params_.goal_file;
+    if (params_.goal_memory_s > 0) {
+      std::string why;
+      if (auto remembered = planner::recall_goal(goal_file_, params_.goal_memory_s, unix_ns(), &why)) {
+        msg::Goal goal;
+        goal.header().stamp_ns(remembered->stamp_ns);
+        goal.header().seq(remembered->seq);
+        goal.payload_position().x(remembered->payload.x());
+        goal.payload_position().y(remembered->payload.y());
+        goal.payload_position().z(remembered->payload.z());
+        goal.yaw(remembered->yaw);
+        goal_ = goal;
+        handled_goal_ = {remembered->stamp_ns, remembered->seq};  // the same sample, if still latched, is not new
+        resume_goal_ = true;
+        spdlog::info("took up the goal ({:.3f}, {:.3f}, {:.3f}) accepted before a restart, from {}",
+                     remembered->payload.x(), remembered->payload.y(), remembered->payload.z(), goal_file_);
+      } else if (why != "none") {
+        spdlog::warn("no goal taken up: {}", why);
+      }
+    }
     states_ = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
     trajectory_pub_ = node.publisher<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
     status_pub_ = node.publisher<msg::PlannerStatus>(node.ns("planner_status"), QosProfile::Latched);
@@ -134,7 +159,9 @@ class PlannerParticipant {
       }
       goal_ = *goal;
       why = "new goal";
+      remember(*goal);
     }
+    if (!why && resume_goal_ && goal_) why = "the goal accepted before a restart";
     if (!goal_) return;
     ensure_field(needed_points(state, t_now, std::nullopt));
     bool current_clear = true;  // the current trajectory may seed the new one (plan_from_state)
@@ -151,11 +178,30 @@ class PlannerParticipant {
     }
     if (!why) return;
     if (!state && !current_) return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
+    resume_goal_ = false;
     replan(*why, now, from_measurement, current_clear, state);
+  }
+
+  // A clean stop: a later start must not fly to this goal.
+  void forget() {
+    if (params_.goal_memory_s > 0) planner::forget_goal(goal_file_);
   }
 
  private:
   static double seconds_between(int64_t from_ns, int64_t to_ns) { return 1e-9 * static_cast<double>(to_ns - from_ns); }
+  static int64_t unix_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  }
+  void remember(const msg::Goal& goal) {
+    if (params_.goal_memory_s <= 0) return;
+    try {
+      planner::remember_goal(goal_file_, {goal.header().stamp_ns(), goal.header().seq(), vec(goal.payload_position()),
+                                          goal.yaw(), unix_ns()});
+    } catch (const std::exception& error) {
+      spdlog::warn("{}: a restart will not take up this goal", error.what());
+    }
+  }
 
   bool is_new(const msg::Goal& goal) const {
     return !handled_goal_ || handled_goal_->first != goal.header().stamp_ns() ||
@@ -309,6 +355,8 @@ class PlannerParticipant {
   std::shared_ptr<runtime::Publisher<msg::PlannerStatus>> status_pub_;
   std::optional<std::pair<int64_t, uint64_t>> handled_goal_;  // (stamp, seq) of the last goal looked at
   std::optional<msg::Goal> goal_;                            // the accepted goal
+  std::string goal_file_;                                    // where it is remembered
+  bool resume_goal_ = false;                                 // taken up from goal_file_, not planned yet
   std::optional<planner::PayloadTrajectory> current_;        // what was published last
   int64_t current_start_ns_ = 0;
   uint64_t dropped_goals_seen_ = 0, goals_rejected_ = 0, plans_published_ = 0, plans_failed_ = 0;
@@ -331,6 +379,7 @@ int run(std::vector<std::string> args) {
   node.set_state(msg::PARTICIPANT_RUNNING, "waiting for a goal");
   node.every(std::chrono::nanoseconds(static_cast<int64_t>(params.replan_period * 1e9)), [&] { participant.step(); });
   node.spin();
+  participant.forget();
   return 0;
 }
 

@@ -27,6 +27,7 @@ void ParticipantParams::validate() const {
   require((bounds_min.array() < bounds_max.array()).all(), "bounds_min", "below bounds_max on every axis");
   require(std::isfinite(map_margin) && map_margin > 0.0, "map_margin", "finite and > 0");
   require(std::isfinite(map_clearance) && map_clearance >= 0.0, "map_clearance", "finite and >= 0");
+  require(std::isfinite(goal_memory_s) && goal_memory_s >= 0.0, "goal_memory_s", "finite and >= 0");
 }
 
 runtime::ParamSchema ParticipantParams::schema() {
@@ -42,7 +43,10 @@ runtime::ParamSchema ParticipantParams::schema() {
       .number("map_margin", d.map_margin, 1e-3, kBig,
               "without --scenario the ESDF covers vehicle, goal and trajectory grown by this, m")
       .number("map_clearance", d.map_clearance, 0.0, 10.0,
-              "without --scenario a plan keeps this whole-body clearance in the ESDF, m");
+              "without --scenario a plan keeps this whole-body clearance in the ESDF, m")
+      .number("goal_memory_s", d.goal_memory_s, 0.0, 86400.0,
+              "a restarted planner takes up its accepted goal if at most this old, s (0: forget)")
+      .text("goal_file", d.goal_file, {}, "where the accepted goal is kept (empty: /tmp/autotrans-goal-<domain>-<vehicle>)");
   for (int k = 0; k < 3; ++k) {
     s.number(std::string("bounds.min.") + kAxes[k], d.bounds_min[k], -kBig, kBig,
              "planning region without --scenario, lowest corner, m");
@@ -64,6 +68,8 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   out.goal_clearance = values.number("goal_clearance");
   out.map_margin = values.number("map_margin");
   out.map_clearance = values.number("map_clearance");
+  out.goal_memory_s = values.number("goal_memory_s");
+  out.goal_file = values.text("goal_file");
   for (int k = 0; k < 3; ++k) {
     out.bounds_min[k] = values.number(std::string("bounds.min.") + kAxes[k]);
     out.bounds_max[k] = values.number(std::string("bounds.max.") + kAxes[k]);

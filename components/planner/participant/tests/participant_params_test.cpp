@@ -20,6 +20,8 @@ TEST(ParticipantParams, ConfigFileRepeatsTheDefaults) {
   EXPECT_EQ(file.bounds_max, defaults.bounds_max);
   EXPECT_EQ(file.map_margin, defaults.map_margin);
   EXPECT_EQ(file.map_clearance, defaults.map_clearance);
+  EXPECT_EQ(file.goal_memory_s, defaults.goal_memory_s);
+  EXPECT_EQ(file.goal_file, defaults.goal_file);
 }
 
 TEST(ParticipantParams, OverridesAndErrorsNameTheKey) {

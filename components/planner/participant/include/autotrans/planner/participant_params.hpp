@@ -42,6 +42,12 @@ struct ParticipantParams {
   // more between centres. At 0 the geb079 north_room trip came 3 mm into the map's
   // leaves; at 0.05 all six trips keep 8 mm or more (docs/benchmarks.md, "Map updates").
   double map_clearance = 0.05;
+  // s, >= 0: a restarted planner (a crash, a respawn) takes up the goal it had accepted
+  // if that is at most this old; 0: it forgets. The goal is kept in `goal_file`
+  // (empty: /tmp/autotrans-goal-<domain>-<vehicle>) from its acceptance until the planner
+  // stops cleanly, so a clean stop and start never flies to an old goal.
+  double goal_memory_s = 60.0;
+  std::string goal_file;
 
   // Throws std::invalid_argument naming the field ("ParticipantParams.look_ahead").
   void validate() const;
