@@ -100,6 +100,47 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
 
 // ---- logging ----
 
+const char* qos_policy_name(int policy_id) {
+  switch (policy_id) {
+    case DURABILITY_QOS_POLICY_ID: return "durability";
+    case DEADLINE_QOS_POLICY_ID: return "deadline";
+    case LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case PRESENTATION_QOS_POLICY_ID: return "presentation";
+    case LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
+    case DATAREPRESENTATION_QOS_POLICY_ID: return "data representation";
+    default: return "a QoS policy";
+  }
+}
+
+void report_incompatible_qos(const std::string& topic, const char* side, int policy_id, uint64_t total,
+                             RateLimitedLog& log) {
+  if (auto suppressed = log.allow())
+    spdlog::warn("'{}': this {} found a {} on the topic with incompatible QoS ({}); nothing flows between them "
+                 "({} such matches so far; lockstep endpoints are reliable and transient local, docs/lockstep.md)",
+                 topic, side, std::string(side) == "reader" ? "writer" : "reader", qos_policy_name(policy_id), total);
+}
+
+namespace {
+
+// The writer side of the same report: a listener per writer, kept by the node.
+class WriterQosListener : public DataWriterListener {
+ public:
+  explicit WriterQosListener(std::string topic) : topic_(std::move(topic)) {}
+  void on_offered_incompatible_qos(DataWriter*, const OfferedIncompatibleQosStatus& status) override {
+    report_incompatible_qos(topic_, "writer", static_cast<int>(status.last_policy_id),
+                            static_cast<uint64_t>(status.total_count), log_);
+  }
+
+ private:
+  std::string topic_;
+  RateLimitedLog log_;
+};
+
+}  // namespace
+
 std::optional<uint64_t> RateLimitedLog::allow() {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
@@ -197,7 +238,10 @@ Topic* Node::topic_for(const std::string& name, TypeSupport type) {
 
 DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosProfile profile) {
   const DataWriterQos qos = writer_qos(profile, options_.lockstep, options_.transport != "udp");
-  DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), qos);
+  auto listener = std::make_shared<WriterQosListener>(topic);
+  DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), qos, listener.get(),
+                                                     StatusMask::offered_incompatible_qos());
+  keep_alive_.push_back(listener);
   if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'");
   return writer;
 }
@@ -209,7 +253,8 @@ DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosP
     subscribed_topics_[topic]++;
   }
   const DataReaderQos qos = reader_qos(profile, options_.lockstep, options_.transport != "udp");
-  DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), qos, listener, StatusMask::data_available());
+  DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), qos, listener,
+                                                     StatusMask::data_available() << StatusMask::requested_incompatible_qos());
   if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'");
   return reader;
 }

@@ -98,6 +98,14 @@ class RateLimitedLog {
 
 class Node;
 
+// A writer or reader that found an endpoint of its topic with QoS it cannot match (a
+// volatile or best-effort writer against a lockstep reader, which is reliable and
+// transient local): nothing will ever flow between them, so it is said, naming the
+// topic and the policy, at most once a second. `side`: "writer" or "reader".
+void report_incompatible_qos(const std::string& topic, const char* side, int policy_id, uint64_t total,
+                             RateLimitedLog& log);
+const char* qos_policy_name(int policy_id);
+
 template <class T>
 class Publisher {
  public:
@@ -155,6 +163,11 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   void close();
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader*,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+    report_incompatible_qos(topic_, "reader", static_cast<int>(status.last_policy_id),
+                            static_cast<uint64_t>(status.total_count), incompatible_log_);
+  }
 
   eprosima::fastdds::dds::DataReader* reader = nullptr;
 
@@ -173,6 +186,7 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<uint64_t> count_{0};
   std::atomic<uint64_t> rejected_{0};
   RateLimitedLog rejected_log_;
+  RateLimitedLog incompatible_log_;
 };
 
 class Node {
