@@ -14,6 +14,8 @@
 //
 //   stall       (wall clock) a 100 ms task whose run number --at blocks for --seconds:
 //               the main loop stops making progress while the heartbeat thread runs.
+//   bogus_ack   a stranger: one StepAck in the filter's name for step 10^9, claiming
+//               sample 10^12 on <vehicle>/external_forces, then exits.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -202,6 +204,26 @@ int run_stall(std::vector<std::string> args) {
   return 0;
 }
 
+// A stranger's acknowledgement (tests/conformance/lockstep_bogus_ack.sh).
+int run_bogus_ack(std::vector<std::string> args) {
+  auto options = runtime::node_options_from_args("stranger", args);
+  options.clock = runtime::ClockSource::Sim;
+  options.lockstep = true;  // the lockstep QoS, so that the master's reader matches
+  Node node(options);
+  auto ack_publisher = node.publisher<msg::StepAck>("lockstep/ack", QosProfile::Lockstep);
+  if (!ack_publisher->wait_for_matched(1, std::chrono::seconds(10))) return 1;
+  msg::StepAck ack;
+  ack.participant(node.vehicle() + "/filter");
+  ack.step(1000000000);
+  msg::PublishedSample claimed;
+  claimed.topic(node.ns("external_forces"));
+  claimed.seq(1000000000000);
+  ack.published().push_back(claimed);
+  if (!ack_publisher->publish(ack) || !ack_publisher->flush(std::chrono::seconds(5))) return 1;
+  std::printf("bogus acknowledgement sent\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -218,6 +240,7 @@ int main(int argc, char** argv) {
     if (role == "controller") return run_controller(args);
     if (role == "motors") return run_motors(args);
     if (role == "stall") return run_stall(args);
+    if (role == "bogus_ack") return run_bogus_ack(args);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());
     return 2;

@@ -68,6 +68,15 @@ void LockstepMaster::on_ack(const msg::StepAck& ack) {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = members_.find(ack.participant());
     if (it == members_.end()) return;
+    // Nobody can answer a step that has not been sent: such an acknowledgement (a
+    // stranger's, or a corrupt one) would mark steps answered ahead and put bogus
+    // sequence numbers into every later clock. Ignored, and said.
+    if (!stepped_ || ack.step() > current_step_) {
+      if (auto suppressed = bogus_ack_log_.allow())
+        spdlog::warn("lockstep: ignored an acknowledgement of step {} from {}; the current step is {} ({} more since)",
+                     ack.step(), ack.participant(), current_step_, *suppressed);
+      return;
+    }
     if (!it->second.acked_any || ack.step() > it->second.acked_step) it->second.acked_step = ack.step();
     it->second.acked_any = true;
     for (const auto& sample : ack.published()) {
@@ -124,6 +133,8 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   std::vector<std::string> due;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    current_step_ = step;
+    stepped_ = true;
     // Deliveries: what participants published answering the previous steps, and
     // what this node published for this one.
     for (const auto& [topic, seq] : node_.take_published()) {

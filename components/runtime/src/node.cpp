@@ -426,6 +426,13 @@ void Node::spin_sim() {
         counters_.deadlines_missed++;
         spdlog::warn("step {}: inputs did not arrive within {} s; going on without them", clock.step(),
                      options_.lockstep_timeout_s);
+        // What did not come is given up, not kept as the bar for every later step: one
+        // bogus sequence number must cost one timeout, not all the rest of the run.
+        std::lock_guard<std::mutex> lock(lockstep_mutex_);
+        for (auto& [topic, seq] : required) {
+          const auto it = received_seq_.find(topic);
+          seq = std::min(seq, it == received_seq_.end() ? uint64_t{0} : it->second);
+        }
       }
       set_visible({required.begin(), required.end()});
       for (auto& task : tasks_)

@@ -79,6 +79,9 @@ class LockstepMaster {
   std::condition_variable cv_;
   std::map<std::string, Member> members_;
   std::vector<std::string> lost_;
+  uint64_t current_step_ = 0;  // the last step whose clock went out
+  bool stepped_ = false;
+  RateLimitedLog bogus_ack_log_;
   // What acknowledgements of the previous step reported, for the next clock.
   std::map<std::string, uint64_t> pending_deliveries_;
 };
