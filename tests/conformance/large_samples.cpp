@@ -4,6 +4,7 @@
 //
 // usage: large_samples send MAP_BYTES CLOUD_POINTS
 //        large_samples receive MAP_BYTES CLOUD_POINTS   (exit 0 when both arrived intact)
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -17,13 +18,17 @@ namespace {
 uint8_t map_byte(size_t i) { return static_cast<uint8_t>((i * 2654435761u) >> 13); }
 float cloud_value(size_t i) { return static_cast<float>(i % 9973) * 0.001f - 4.0f; }
 
+// An OctoMap binary header (the runtime checks it against the message on receive), then
+// pattern bytes as the node data.
 msg::MapUpdate make_map(size_t bytes) {
   msg::MapUpdate map;
   map.version(7);
   map.full(true);
   map.resolution(0.08);
-  map.octomap_binary().resize(bytes);
-  for (size_t i = 0; i < bytes; ++i) map.octomap_binary()[i] = map_byte(i);
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.08\ndata\n";
+  map.octomap_binary().resize(std::max(bytes, header.size()));
+  for (size_t i = 0; i < map.octomap_binary().size(); ++i)
+    map.octomap_binary()[i] = i < header.size() ? static_cast<uint8_t>(header[i]) : map_byte(i);
   return map;
 }
 
