@@ -14,6 +14,8 @@
 //
 //   stall       (wall clock) a 100 ms task whose run number --at blocks for --seconds:
 //               the main loop stops making progress while the heartbeat thread runs.
+//   latecomer   a lockstep participant with a 10 ms task, started during a run: prints
+//               the simulated time of its first task and how many ran.
 //   bogus_ack   a stranger: one StepAck in the filter's name for step 10^9, claiming
 //               sample 10^12 on <vehicle>/external_forces, then exits.
 #include <cmath>
@@ -52,6 +54,8 @@ int run_plant(std::vector<std::string> args) {
   const std::string log_path = option(args, "--log", "plant.csv");
   const bool realtime = option(args, "--realtime", "false") == "true";
   const std::string optional = option(args, "--optional", "");  // a member that may leave: filter or controller
+  const long pause_at = std::stol(option(args, "--pause-at", "-1"));  // after this step, wait --pause-s (wall)
+  const double pause_s = std::stod(option(args, "--pause-s", "0"));
   auto options = runtime::node_options_from_args("plant", args);
   options.clock = runtime::ClockSource::Master;
   options.lockstep = !realtime;  // the master's endpoints use the lockstep QoS too
@@ -87,6 +91,11 @@ int run_plant(std::vector<std::string> args) {
     state_publisher->publish(state);
     if (realtime) std::this_thread::sleep_until(start + std::chrono::milliseconds(k));
     const auto report = master.step(static_cast<uint64_t>(k));
+    if (k == pause_at) {
+      std::printf("plant: pausing after step %ld for %.1f s\n", k, pause_s);
+      std::fflush(stdout);
+      std::this_thread::sleep_for(std::chrono::duration<double>(pause_s));
+    }
     if (!report.complete) ++incomplete;
     if (report.required_lost) {
       std::fprintf(stderr, "plant: step %ld: required participant %s is gone; run incomplete\n", k,
@@ -204,6 +213,25 @@ int run_stall(std::vector<std::string> args) {
   return 0;
 }
 
+// A participant that joins a running simulation (tests/conformance/lockstep_late_join.sh).
+int run_latecomer(std::vector<std::string> args) {
+  auto options = runtime::node_options_from_args("latecomer", args);
+  Node node(options);
+  int64_t first_ns = -1;
+  long runs = 0;
+  node.every(std::chrono::milliseconds(10), [&] {
+    if (first_ns < 0) {
+      first_ns = node.now_ns();
+      std::printf("latecomer: first task at t = %lld ms\n", static_cast<long long>(first_ns / 1000000));
+      std::fflush(stdout);
+    }
+    ++runs;
+  });
+  node.spin();
+  std::printf("latecomer: %ld tasks\n", runs);
+  return 0;
+}
+
 // A stranger's acknowledgement (tests/conformance/lockstep_bogus_ack.sh).
 int run_bogus_ack(std::vector<std::string> args) {
   auto options = runtime::node_options_from_args("stranger", args);
@@ -241,6 +269,7 @@ int main(int argc, char** argv) {
     if (role == "motors") return run_motors(args);
     if (role == "stall") return run_stall(args);
     if (role == "bogus_ack") return run_bogus_ack(args);
+    if (role == "latecomer") return run_latecomer(args);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());
     return 2;

@@ -53,11 +53,17 @@ void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce) {
                       announce.participant(), announce.period_ns(), period_ns_);
         return;
       }
+      const bool rejoin = members_.count(announce.participant()) != 0;
       Member& member = members_[announce.participant()];
       member.last_heard = std::chrono::steady_clock::now();
+      if (!rejoin) member.awaiting_first_ack = stepped_;
       member.period_ns = announce.period_ns();
       member.offset_ns = announce.offset_ns();
-      spdlog::info("lockstep: {} joined (every {} ms)", announce.participant(), announce.period_ns() * 1e-6);
+      if (stepped_)
+        spdlog::info("lockstep: {} joined at step {} (every {} ms); due from its first acknowledgement",
+                     announce.participant(), current_step_, announce.period_ns() * 1e-6);
+      else
+        spdlog::info("lockstep: {} joined (every {} ms)", announce.participant(), announce.period_ns() * 1e-6);
     }
   }
   cv_.notify_all();
@@ -79,6 +85,7 @@ void LockstepMaster::on_ack(const msg::StepAck& ack) {
     }
     if (!it->second.acked_any || ack.step() > it->second.acked_step) it->second.acked_step = ack.step();
     it->second.acked_any = true;
+    it->second.awaiting_first_ack = false;
     for (const auto& sample : ack.published()) {
       auto& seq = pending_deliveries_[sample.topic()];
       seq = std::max(seq, sample.seq());
@@ -148,10 +155,8 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
       clock.deliveries().push_back(sample);
     }
     pending_deliveries_.clear();
-    for (auto& [name, member] : members_) {
-      member.active = true;
-      if ((t - member.offset_ns) % member.period_ns == 0) due.push_back(name);
-    }
+    for (auto& [name, member] : members_)
+      if (!member.awaiting_first_ack && (t - member.offset_ns) % member.period_ns == 0) due.push_back(name);
   }
   clock_publisher_->publish(clock);
 

@@ -186,13 +186,22 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
 
   heartbeat_publisher_ = housekeeping_publisher<msg::Heartbeat>("health", QosProfile::Status);
   if (options_.clock == ClockSource::Sim) {
-    clock_subscription_ = subscribe<msg::Clock>("clock", QosProfile::Lockstep, [this](const msg::Clock& clock) {
-      {
-        std::lock_guard<std::mutex> lock(clock_mutex_);
-        clock_queue_.push_back(clock);
-      }
-      clock_cv_.notify_all();
-    });
+    // Volatile: a participant that joins a running simulation starts at the current
+    // step instead of replaying the last 256 (the master's writer keeps them). At the
+    // start nothing is missed: the master sends the first step only once its clock
+    // writer has matched every member's reader.
+    SubscriptionOptions clock_options;
+    clock_options.history = false;
+    clock_subscription_ = subscribe<msg::Clock>(
+        "clock", QosProfile::Lockstep,
+        [this](const msg::Clock& clock) {
+          {
+            std::lock_guard<std::mutex> lock(clock_mutex_);
+            clock_queue_.push_back(clock);
+          }
+          clock_cv_.notify_all();
+        },
+        clock_options);
     if (options_.lockstep) {
       ack_publisher_ = housekeeping_publisher<msg::StepAck>("lockstep/ack", QosProfile::Lockstep);
       announce_publisher_ = housekeeping_publisher<msg::LockstepAnnounce>("lockstep/announce", QosProfile::Latched);
@@ -247,12 +256,13 @@ DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosP
 }
 
 DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosProfile profile,
-                                DataReaderListener* listener) {
+                                DataReaderListener* listener, bool history) {
   {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
     subscribed_topics_[topic]++;
   }
-  const DataReaderQos qos = reader_qos(profile, options_.lockstep, options_.transport != "udp");
+  DataReaderQos qos = reader_qos(profile, options_.lockstep, options_.transport != "udp");
+  if (!history) qos.durability().kind = VOLATILE_DURABILITY_QOS;
   DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), qos, listener,
                                                      StatusMask::data_available() << StatusMask::requested_incompatible_qos());
   if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'");

@@ -57,7 +57,9 @@ class LockstepMaster {
     int64_t offset_ns = 0;
     uint64_t acked_step = 0;
     bool acked_any = false;
-    bool active = false;  // counted from the step after it joined
+    // Joined after the first step: due only from its first acknowledgement, so the run
+    // does not wait for a newcomer that has not heard a clock yet.
+    bool awaiting_first_ack = false;
     std::chrono::steady_clock::time_point last_heard{};  // joined, or its latest heartbeat
   };
   void on_announce(const msg::LockstepAnnounce& announce);

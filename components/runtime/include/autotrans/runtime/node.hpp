@@ -140,6 +140,10 @@ class Publisher {
 
 struct SubscriptionOptions {
   bool check_ranges = true;  // non-finite samples are always dropped
+  // false: no samples written before this reader matched, even where the profile (or
+  // lockstep) keeps them for late joiners; a late-joining lockstep participant must not
+  // replay the clock steps it missed.
+  bool history = true;
 };
 
 template <class T>
@@ -221,7 +225,7 @@ class Node {
                                              typename Subscription<T>::Callback callback = {},
                                              SubscriptionOptions subscription_options = {}) {
     auto subscription = std::make_shared<Subscription<T>>(*this, topic, std::move(callback), subscription_options);
-    subscription->reader = create_reader(topic, make_type<T>(), profile, subscription.get());
+    subscription->reader = create_reader(topic, make_type<T>(), profile, subscription.get(), subscription_options.history);
     keep_alive_.push_back(subscription);
     return subscription;
   }
@@ -267,7 +271,8 @@ class Node {
                                                     QosProfile profile);
   eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     QosProfile profile,
-                                                    eprosima::fastdds::dds::DataReaderListener* listener);
+                                                    eprosima::fastdds::dds::DataReaderListener* listener,
+                                                    bool history = true);
   void spin_wall();
   void spin_sim();
   void heartbeat_loop();
