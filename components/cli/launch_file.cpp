@@ -3,6 +3,8 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <set>
 #include <sstream>
@@ -20,6 +22,14 @@ const char* to_string(Respawn respawn) {
     case Respawn::Always: return "always";
   }
   return "?";
+}
+
+double RespawnBackoff::next_delay_s(double respawn_delay_s, double ran_s) {
+  if (ran_s >= kStable_s) short_runs_ = 0;
+  const double first = std::max(respawn_delay_s, kFloor_s);
+  const double delay = std::min(std::ldexp(first, short_runs_), std::max(first, kCeiling_s));
+  if (ran_s < kStable_s && delay < kCeiling_s) ++short_runs_;  // no further once at the ceiling
+  return delay;
 }
 
 namespace {

@@ -32,6 +32,22 @@ struct LaunchDescription {
   std::vector<LaunchParticipant> participants;
 };
 
+// The wait before respawning a participant (docs/launch.md): respawn_delay_s, but at least
+// kFloor_s, doubled for every run in a row that ended within kStable_s, up to kCeiling_s
+// (or respawn_delay_s when longer). A participant that dies at once thus costs one start
+// per 8 s, not one per pass of the launcher's loop; one that ran kStable_s starts over.
+class RespawnBackoff {
+ public:
+  static constexpr double kFloor_s = 0.5;
+  static constexpr double kCeiling_s = 8.0;
+  static constexpr double kStable_s = 10.0;
+  // The wait after a run that lasted `ran_s`, for a participant's `respawn_delay_s`.
+  double next_delay_s(double respawn_delay_s, double ran_s);
+
+ private:
+  int short_runs_ = 0;  // runs in a row that ended within kStable_s
+};
+
 // Reads and checks a launch file. exec is looked up relative to the launch file
 // (when it contains '/'), else in search_dir, else on PATH.
 LaunchDescription read_launch_file(const std::string& path, const std::string& search_dir);

@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "autotrans/runtime/params.hpp"
+#include "autotrans/runtime/shutdown.hpp"
 
 using autotrans::cli::read_launch_file;
 using autotrans::cli::Respawn;
+using autotrans::cli::RespawnBackoff;
 using autotrans::runtime::ConfigError;
 
 namespace {
@@ -74,4 +78,68 @@ TEST(LaunchFile, ErrorsNameParticipantFieldAndLine) {
   EXPECT_EQ(e.key(), "format");
   e = error_of(head + "  - name: x\n    exec: /bin/true\n    params: [missing.yaml]\n");
   EXPECT_EQ(e.key(), "participant 'x'.params");
+}
+
+TEST(RespawnBackoff, ZeroDelayStartsAtTheFloorAndDoublesToTheCeiling) {
+  RespawnBackoff backoff;
+  std::vector<double> waits;
+  for (int i = 0; i < 7; ++i) waits.push_back(backoff.next_delay_s(0.0, 0.01));
+  EXPECT_EQ(waits, (std::vector<double>{0.5, 1, 2, 4, 8, 8, 8}));
+}
+
+TEST(RespawnBackoff, AStableRunStartsOver) {
+  RespawnBackoff backoff;
+  for (int i = 0; i < 5; ++i) backoff.next_delay_s(1.0, 2.0);
+  EXPECT_EQ(backoff.next_delay_s(1.0, 9.9), 8);  // still within kStable_s
+  EXPECT_EQ(backoff.next_delay_s(1.0, RespawnBackoff::kStable_s), 1);
+  EXPECT_EQ(backoff.next_delay_s(1.0, 0.1), 1);
+  EXPECT_EQ(backoff.next_delay_s(1.0, 0.1), 2);
+}
+
+TEST(RespawnBackoff, ALongerConfiguredDelayIsKept) {
+  RespawnBackoff backoff;
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(backoff.next_delay_s(30.0, 0.0), 30);
+  RespawnBackoff three;
+  EXPECT_EQ(three.next_delay_s(3.0, 0.0), 3);
+  EXPECT_EQ(three.next_delay_s(3.0, 0.0), 6);
+  EXPECT_EQ(three.next_delay_s(3.0, 0.0), 8);
+}
+
+// Each in a forked child (death tests): signal dispositions are per process.
+// A participant whose launcher dies gets SIGHUP, once per launcher thread that ends.
+TEST(ShutdownSignals, HangUpsAskToStopAndNeverExitAtOnce) {
+  EXPECT_EXIT(
+      {
+        autotrans::runtime::install_shutdown_handlers();
+        raise(SIGHUP);
+        raise(SIGHUP);
+        raise(SIGHUP);
+        std::exit(autotrans::runtime::shutdown_requested() && autotrans::runtime::shutdown_signals() == 0 ? 0 : 1);
+      },
+      testing::ExitedWithCode(0), "");
+}
+
+TEST(ShutdownSignals, ASecondSignalExitsAParticipantAtOnce) {
+  EXPECT_EXIT(
+      {
+        autotrans::runtime::install_shutdown_handlers();
+        raise(SIGHUP);
+        raise(SIGINT);
+        raise(SIGTERM);
+        std::exit(0);
+      },
+      testing::ExitedWithCode(128 + SIGTERM), "");
+}
+
+TEST(ShutdownSignals, TheLauncherCountsFurtherSignalsAndStays) {
+  EXPECT_EXIT(
+      {
+        autotrans::runtime::set_second_signal(autotrans::runtime::SecondSignal::Count);
+        autotrans::runtime::install_shutdown_handlers();  // as a Node does later: keeps Count
+        raise(SIGINT);
+        raise(SIGINT);
+        raise(SIGTERM);
+        std::exit(autotrans::runtime::shutdown_signals() == 3 && autotrans::runtime::shutdown_requested() ? 0 : 1);
+      },
+      testing::ExitedWithCode(0), "");
 }

@@ -1,10 +1,14 @@
 // `autotrans topic list | echo | hz | pub`.
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <poll.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -86,6 +90,52 @@ class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListen
   std::map<std::string, Seen> seen_;
 };
 
+// Standard output of the commands that stream to it (echo, hz). A closed output (the
+// reader of `autotrans topic echo X | head -1` is gone) ends the command with status 0,
+// as the reader has what it wanted: at the next write, which fails with EPIPE (SIGPIPE is
+// ignored, so that the process ends through its destructors and DDS removes its shared
+// memory), or, between writes, when polling the output reports an error or a hang-up (a
+// pipe's write end does once its reader is gone): the next sample of a quiet topic may be
+// minutes away. Any other write error ends the command with status 1.
+class Output {
+ public:
+  explicit Output(std::string command) : command_(std::move(command)) {}
+  // Writes all of `text`; false once the output is closed or failed.
+  bool write(const std::string& text) {
+    if (ended()) return false;
+    size_t done = 0;
+    while (done < text.size()) {
+      const ssize_t written = ::write(STDOUT_FILENO, text.data() + done, text.size() - done);
+      if (written < 0 && errno == EINTR) continue;
+      if (written <= 0) {
+        end(written < 0 ? errno : EIO);
+        return false;
+      }
+      done += static_cast<size_t>(written);
+    }
+    return true;
+  }
+  // False once the output is closed or failed, found without writing.
+  bool open() {
+    if (ended()) return false;
+    pollfd out{STDOUT_FILENO, 0, 0};
+    if (poll(&out, 1, 0) == 1 && (out.revents & (POLLERR | POLLHUP))) end(EPIPE);
+    return !ended();
+  }
+  bool ended() const { return error_.load() != 0; }
+  int status() const { return error_.load() == 0 || error_.load() == EPIPE ? 0 : 1; }
+
+ private:
+  void end(int error) {
+    int none = 0;
+    if (error_.compare_exchange_strong(none, error) && error != EPIPE)
+      std::fprintf(stderr, "autotrans %s: cannot write to standard output: %s\n", command_.c_str(),
+                   std::strerror(error));
+  }
+  std::string command_;
+  std::atomic<int> error_{0};
+};
+
 int topic_list(std::vector<std::string> args) {
   const bool contract = take_flag(args, "--contract");
   const bool markdown = take_flag(args, "--markdown");
@@ -130,6 +180,7 @@ int topic_echo(std::vector<std::string> args) {
   // Before the node: its receive threads may still call back while this function returns.
   std::atomic<uint64_t> printed{0};
   std::mutex print_mutex;
+  Output output("topic echo");
   Node node(options);
   std::shared_ptr<void> subscription;
   runtime::with_message_type(topic.type, [&](auto tag) {
@@ -141,16 +192,15 @@ int topic_echo(std::vector<std::string> args) {
         [&](const T& sample) {
           std::lock_guard<std::mutex> lock(print_mutex);
           if (count > 0 && printed.load() >= static_cast<uint64_t>(count)) return;
-          std::fputs(("---\n" + runtime::to_yaml(sample)).c_str(), stdout);
-          std::fflush(stdout);
-          printed++;
+          if (output.write("---\n" + runtime::to_yaml(sample))) printed++;
         },
         runtime::SubscriptionOptions{false});
   });
   node.set_state(msg::PARTICIPANT_RUNNING, "echoing " + name);
-  while (!runtime::shutdown_requested() && (count <= 0 || printed.load() < static_cast<uint64_t>(count)))
+  while (!runtime::shutdown_requested() && output.open() &&
+         (count <= 0 || printed.load() < static_cast<uint64_t>(count)))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  return 0;
+  return output.status();
 }
 
 int topic_hz(std::vector<std::string> args) {
@@ -174,16 +224,18 @@ int topic_hz(std::vector<std::string> args) {
     }, runtime::SubscriptionOptions{false});
   });
   node.set_state(msg::PARTICIPANT_RUNNING, "measuring " + name);
+  Output output("topic hz");
   const auto start = std::chrono::steady_clock::now();
-  while (!runtime::wait_for_shutdown(std::chrono::seconds(1))) {
+  while (!runtime::wait_for_shutdown(std::chrono::seconds(1)) && output.open()) {
     std::vector<double> periods;
     {
       std::lock_guard<std::mutex> lock(mutex);
       for (size_t i = 1; i < arrivals.size(); ++i)
         periods.push_back(std::chrono::duration<double>(arrivals[i] - arrivals[i - 1]).count());
     }
+    char line[256];
     if (periods.empty()) {
-      std::printf("%s: no new samples\n", name.c_str());
+      std::snprintf(line, sizeof(line), "%s: no new samples\n", name.c_str());
     } else {
       double sum = 0, min = periods[0], max = periods[0];
       for (double p : periods) {
@@ -195,13 +247,14 @@ int topic_hz(std::vector<std::string> args) {
       double variance = 0;
       for (double p : periods) variance += (p - mean) * (p - mean);
       variance /= static_cast<double>(periods.size());
-      std::printf("%s: average rate %.3f Hz  min %.3f ms  max %.3f ms  std dev %.3f ms  window %zu\n", name.c_str(),
-                  1.0 / mean, min * 1e3, max * 1e3, std::sqrt(variance) * 1e3, periods.size() + 1);
+      std::snprintf(line, sizeof(line),
+                    "%s: average rate %.3f Hz  min %.3f ms  max %.3f ms  std dev %.3f ms  window %zu\n", name.c_str(),
+                    1.0 / mean, min * 1e3, max * 1e3, std::sqrt(variance) * 1e3, periods.size() + 1);
     }
-    std::fflush(stdout);
+    if (!output.write(line)) break;
     if (duration > 0 && std::chrono::steady_clock::now() - start >= std::chrono::duration<double>(duration)) break;
   }
-  return 0;
+  return output.status();
 }
 
 std::string read_yaml_argument(const std::string& argument, std::string* origin) {

@@ -36,6 +36,30 @@ kill -INT $pub_pid; wait $pub_pid || true
 rate=$(grep -oE 'average rate [0-9.]+' "$WORK/hz.txt" | tail -n 1 | awk '{print $3}')
 check "hz measured ${rate:-nothing} Hz for 50 Hz" python3 -c "import sys; r=float('${rate:-0}'); sys.exit(0 if abs(r-50)<5 else 1)"
 
+# A closed output ends echo, as it ends Unix tools: `echo | head -n 1` returns once head
+# has its line, with status 0 (not 124: killed by timeout after 20 s), and leaves no
+# shared memory. A fast topic ends it at the next write, a silent one (the next
+# trajectory comes in 20 s) when it notices the pipe closed.
+"$AUTOTRANS" topic pub uav0/motor_command '{rotor_speeds: [7, 7, 7, 7]}' --rate 50 2>/dev/null &
+pub_pid=$!
+"$AUTOTRANS" topic pub uav0/trajectory '{status: PLAN_FAILED, reason: "closed output test"}' --rate 0.05 \
+  2>/dev/null &
+latched_pid=$!
+for topic in uav0/motor_command uav0/trajectory; do
+  started=$(date +%s.%N)
+  status=0
+  timeout 20 "$AUTOTRANS" topic echo $topic 2> "$WORK/head.err" | head -n 1 > "$WORK/head.out" || status=${PIPESTATUS[0]}
+  took=$(python3 -c "print(f'{$(date +%s.%N) - $started:.1f}')")
+  check "echo $topic | head -n 1: head got its line" grep -q -- '---' "$WORK/head.out"
+  check "echo $topic | head -n 1: echo exits 0 (got $status)" test "$status" -eq 0
+  check "echo $topic | head -n 1: ends within 10 s (took $took s)" python3 -c "import sys; sys.exit(0 if $took < 10 else 1)"
+done
+status=0
+timeout 20 "$AUTOTRANS" topic hz uav0/motor_command 2> "$WORK/head.err" | head -n 1 > "$WORK/head.out" || status=${PIPESTATUS[0]}
+check "hz | head -n 1: hz exits 0 (got $status)" test "$status" -eq 0
+kill -INT $pub_pid $latched_pid; wait $pub_pid $latched_pid || true
+check "no shared memory left after the closed outputs" test -z "$(dds_shm_files)"
+
 # Bad input: unknown topic lists the known ones; bad YAML names the field and line.
 status=0; "$AUTOTRANS" topic echo uav0/stat 2> "$WORK/unknown.err" || status=$?
 check "echo on an unknown topic exits 2" test $status -eq 2
