@@ -142,7 +142,11 @@ Vehicle load_vehicle_file(const std::string& path, const std::vector<std::string
   return vehicle_from(params);
 }
 
-Vehicle default_vehicle() { return vehicle_from(runtime::Params(vehicle_schema())); }
+Vehicle default_vehicle() {
+  // Built once: tests, benchmarks and FamilyOptions' default ask for it often.
+  static const Vehicle vehicle = vehicle_from(runtime::Params(vehicle_schema()));
+  return vehicle;
+}
 
 std::map<std::string, double> planning_record(const Vehicle& vehicle) {
   std::map<std::string, double> record;

@@ -103,6 +103,29 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: map_bench [--repeats N] [--margin M]\n");
     return 2;
   }
+  // The most work one incremental update may cause: the 61-byte update whose root is one
+  // leaf, against a region of exactly MapUpdateLimits::max_changed_voxels (2^21) voxels.
+  {
+    const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.1\ndata\n";
+    std::vector<std::uint8_t> root_leaf(header.begin(), header.end());
+    root_leaf.insert(root_leaf.end(), {0, 0});
+    planner::MapUpdateLimits limits;
+    limits.region = {Eigen::Vector3d::Zero(), Eigen::Vector3d(12.8, 12.8, 12.8)};  // 128^3 voxels of 0.1 m
+    std::vector<double> ms;
+    for (int r = 0; r < repeats; ++r) {
+      octomap::OcTree base(0.1);
+      base.updateNode(octomap::point3d(0.05f, 0.05f, 0.05f), true);
+      planner::OctomapMap map(limits);
+      if (map.apply(planner::octomap_blob(base), true, 1, 0, 0.1)) return 1;
+      const auto start = Clock::now();
+      if (auto error = map.apply(root_leaf, false, 2, 1, 0.1)) {
+        std::fprintf(stderr, "map_bench: %s\n", error->c_str());
+        return 1;
+      }
+      ms.push_back(ms_since(start));
+    }
+    std::printf("worst incremental update (2^21 voxels, the limit): median %.0f ms over %d\n", median(ms), repeats);
+  }
   const std::string data = AUTOTRANS_SOURCE_DIR "/../shared/data/geb079.bt";
   if (!std::filesystem::exists(data)) {
     std::printf("map_bench: %s is absent; skipped\n", data.c_str());
