@@ -204,10 +204,11 @@ int run(std::vector<std::string> args) {
   }
   std::string lost;
   for (const auto& name : master.lost()) lost += (lost.empty() ? "" : ", ") + name;
-  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected%s\n",
+  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected%s; %s\n",
               static_cast<unsigned long long>(simulator.steps()), simulator.time(),
               static_cast<unsigned long long>(incomplete), static_cast<unsigned long long>(motor_commands->rejected()),
-              lost.empty() ? "" : (", participants lost: " + lost).c_str());
+              lost.empty() ? "" : (", participants lost: " + lost).c_str(),
+              bridge.lockstep ? master.reproducibility().c_str() : "real time");
   if (!required_lost.empty()) {
     const std::string what = "required participant " + required_lost + " is gone; the run stopped at t = " +
                              std::to_string(simulator.time()) + " s, incomplete";

@@ -5,6 +5,7 @@ add_executable(autotrans
   launch.cpp
   launch_file.cpp
   doctor.cpp
+  discovery.cpp
   bench_dds.cpp
   sim_command.cpp
   check_command.cpp

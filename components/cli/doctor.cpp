@@ -1,6 +1,7 @@
 // `autotrans doctor [--fix]`: checks what a participant needs and says what to do
 // about each problem: packages, configuration, leftover shared-memory files, the
-// loopback interface, and discovery plus a round trip between two participants.
+// loopback interface, discovery plus a round trip between two participants, and
+// writers and readers on the domain whose QoS cannot match.
 #include <dirent.h>
 #include <net/if.h>
 #include <sys/ioctl.h>
@@ -16,7 +17,9 @@
 #include <sstream>
 
 #include "autotrans/runtime/node.hpp"
+#include "autotrans/runtime/shutdown.hpp"
 #include "commands.hpp"
+#include "discovery.hpp"
 
 namespace autotrans::cli {
 
@@ -114,7 +117,12 @@ void check_shared_memory(Report& report, bool fix) {
     // A lock file ("_el") belongs to its segment: stale when the segment is.
     std::string base = name;
     if (base.size() > 3 && base.compare(base.size() - 3, 3, "_el") == 0) base = base.substr(0, base.size() - 3);
-    if (base.rfind("sem.", 0) == 0) base = base.substr(4);
+    if (base.rfind("sem.", 0) == 0) {
+      // A port's named mutex (sem.fastrtps_portN_mutex) is opened only while used: it
+      // belongs to its port segment, stale when that is.
+      base = base.substr(4);
+      if (base.size() > 6 && base.compare(base.size() - 6, 6, "_mutex") == 0) base = base.substr(0, base.size() - 6);
+    }
     if (!used.count(name) && !used.count(base)) stale.push_back(name);
   }
   if (stale.empty()) {
@@ -230,6 +238,38 @@ void check_discovery(Report& report, const runtime::NodeOptions& base, double ti
   }
 }
 
+// Every writer and reader on the domain, for a pair that cannot match: a volatile or
+// best-effort writer against a lockstep reader (reliable, transient local) finds the
+// reader and never delivers a sample; both sides only log it.
+void check_qos(Report& report, const runtime::NodeOptions& base, double listen_s) {
+  runtime::NodeOptions options = base;
+  options.name = "doctor-qos";
+  options.log_level = "warn";
+  DiscoveryListener listener;  // before the node: it calls back until the node is gone
+  options.participant_listener = &listener;
+  runtime::Node node(options);
+  runtime::wait_for_shutdown(std::chrono::milliseconds(static_cast<int64_t>(listen_s * 1000)));
+  const auto topics = listener.snapshot();
+  const auto conflicts = qos_conflicts(topics, options.vehicle + "/" + options.name);
+  size_t endpoints = 0;
+  for (const auto& [name, topic] : topics) endpoints += topic.writers.size() + topic.readers.size();
+  if (conflicts.empty()) {
+    report.ok("no incompatible QoS among " + std::to_string(endpoints) + " endpoints on " +
+              std::to_string(topics.size()) + " topics (domain " + std::to_string(base.domain_id) + ")");
+    return;
+  }
+  constexpr size_t kShown = 8;
+  for (size_t i = 0; i < conflicts.size() && i < kShown; ++i) {
+    const QosConflict& c = conflicts[i];
+    report.problem("incompatible QoS (" + c.policy + ") on '" + c.topic + "': the writer of " + describe(c.writer) +
+                       " cannot reach the reader of " + describe(c.reader) + "; nothing flows between them",
+                   "publish with the reader's QoS: lockstep readers are reliable and transient local "
+                   "(docs/lockstep.md); run the writer with --lockstep, or use the topic's contract profile");
+  }
+  if (conflicts.size() > kShown)
+    std::printf("        ... and %zu more incompatible pairs\n", conflicts.size() - kShown);
+}
+
 }  // namespace
 
 int doctor_command(std::vector<std::string> args) {
@@ -257,6 +297,7 @@ int doctor_command(std::vector<std::string> args) {
   check_shared_memory(report, fix);
   check_loopback(report);
   check_discovery(report, options, 5.0);
+  check_qos(report, options, 2.0);
   std::printf(report.problems ? "%d problem(s) found\n" : "all checks passed\n", report.problems);
   return report.problems ? 1 : 0;
 }

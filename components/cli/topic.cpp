@@ -21,6 +21,7 @@
 #include "autotrans/runtime/node.hpp"
 #include "autotrans/runtime/shutdown.hpp"
 #include "commands.hpp"
+#include "discovery.hpp"
 #include "options.hpp"
 
 namespace autotrans::cli {
@@ -46,49 +47,6 @@ const TopicInfo& resolve(const std::string& name, const std::string& vehicle, st
   *full_name = runtime::topic_name(*topic, topic_vehicle);
   return *topic;
 }
-
-class DiscoveryListener : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  struct Seen {
-    std::string type;
-    std::set<std::string> writers, readers;
-  };
-  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
-    record(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
-           info.status == eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
-  }
-  void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
-    record(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
-           info.status == eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
-  }
-  std::map<std::string, Seen> snapshot() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return seen_;
-  }
-
- private:
-  static std::string guid(const eprosima::fastrtps::rtps::GUID_t& id) {
-    std::ostringstream out;
-    out << id;
-    return out.str();
-  }
-  void record(const std::string& topic, const std::string& type, const std::string& id, bool discovered,
-              bool writer) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    Seen& seen = seen_[topic];
-    seen.type = type;
-    auto& set = writer ? seen.writers : seen.readers;
-    if (discovered) {
-      set.insert(id);
-    } else {
-      set.erase(id);
-    }
-  }
-  std::mutex mutex_;
-  std::map<std::string, Seen> seen_;
-};
 
 // Standard output of the commands that stream to it (echo, hz). A closed output (the
 // reader of `autotrans topic echo X | head -1` is gone) ends the command with status 0,

@@ -1,5 +1,7 @@
-# The whole stack in simulation, lockstep: the simulator bridge is the clock master,
-# estimator, NMPC and INDI answer every step, the planner runs on simulated time.
+# The whole stack in simulation, lockstep: the simulator bridge is the clock master;
+# planner, estimator, NMPC and INDI answer every step they are due (the planner every
+# replan_period, the simulation waiting while it plans), so that a run repeats exactly
+# given the step at which the operator's goal entered (docs/lockstep.md).
 #   build/bin/autotrans launch config/launch/fly_warehouse.yaml     (from the repository root:
 #   the scenario paths in args are relative to the working directory)
 #   build/bin/autotrans topic pub uav0/goal '{payload_position: {x: 12.0, y: 2.0, z: 1.2}, yaw: 0}'
@@ -9,7 +11,7 @@ vehicle: uav0
 participants:
   - name: planner
     exec: autotrans-planner
-    args: [--scenario, config/scenarios/warehouse.yaml, --clock, sim]
+    args: [--scenario, config/scenarios/warehouse.yaml, --clock, sim, --lockstep]
   - name: estimator
     exec: autotrans-estimator
     args: [--clock, sim, --lockstep]
@@ -22,4 +24,4 @@ participants:
   - name: sim
     exec: autotrans-sim-bridge
     args: [--scenario, config/scenarios/warehouse.yaml, --duration, "60", --lockstep,
-           --participants, "uav0/estimator,uav0/nmpc,uav0/indi"]
+           --participants, "uav0/planner,uav0/estimator,uav0/nmpc,uav0/indi"]

@@ -19,6 +19,24 @@ status=0; "$AUTOTRANS" doctor > "$WORK/mc.txt" 2>&1 || status=$?
 ip link set lo multicast on
 check "loopback without multicast: doctor exits 1" test $status -eq 1
 check "it names the fix" grep -q "ip link set lo multicast on" "$WORK/mc.txt"
+# A writer that can never reach its reader: a plain `topic pub` of `state` (best effort,
+# volatile) against a lockstep participant's reader (reliable, transient local).
+check "healthy machine: doctor found no incompatible QoS" grep -q "ok    no incompatible QoS among" "$WORK/ok.txt"
+"$BIN/lockstep_fixture" controller --clock sim --lockstep --log-level error > /dev/null 2>&1 &
+controller=$!
+"$AUTOTRANS" topic pub state '{quad_attitude: {w: 1.0}, cable_direction: {z: -1.0}}' --rate 5 --count 100 \
+  --log-level error > /dev/null 2>&1 &
+publisher=$!
+sleep 1
+status=0; "$AUTOTRANS" doctor > "$WORK/qos.txt" 2>&1 || status=$?
+kill -INT $controller $publisher 2>/dev/null || true
+check "... and calls no live participant's shared memory leftover" bash -c "! grep -q 'leftover shared-memory' '$WORK/qos.txt'"
+wait $controller $publisher 2>/dev/null || true
+cat "$WORK/qos.txt"
+check "incompatible QoS on the domain: doctor exits 1" test $status -eq 1
+check "it names the topic, both participants and their QoS" grep -Eq \
+  "incompatible QoS \(reliability\) on 'uav0/state': the writer of uav0/topic-pub \(best effort, volatile\) cannot reach the reader of uav0/controller \(reliable, transient local\)" \
+  "$WORK/qos.txt"
 # The DDS round-trip benchmark measures both of its modes (no ddsperf here: speed is not
 # asserted, only that every round trip came back and the figures are numbers).
 status=0; "$AUTOTRANS" bench dds --samples 300 --warmup 30 --no-ddsperf > "$WORK/bench.txt" 2>&1 || status=$?

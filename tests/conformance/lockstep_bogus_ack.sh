@@ -3,7 +3,9 @@
 # in the filter's name for step 10^9 claiming sample 10^12 on external_forces. Before
 # the master checked acknowledgements, that marked every later step of the filter
 # answered (its outputs no longer waited for) and put the bogus sequence number into
-# every clock (each later step of the controller waited its timeout). Asserts: the run
+# every clock (each later step of the controller waited its timeout). The master now
+# refuses it twice over: the step was never sent, and the acknowledgement does not come
+# from the process that announced the filter. Asserts: the run
 # completes every step, it is bit-identical to an undisturbed run, and the master says
 # it ignored the acknowledgement.
 source "$(dirname "$0")/lib.sh"
@@ -35,6 +37,6 @@ start=$SECONDS
 check "run with the stranger's acknowledgement completes every step" run "$WORK/attacked.csv" stranger
 check "... within 120 s of wall time ($((SECONDS - start)) s)" test $((SECONDS - start)) -le 120
 check "the stranger's acknowledgement was sent during the run" grep -q "bogus acknowledgement sent" "$WORK/attacked.csv.stranger"
-check "the master says it ignored it" grep -q "ignored an acknowledgement of step 1000000000 from uav0/filter" "$WORK/attacked.csv.out"
+check "the master says it ignored it" grep -q "ignored an acknowledgement of step 1000000000 for uav0/filter from [0-9a-f:]*; not the member's process" "$WORK/attacked.csv.out"
 check "the two runs are bit-identical" cmp -s "$WORK/clean.csv" "$WORK/attacked.csv"
 finish

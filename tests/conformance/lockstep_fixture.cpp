@@ -18,6 +18,8 @@
 //               the simulated time of its first task and how many ran.
 //   bogus_ack   a stranger: one StepAck in the filter's name for step 10^9, claiming
 //               sample 10^12 on <vehicle>/external_forces, then exits.
+//   outsider    a writer outside lockstep: one goal (--x --y --z) for the controller,
+//               which then steers to it instead of (1, -0.5, 1).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -117,8 +119,9 @@ int run_plant(std::vector<std::string> args) {
   std::fclose(log);
   std::string lost;
   for (const auto& name : master.lost()) lost += " " + name;
-  std::printf("plant: %ld steps, %ld incomplete, final position %.4f %.4f %.4f%s%s\n", steps, incomplete, position[0],
-              position[1], position[2], lost.empty() ? "" : ", lost:", lost.c_str());
+  std::printf("plant: %ld steps, %ld incomplete, final position %.4f %.4f %.4f%s%s; %s\n", steps, incomplete,
+              position[0], position[1], position[2], lost.empty() ? "" : ", lost:", lost.c_str(),
+              realtime ? "real time" : master.reproducibility().c_str());
   return incomplete == 0 || realtime ? 0 : 1;
 }
 
@@ -143,18 +146,38 @@ int run_filter(std::vector<std::string> args) {
 }
 
 int run_controller(std::vector<std::string> args) {
+  // Before its first read, wait this long (wall): every sample of the step has arrived.
+  const double first_read_delay_s = std::stod(option(args, "--first-read-delay-s", "0"));
   auto options = runtime::node_options_from_args("controller", args);
   Node node(options);
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto damping = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
+  auto goal = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
   auto command = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
-  const double target[3] = {1.0, -0.5, 1.0};
+  double target[3] = {1.0, -0.5, 1.0};
+  bool first = true, forces_seen = false, goal_seen = false;
   node.every(std::chrono::milliseconds(10), [&] {
+    if (first && first_read_delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(first_read_delay_s));
+    first = false;
+    if (auto g = goal->latest()) {
+      if (!goal_seen)
+        std::printf("controller: goal first seen at t = %lld ms\n", static_cast<long long>(node.now_ns() / 1000000));
+      goal_seen = true;
+      target[0] = g->payload_position().x(), target[1] = g->payload_position().y(), target[2] = g->payload_position().z();
+    }
     auto s = state->latest();
     if (!s) return;
     const double p[3] = {s->quad_position().x(), s->quad_position().y(), s->quad_position().z()};
     double d[3] = {0, 0, 0};
-    if (auto f = damping->latest()) d[0] = f->force_quad().x(), d[1] = f->force_quad().y(), d[2] = f->force_quad().z();
+    if (auto f = damping->latest()) {
+      if (!forces_seen)
+        std::printf("controller: external_forces first seen at t = %lld ms (stamped %lld ms)\n",
+                    static_cast<long long>(node.now_ns() / 1000000),
+                    static_cast<long long>(f->header().stamp_ns() / 1000000));
+      std::fflush(stdout);
+      forces_seen = true;
+      d[0] = f->force_quad().x(), d[1] = f->force_quad().y(), d[2] = f->force_quad().z();
+    }
     double force[3];
     for (int i = 0; i < 3; ++i) force[i] = kMass * 4.0 * (target[i] - p[i]) + 4.0 * d[i];
     force[2] += kMass * kGravity;
@@ -232,6 +255,25 @@ int run_latecomer(std::vector<std::string> args) {
   return 0;
 }
 
+// A writer outside lockstep (tests/conformance/lockstep_outsider.sh): one goal on
+// <vehicle>/goal with the lockstep QoS, kept until every reader has it, then exits.
+int run_outsider(std::vector<std::string> args) {
+  const double x = std::stod(option(args, "--x", "2")), y = std::stod(option(args, "--y", "0")),
+               z = std::stod(option(args, "--z", "1"));
+  const size_t readers = std::stoul(option(args, "--readers", "1"));
+  auto options = runtime::node_options_from_args("outsider", args);
+  options.clock = runtime::ClockSource::Wall;
+  options.lockstep = true;  // the lockstep QoS (reliable, transient local), not a member: no task, no spin
+  Node node(options);
+  auto goal_publisher = node.publisher<msg::Goal>(node.ns("goal"), QosProfile::Latched);
+  if (!goal_publisher->wait_for_matched(readers, std::chrono::seconds(30))) return 1;
+  msg::Goal goal;
+  goal.payload_position(vector3(x, y, z));
+  if (!goal_publisher->publish(goal) || !goal_publisher->flush(std::chrono::seconds(10))) return 1;
+  std::printf("outsider: goal sent\n");
+  return 0;
+}
+
 // A stranger's acknowledgement (tests/conformance/lockstep_bogus_ack.sh).
 int run_bogus_ack(std::vector<std::string> args) {
   auto options = runtime::node_options_from_args("stranger", args);
@@ -269,6 +311,7 @@ int main(int argc, char** argv) {
     if (role == "motors") return run_motors(args);
     if (role == "stall") return run_stall(args);
     if (role == "bogus_ack") return run_bogus_ack(args);
+    if (role == "outsider") return run_outsider(args);
     if (role == "latecomer") return run_latecomer(args);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lockstep_fixture %s: %s\n", role.c_str(), error.what());

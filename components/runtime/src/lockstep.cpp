@@ -4,6 +4,16 @@
 
 namespace autotrans::runtime {
 
+namespace {
+
+SubscriptionOptions housekeeping() {
+  SubscriptionOptions options;
+  options.tracked = false;
+  return options;
+}
+
+}  // namespace
+
 LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period, bool lockstep,
                                std::vector<std::string> required, std::chrono::nanoseconds timeout,
                                std::chrono::nanoseconds member_timeout)
@@ -17,12 +27,15 @@ LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period,
     throw std::logic_error("LockstepMaster needs a node with ClockSource::Master");
   if (period_ns_ <= 0) throw std::invalid_argument("LockstepMaster: step period must be positive");
   clock_publisher_ = node_.housekeeping_publisher<msg::Clock>("clock", QosProfile::Lockstep);
-  announce_subscription_ = node_.subscribe<msg::LockstepAnnounce>(
-      "lockstep/announce", QosProfile::Latched, [this](const msg::LockstepAnnounce& a) { on_announce(a); });
-  ack_subscription_ =
-      node_.subscribe<msg::StepAck>("lockstep/ack", QosProfile::Lockstep, [this](const msg::StepAck& a) { on_ack(a); });
-  heartbeat_subscription_ = node_.subscribe<msg::Heartbeat>(
-      "health", QosProfile::Status, [this](const msg::Heartbeat& h) { on_heartbeat(h); });
+  announce_subscription_ = node_.subscribe_sourced<msg::LockstepAnnounce>(
+      "lockstep/announce", QosProfile::Latched,
+      [this](const msg::LockstepAnnounce& a, const SampleSource& s) { on_announce(a, s); }, housekeeping());
+  ack_subscription_ = node_.subscribe_sourced<msg::StepAck>(
+      "lockstep/ack", QosProfile::Lockstep, [this](const msg::StepAck& a, const SampleSource& s) { on_ack(a, s); },
+      housekeeping());
+  heartbeat_subscription_ = node_.subscribe_sourced<msg::Heartbeat>(
+      "health", QosProfile::Status, [this](const msg::Heartbeat& h, const SampleSource& s) { on_heartbeat(h, s); },
+      housekeeping());
 }
 
 LockstepMaster::~LockstepMaster() {
@@ -31,10 +44,17 @@ LockstepMaster::~LockstepMaster() {
   heartbeat_subscription_->close();
 }
 
-void LockstepMaster::on_heartbeat(const msg::Heartbeat& heartbeat) {
+void LockstepMaster::note_determinism_lost(std::string why) {
+  spdlog::warn("lockstep: {}; this run is not reproducible", why);
+  determinism_lost_.push_back(std::move(why));
+}
+
+void LockstepMaster::on_heartbeat(const msg::Heartbeat& heartbeat, const SampleSource& source) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = members_.find(heartbeat.vehicle() + "/" + heartbeat.participant());
-  if (it != members_.end()) it->second.last_heard = std::chrono::steady_clock::now();
+  // Only the member's own process keeps it alive (not an old one, not a namesake).
+  if (it != members_.end() && same_participant(it->second.participant, source.writer))
+    it->second.last_heard = std::chrono::steady_clock::now();
 }
 
 std::vector<std::string> LockstepMaster::lost() const {
@@ -42,56 +62,133 @@ std::vector<std::string> LockstepMaster::lost() const {
   return lost_;
 }
 
-void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce) {
+std::vector<std::string> LockstepMaster::determinism_lost() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> reasons = determinism_lost_;
+  if (incomplete_steps_ > 0) reasons.push_back(std::to_string(incomplete_steps_) + " steps timed out");
+  return reasons;
+}
+
+std::string LockstepMaster::reproducibility() const {
+  const std::vector<std::string> reasons = determinism_lost();
+  if (reasons.empty()) return "reproducible";
+  std::string text = "not reproducible:";
+  for (size_t i = 0; i < reasons.size(); ++i) text += (i ? "; " : " ") + reasons[i];
+  return text;
+}
+
+size_t LockstepMaster::external_admitted() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return external_admitted_;
+}
+
+void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce, const SampleSource& source) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    const std::string& name = announce.participant();
+    auto existing = members_.find(name);
     if (announce.leaving()) {
-      members_.erase(announce.participant());
+      // Only the process that joined can say it leaves.
+      if (existing == members_.end() || !same_participant(existing->second.participant, source.writer)) return;
+      members_.erase(existing);
+      if (stepped_) {
+        departed_.insert(name);
+        if (std::find(required_.begin(), required_.end(), name) != required_.end()) {
+          spdlog::error("lockstep step {}: required participant {} left; the run cannot go on", current_step_, name);
+          lost_.push_back(name);
+          pending_required_loss_.push_back(name);
+        } else {
+          spdlog::info("lockstep step {}: {} left", current_step_, name);
+        }
+      }
     } else {
       if (announce.period_ns() % period_ns_ != 0 || announce.offset_ns() % period_ns_ != 0) {
-        spdlog::error("lockstep: {} wants period {} ns, not a multiple of the step {} ns; ignored",
-                      announce.participant(), announce.period_ns(), period_ns_);
+        spdlog::error("lockstep: {} wants period {} ns, not a multiple of the step {} ns; ignored", name,
+                      announce.period_ns(), period_ns_);
         return;
       }
-      const bool rejoin = members_.count(announce.participant()) != 0;
-      Member& member = members_[announce.participant()];
+      // The same process announcing again (a repeat of the latched sample) changes nothing;
+      // another process under a known name is a restart: a new member.
+      const bool same_process = existing != members_.end() && same_participant(existing->second.participant, source.writer);
+      const bool restarted = existing != members_.end() && !same_process;
+      if (stepped_ && (restarted || departed_.count(name)))
+        note_determinism_lost(name + " rejoined at step " + std::to_string(current_step_) +
+                              (restarted ? " (a new process under the same name)" : ""));
+      Member& member = members_[name];
+      if (!same_process) {
+        member = Member{};
+        member.awaiting_first_ack = stepped_;
+        member.participant = source.writer;
+      }
       member.last_heard = std::chrono::steady_clock::now();
-      if (!rejoin) member.awaiting_first_ack = stepped_;
       member.period_ns = announce.period_ns();
       member.offset_ns = announce.offset_ns();
-      if (stepped_)
-        spdlog::info("lockstep: {} joined at step {} (every {} ms); due from its first acknowledgement",
-                     announce.participant(), current_step_, announce.period_ns() * 1e-6);
-      else
-        spdlog::info("lockstep: {} joined (every {} ms)", announce.participant(), announce.period_ns() * 1e-6);
+      for (const auto& [key, sequence] : counts_of(announce.writers())) member_writers_[key] = name;
+      if (!same_process) {
+        if (stepped_)
+          spdlog::info("lockstep: {} joined at step {} (every {} ms); due from its first acknowledgement", name,
+                       current_step_, announce.period_ns() * 1e-6);
+        else
+          spdlog::info("lockstep: {} joined (every {} ms)", name, announce.period_ns() * 1e-6);
+      }
     }
   }
   cv_.notify_all();
 }
 
-void LockstepMaster::on_ack(const msg::StepAck& ack) {
+void LockstepMaster::on_ack(const msg::StepAck& ack, const SampleSource& source) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     auto it = members_.find(ack.participant());
     if (it == members_.end()) return;
-    // Nobody can answer a step that has not been sent: such an acknowledgement (a
-    // stranger's, or a corrupt one) would mark steps answered ahead and put bogus
-    // sequence numbers into every later clock. Ignored, and said.
-    if (!stepped_ || ack.step() > current_step_) {
+    // Nobody can answer a step that has not been sent, and only the member's own
+    // process answers for it: any other acknowledgement (a stranger's, a corrupt one,
+    // an old process's) would mark steps answered and put bogus samples into the next
+    // clocks. Ignored, and said.
+    const bool impostor = !same_participant(it->second.participant, source.writer);
+    if (impostor || !stepped_ || ack.step() > current_step_) {
       if (auto suppressed = bogus_ack_log_.allow())
-        spdlog::warn("lockstep: ignored an acknowledgement of step {} from {}; the current step is {} ({} more since)",
-                     ack.step(), ack.participant(), current_step_, *suppressed);
+        spdlog::warn("lockstep: ignored an acknowledgement of step {} for {} from {}; {} ({} more since)", ack.step(),
+                     ack.participant(), guid_text(source.writer),
+                     impostor ? std::string("not the member's process")
+                              : "the current step is " + std::to_string(current_step_),
+                     *suppressed);
       return;
     }
     if (!it->second.acked_any || ack.step() > it->second.acked_step) it->second.acked_step = ack.step();
     it->second.acked_any = true;
     it->second.awaiting_first_ack = false;
-    for (const auto& sample : ack.published()) {
-      auto& seq = pending_deliveries_[sample.topic()];
-      seq = std::max(seq, sample.seq());
+    for (const auto& [key, sequence] : counts_of(ack.published())) {
+      auto& pending = pending_deliveries_[key];
+      pending = std::max(pending, sequence);
+      member_writers_[key] = ack.participant();
+    }
+    for (const auto& [key, sequence] : counts_of(ack.unannounced())) {
+      auto& reported = reported_unannounced_[key];
+      reported = std::max(reported, sequence);
     }
   }
   cv_.notify_all();
+}
+
+void LockstepMaster::admit_external(const SampleCounts& reported, uint64_t step) {
+  for (const auto& [key, sequence] : reported) {
+    if (member_writers_.count(key)) continue;  // a member's sample: its own acknowledgement names it
+    auto& admitted = admitted_[key];
+    if (sequence <= admitted) continue;
+    admitted = sequence;
+    ++external_admitted_;
+    auto& pending = pending_deliveries_[key];
+    pending = std::max(pending, sequence);
+    // Present before the run, a sample is reported in the first acknowledgements and
+    // admitted at step 1 in every run; later, its step depends on when it arrived.
+    if (step > 1)
+      note_determinism_lost("a sample on '" + key.topic + "' from " + guid_text(key.writer) +
+                            ", a writer outside lockstep, entered at step " + std::to_string(step));
+    else
+      spdlog::info("lockstep: admitted the sample on '{}' from {} (outside lockstep) at step {}", key.topic,
+                   guid_text(key.writer), step);
+  }
 }
 
 std::vector<std::string> LockstepMaster::missing() const {
@@ -112,15 +209,20 @@ std::vector<std::string> LockstepMaster::participants() const {
 bool LockstepMaster::wait_for_participants(std::chrono::nanoseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (!node_.stopping()) {
-    size_t joined = 0;
-    bool all_required = true;
+    bool ready = true;
     {
+      // Every required member has joined, and every member's own clock reader is
+      // matched: a member reads the clock without history, so one whose reader matched
+      // after the first step was sent would miss it (readers of others do not count).
+      const std::vector<WriterGuid> hearing = clock_publisher_->matched_participants();
       std::lock_guard<std::mutex> lock(mutex_);
-      joined = members_.size();
-      for (const auto& name : required_) all_required = all_required && members_.count(name);
+      for (const auto& name : required_) ready = ready && members_.count(name);
+      for (const auto& [name, member] : members_)
+        ready = ready && std::any_of(hearing.begin(), hearing.end(), [&](const WriterGuid& reader) {
+                  return same_participant(reader, member.participant);
+                });
     }
-    // Every member must hear the clock before the first step is sent.
-    if (all_required && clock_publisher_->matched() >= joined) return true;
+    if (ready) return true;
     if (std::chrono::steady_clock::now() >= end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -137,30 +239,40 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   clock.step_period_ns(period_ns_);
   clock.lockstep(lockstep_);
 
+  StepReport report;
   std::vector<std::string> due;
+  SampleCounts admitted_now;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     current_step_ = step;
     stepped_ = true;
-    // Deliveries: what participants published answering the previous steps, and
-    // what this node published for this one.
-    for (const auto& [topic, seq] : node_.take_published()) {
-      auto& pending = pending_deliveries_[topic];
-      pending = std::max(pending, seq);
+    for (const auto& name : pending_required_loss_) report.lost.push_back(name);
+    report.required_lost = !pending_required_loss_.empty();
+    pending_required_loss_.clear();
+    // Deliveries: what participants published answering the previous steps, what this
+    // node published for this one, and what outsiders wrote that someone now holds.
+    for (const auto& [key, sequence] : node_.take_published()) {
+      auto& pending = pending_deliveries_[key];
+      pending = std::max(pending, sequence);
+      member_writers_[key] = node_.vehicle() + "/" + node_.name();
     }
-    for (const auto& [topic, seq] : pending_deliveries_) {
-      msg::PublishedSample sample;
-      sample.topic(topic);
-      sample.seq(seq);
-      clock.deliveries().push_back(sample);
+    for (const auto& [key, sequence] : node_.unannounced()) {
+      auto& reported = reported_unannounced_[key];
+      reported = std::max(reported, sequence);
     }
+    const size_t before = external_admitted_;
+    admit_external(reported_unannounced_, step);
+    reported_unannounced_.clear();
+    if (external_admitted_ != before)
+      for (const auto& [key, sequence] : admitted_) admitted_now[key] = sequence;
+    clock.deliveries(samples_of(pending_deliveries_));
+    node_.note_announced(pending_deliveries_);
     pending_deliveries_.clear();
     for (auto& [name, member] : members_)
       if (!member.awaiting_first_ack && (t - member.offset_ns) % member.period_ns == 0) due.push_back(name);
   }
   clock_publisher_->publish(clock);
 
-  StepReport report;
   if (!lockstep_) return report;
   // Wait for every due participant's acknowledgement of this step.
   std::unique_lock<std::mutex> lock(mutex_);
@@ -179,9 +291,11 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
       if (it == members_.end() || answered(name) || now - it->second.last_heard < member_timeout_) continue;
       members_.erase(it);
       lost_.push_back(name);
+      departed_.insert(name);
       report.lost.push_back(name);
       const bool required = std::find(required_.begin(), required_.end(), name) != required_.end();
       report.required_lost = report.required_lost || required;
+      note_determinism_lost(name + " was lost at step " + std::to_string(step));
       spdlog::error("lockstep step {}: {} is gone (no heartbeat for {:.1f} s){}", step, name,
                     1e-9 * static_cast<double>(member_timeout_.count()),
                     required ? "; it is required, the run cannot go on" : "; dropped from the run");
@@ -192,14 +306,22 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
   for (const auto& name : due)
     if (!answered(name)) report.late.push_back(name);
   // The samples those participants published on topics this node reads must be here
-  // before the caller reads them.
-  std::vector<std::pair<std::string, uint64_t>> needed(pending_deliveries_.begin(), pending_deliveries_.end());
+  // before the caller reads them; so must outsiders' samples admitted at this step.
+  SampleCounts needed = pending_deliveries_;
   lock.unlock();
+  for (const auto& [key, sequence] : admitted_now) {
+    auto& n = needed[key];
+    n = std::max(n, sequence);
+  }
   const bool arrived = node_.wait_received(needed, timeout_);
-  node_.set_visible(needed);
+  node_.set_visible(needed, step);
   report.complete = report.late.empty() && report.lost.empty() && arrived;
   if (!report.complete) {
     node_.counters().deadlines_missed++;
+    {
+      std::lock_guard<std::mutex> count_lock(mutex_);
+      ++incomplete_steps_;
+    }
     std::string names;
     for (const auto& name : report.late) names += (names.empty() ? "" : ", ") + name;
     spdlog::warn("lockstep step {}: {}", step,

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 
 #include "autotrans/runtime/shutdown.hpp"
@@ -125,7 +126,10 @@ void report_incompatible_qos(const std::string& topic, const char* side, int pol
 
 namespace {
 
-// The writer side of the same report: a listener per writer, kept by the node.
+}  // namespace
+
+// The writer side of the same report, and the readers it matched: a listener per
+// writer, kept by the node.
 class WriterQosListener : public DataWriterListener {
  public:
   explicit WriterQosListener(std::string topic) : topic_(std::move(topic)) {}
@@ -133,13 +137,37 @@ class WriterQosListener : public DataWriterListener {
     report_incompatible_qos(topic_, "writer", static_cast<int>(status.last_policy_id),
                             static_cast<uint64_t>(status.total_count), log_);
   }
+  void on_publication_matched(DataWriter*, const PublicationMatchedStatus& status) override {
+    WriterGuid reader{};
+    for (size_t i = 0; i < reader.size(); ++i) reader[i] = status.last_subscription_handle.value[i];
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (status.current_count_change > 0) {
+      readers_.insert(reader);
+    } else if (status.current_count_change < 0) {
+      readers_.erase(reader);
+    }
+  }
+  std::vector<WriterGuid> reader_participants() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<WriterGuid> participants;
+    for (WriterGuid reader : readers_) {
+      std::fill(reader.begin() + 12, reader.end(), 0);
+      participants.push_back(reader);
+    }
+    return participants;
+  }
 
  private:
   std::string topic_;
   RateLimitedLog log_;
+  mutable std::mutex mutex_;
+  std::set<WriterGuid> readers_;
 };
 
-}  // namespace
+std::vector<WriterGuid> matched_reader_participants(DataWriter* writer) {
+  const auto* listener = dynamic_cast<const WriterQosListener*>(writer->get_listener());
+  return listener ? listener->reader_participants() : std::vector<WriterGuid>{};
+}
 
 std::optional<uint64_t> RateLimitedLog::allow() {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -192,6 +220,7 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
     // writer has matched every member's reader.
     SubscriptionOptions clock_options;
     clock_options.history = false;
+    clock_options.tracked = false;
     clock_subscription_ = subscribe<msg::Clock>(
         "clock", QosProfile::Lockstep,
         [this](const msg::Clock& clock) {
@@ -249,15 +278,16 @@ DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosP
   const DataWriterQos qos = writer_qos(profile, options_.lockstep, options_.transport != "udp");
   auto listener = std::make_shared<WriterQosListener>(topic);
   DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), qos, listener.get(),
-                                                     StatusMask::offered_incompatible_qos());
+                                                     StatusMask::offered_incompatible_qos() <<
+                                                         StatusMask::publication_matched());
   keep_alive_.push_back(listener);
   if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'");
   return writer;
 }
 
 DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosProfile profile,
-                                DataReaderListener* listener, bool history) {
-  {
+                                DataReaderListener* listener, bool history, bool tracked) {
+  if (tracked) {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
     subscribed_topics_[topic]++;
   }
@@ -294,54 +324,146 @@ void Node::every(std::chrono::nanoseconds period, std::function<void()> task) {
   tasks_.push_back(Task{period, std::move(task)});
 }
 
-void Node::note_published(const std::string& topic, uint64_t seq) {
-  std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  published_since_ack_[topic] = seq;
+WriterGuid guid_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterGuid out{};
+  std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, out.begin());
+  std::copy(guid.entityId.value, guid.entityId.value + 4, out.begin() + 12);
+  return out;
 }
 
-void Node::note_received(const std::string& topic, uint64_t seq) {
+std::string guid_text(const WriterGuid& guid) {
+  static const char* digits = "0123456789abcdef";
+  std::string text;
+  for (size_t i = 0; i < guid.size(); ++i) {
+    if (i == 12) text += ':';
+    text += digits[guid[i] >> 4];
+    text += digits[guid[i] & 15];
+  }
+  return text;
+}
+
+SampleCounts counts_of(const std::vector<msg::PublishedSample>& samples) {
+  SampleCounts counts;
+  for (const auto& sample : samples) {
+    WriterKey key{sample.topic(), {}};
+    std::copy(sample.writer().begin(), sample.writer().end(), key.writer.begin());
+    auto& sequence = counts[key];
+    sequence = std::max(sequence, sample.seq());
+  }
+  return counts;
+}
+
+std::vector<msg::PublishedSample> samples_of(const SampleCounts& counts) {
+  std::vector<msg::PublishedSample> samples;
+  samples.reserve(counts.size());
+  for (const auto& [key, sequence] : counts) {
+    msg::PublishedSample sample;
+    sample.topic(key.topic);
+    std::copy(key.writer.begin(), key.writer.end(), sample.writer().begin());
+    sample.seq(sequence);
+    samples.push_back(std::move(sample));
+  }
+  return samples;
+}
+
+void Node::note_writer(const WriterKey& key) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  writers_.emplace(key, 0);
+}
+
+void Node::note_published(const WriterKey& key, uint64_t sequence) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  published_since_ack_[key] = sequence;
+  writers_[key] = sequence;
+}
+
+void Node::note_received(const WriterKey& key, uint64_t sequence) {
   {
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
-    auto& last = received_seq_[topic];
-    if (seq > last) last = seq;
+    auto& last = received_[key];
+    last = std::max(last, sequence);
   }
   received_cv_.notify_all();
 }
 
-std::vector<std::pair<std::string, uint64_t>> Node::take_published() {
+SampleCounts Node::writers() const {
   std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  std::vector<std::pair<std::string, uint64_t>> published(published_since_ack_.begin(), published_since_ack_.end());
-  published_since_ack_.clear();
+  return writers_;
+}
+
+SampleCounts Node::take_published() {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  SampleCounts published;
+  published.swap(published_since_ack_);
   return published;
 }
 
-uint64_t Node::visible_seq(const std::string& topic) const {
+SampleCounts Node::unannounced() const {
   std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  auto it = visible_seq_.find(topic);
-  return it == visible_seq_.end() ? ~uint64_t{0} : it->second;
+  SampleCounts beyond;
+  for (const auto& [key, sequence] : received_) {
+    const auto it = announced_.find(key);
+    if (it == announced_.end() || it->second < sequence) beyond[key] = sequence;
+  }
+  return beyond;
 }
 
-void Node::set_visible(const std::vector<std::pair<std::string, uint64_t>>& cuts) {
+void Node::note_announced(const SampleCounts& deliveries) {
   std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  for (const auto& [topic, seq] : cuts) {
-    auto& cut = visible_seq_[topic];
-    cut = std::max(cut, seq);
+  for (const auto& [key, sequence] : deliveries) {
+    auto& announced = announced_[key];
+    announced = std::max(announced, sequence);
   }
 }
 
-bool Node::subscribes_to(const std::string& topic) const {
+bool Node::wait_announced(std::chrono::nanoseconds timeout) {
+  SampleCounts required;
+  {
+    std::lock_guard<std::mutex> lock(lockstep_mutex_);
+    required = announced_;
+  }
+  if (wait_received(required, timeout)) return true;
+  // What did not come is given up, not kept as the bar for every later step.
   std::lock_guard<std::mutex> lock(lockstep_mutex_);
-  return subscribed_topics_.count(topic) != 0;
+  for (auto& [key, sequence] : announced_) {
+    if (!subscribed_topics_.count(key.topic)) continue;
+    const auto it = received_.find(key);
+    sequence = std::min(sequence, it == received_.end() ? uint64_t{0} : it->second);
+  }
+  return false;
 }
 
-bool Node::wait_received(const std::vector<std::pair<std::string, uint64_t>>& required,
-                         std::chrono::nanoseconds timeout) {
+bool Node::visible(const WriterKey& key, uint64_t sequence, uint64_t* named_at_step) const {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  const auto it = visible_.find(key);
+  if (it == visible_.end() || sequence > it->second.sequence) return false;
+  if (named_at_step) *named_at_step = it->second.step;
+  return true;
+}
+
+void Node::set_visible(const SampleCounts& cuts, uint64_t step) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  for (const auto& [key, sequence] : cuts) {
+    Cut& cut = visible_[key];
+    if (sequence > cut.sequence) cut = Cut{sequence, step};
+  }
+}
+
+void Node::set_visible_announced(uint64_t step) {
+  std::lock_guard<std::mutex> lock(lockstep_mutex_);
+  for (const auto& [key, sequence] : announced_) {
+    Cut& cut = visible_[key];
+    if (sequence > cut.sequence) cut = Cut{sequence, step};
+  }
+}
+
+bool Node::wait_received(const SampleCounts& required, std::chrono::nanoseconds timeout) {
   std::unique_lock<std::mutex> lock(lockstep_mutex_);
   auto satisfied = [&] {
-    for (const auto& [topic, seq] : required) {
-      if (!subscribed_topics_.count(topic)) continue;
-      auto it = received_seq_.find(topic);
-      if (it == received_seq_.end() || it->second < seq) return false;
+    for (const auto& [key, sequence] : required) {
+      if (sequence == 0 || !subscribed_topics_.count(key.topic)) continue;  // 0: given up, nothing came
+      auto it = received_.find(key);
+      if (it == received_.end() || it->second < sequence) return false;
     }
     return true;
   };
@@ -409,10 +531,19 @@ void Node::spin_sim() {
     announce.participant(me);
     announce.period_ns(grid_ns);
     announce.offset_ns(0);
+    announce.writers(samples_of(writers()));
     announce_publisher_->publish(announce);
+    // Act on clocks only once the master has the announcement: before, it would ignore
+    // this node's acknowledgements and take its samples for an outsider's. (A process
+    // that replaces a killed one can take seconds to be discovered.)
+    bool announced = false;
+    while (!stopping() && !announced) {
+      note_progress();
+      announced = announce_publisher_->wait_for_matched(1, std::chrono::milliseconds(100)) &&
+                  announce_publisher_->flush(std::chrono::milliseconds(100));
+    }
   }
   bool first = true;
-  std::map<std::string, uint64_t> required;  // every delivery announced so far
   const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(options_.lockstep_timeout_s * 1e9));
   while (!stopping()) {
     note_progress();
@@ -426,25 +557,15 @@ void Node::spin_sim() {
     const int64_t t = clock.time_ns();
     sim_time_ns_ = t;
     if (options_.lockstep && clock.lockstep()) {
-      for (const auto& delivery : clock.deliveries()) {
-        auto& seq = required[delivery.topic()];
-        seq = std::max(seq, delivery.seq());
-      }
+      note_announced(counts_of(clock.deliveries()));
       if (grid_ns == 0 || t % grid_ns != 0) continue;
-      if (!wait_received({required.begin(), required.end()}, timeout)) {
+      if (!wait_announced(timeout)) {
         if (stopping()) break;
         counters_.deadlines_missed++;
         spdlog::warn("step {}: inputs did not arrive within {} s; going on without them", clock.step(),
                      options_.lockstep_timeout_s);
-        // What did not come is given up, not kept as the bar for every later step: one
-        // bogus sequence number must cost one timeout, not all the rest of the run.
-        std::lock_guard<std::mutex> lock(lockstep_mutex_);
-        for (auto& [topic, seq] : required) {
-          const auto it = received_seq_.find(topic);
-          seq = std::min(seq, it == received_seq_.end() ? uint64_t{0} : it->second);
-        }
       }
-      set_visible({required.begin(), required.end()});
+      set_visible_announced(clock.step());
       for (auto& task : tasks_)
         if (t % task.period.count() == 0) {
           task.run();
@@ -453,12 +574,8 @@ void Node::spin_sim() {
       msg::StepAck ack;
       ack.participant(me);
       ack.step(clock.step());
-      for (const auto& [topic, seq] : take_published()) {
-        msg::PublishedSample sample;
-        sample.topic(topic);
-        sample.seq(seq);
-        ack.published().push_back(sample);
-      }
+      ack.published(samples_of(take_published()));
+      ack.unannounced(samples_of(unannounced()));
       ack_publisher_->publish(ack);
       continue;
     }

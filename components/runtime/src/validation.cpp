@@ -161,17 +161,33 @@ std::optional<std::string> range_error(const msg::Trajectory& sample) {
   return std::nullopt;
 }
 
+namespace {
+
+std::optional<std::string> sample_list_error(const char* field, const std::vector<msg::PublishedSample>& samples) {
+  if (samples.size() > kLimits.lockstep_samples)
+    return std::string(field) + " has " + std::to_string(samples.size()) + " entries, above " +
+           std::to_string(kLimits.lockstep_samples);
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<std::string> range_error(const msg::Clock& sample) {
   if (sample.step_period_ns() <= 0) return std::string("step_period_ns must be positive");
   if (sample.time_ns() < 0) return std::string("time_ns is negative");
-  return std::nullopt;
+  return sample_list_error("deliveries", sample.deliveries());
 }
 
 std::optional<std::string> range_error(const msg::LockstepAnnounce& sample) {
   if (sample.period_ns() <= 0) return std::string("period_ns must be positive");
   if (sample.offset_ns() < 0 || sample.offset_ns() >= sample.period_ns())
     return std::string("offset_ns must be in [0, period_ns)");
-  return std::nullopt;
+  return sample_list_error("writers", sample.writers());
+}
+
+std::optional<std::string> range_error(const msg::StepAck& sample) {
+  if (auto error = sample_list_error("published", sample.published())) return error;
+  return sample_list_error("unannounced", sample.unannounced());
 }
 
 }  // namespace autotrans::runtime

@@ -37,7 +37,7 @@ class LockstepMaster {
   struct StepReport {
     bool complete = true;                 // every due participant answered in time
     std::vector<std::string> late;        // who did not
-    std::vector<std::string> lost;        // members found dead at this step (dropped)
+    std::vector<std::string> lost;        // members found dead, or required ones that left, at this step
     bool required_lost = false;           // one of them was required: the run cannot go on
   };
   // Sets the node's time to step * period, publishes Clock for it and, in lockstep,
@@ -49,6 +49,15 @@ class LockstepMaster {
   std::vector<std::string> participants() const;
   // Members dropped because they died, in the order found.
   std::vector<std::string> lost() const;
+  // Why this run may not repeat bit for bit, in the order found: members lost, gone or
+  // rejoined (a restarted process) during the run, samples of writers outside lockstep
+  // admitted after the first step (when they entered depended on timing), steps that
+  // timed out. Empty: same configuration and seed give the same run.
+  std::vector<std::string> determinism_lost() const;
+  // For the run's summary: "reproducible", or "not reproducible: <reasons>".
+  std::string reproducibility() const;
+  // Samples of writers outside lockstep admitted so far.
+  size_t external_admitted() const;
   int64_t period_ns() const { return period_ns_; }
 
  private:
@@ -61,10 +70,14 @@ class LockstepMaster {
     // does not wait for a newcomer that has not heard a clock yet.
     bool awaiting_first_ack = false;
     std::chrono::steady_clock::time_point last_heard{};  // joined, or its latest heartbeat
+    WriterGuid participant{};  // the DDS participant (GUID prefix) of the process that announced
   };
-  void on_announce(const msg::LockstepAnnounce& announce);
-  void on_ack(const msg::StepAck& ack);
-  void on_heartbeat(const msg::Heartbeat& heartbeat);
+  void on_announce(const msg::LockstepAnnounce& announce, const SampleSource& source);
+  void on_ack(const msg::StepAck& ack, const SampleSource& source);
+  void on_heartbeat(const msg::Heartbeat& heartbeat, const SampleSource& source);
+  void note_determinism_lost(std::string why);  // holds mutex_
+  // Adds the outsiders among the reported samples to pending_deliveries_. Holds mutex_.
+  void admit_external(const SampleCounts& reported, uint64_t step);
 
   Node& node_;
   int64_t period_ns_;
@@ -85,7 +98,18 @@ class LockstepMaster {
   bool stepped_ = false;
   RateLimitedLog bogus_ack_log_;
   // What acknowledgements of the previous step reported, for the next clock.
-  std::map<std::string, uint64_t> pending_deliveries_;
+  SampleCounts pending_deliveries_;
+  // What acknowledgements reported as held but not yet named by a clock.
+  SampleCounts reported_unannounced_;
+  // Writers of members (from announcements and acknowledgements) and of this node.
+  std::map<WriterKey, std::string> member_writers_;
+  // Writers outside lockstep, with the last sequence number admitted.
+  SampleCounts admitted_;
+  size_t external_admitted_ = 0;
+  std::set<std::string> departed_;  // members lost or gone during the run
+  std::vector<std::string> pending_required_loss_;  // required members that left, for the next report
+  std::vector<std::string> determinism_lost_;
+  uint64_t incomplete_steps_ = 0;
 };
 
 }  // namespace autotrans::runtime

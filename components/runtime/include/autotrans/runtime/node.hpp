@@ -20,6 +20,8 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -98,6 +100,40 @@ class RateLimitedLog {
 
 class Node;
 
+// A DDS writer's GUID: participant prefix (12 octets), then entity id (4).
+using WriterGuid = std::array<uint8_t, 16>;
+WriterGuid guid_of(const eprosima::fastrtps::rtps::GUID_t& guid);
+// "0f1e...:00000103": prefix and entity in hex, for logs.
+std::string guid_text(const WriterGuid& guid);
+inline bool same_participant(const WriterGuid& a, const WriterGuid& b) {
+  return std::equal(a.begin(), a.begin() + 12, b.begin());
+}
+
+// The participants (GUID prefixes, entity id 0) of the readers matched with a writer the
+// node created (Fast DDS 2.9 does not implement get_matched_subscriptions; the node's
+// writer listener keeps them from the publication-matched events).
+std::vector<WriterGuid> matched_reader_participants(eprosima::fastdds::dds::DataWriter* writer);
+
+// Where a received sample came from, as the DDS layer says (not the sample's header,
+// which anyone can fill in): the writer and that writer's RTPS sequence number.
+struct SampleSource {
+  WriterGuid writer{};
+  uint64_t sequence = 0;
+};
+
+// The unit the lockstep protocol counts samples in: one writer on one topic. A restarted
+// process is a new writer (a new GUID), so its sequence numbers starting again at 1 can
+// never be mistaken for ones already delivered.
+struct WriterKey {
+  std::string topic;
+  WriterGuid writer{};
+  friend auto operator<=>(const WriterKey&, const WriterKey&) = default;
+};
+using SampleCounts = std::map<WriterKey, uint64_t>;  // writer -> RTPS sequence number
+// PublishedSample lists of the lockstep messages, both ways.
+SampleCounts counts_of(const std::vector<msg::PublishedSample>& samples);
+std::vector<msg::PublishedSample> samples_of(const SampleCounts& counts);
+
 // A writer or reader that found an endpoint of its topic with QoS it cannot match (a
 // volatile or best-effort writer against a lockstep reader, which is reliable and
 // transient local): nothing will ever flow between them, so it is said, naming the
@@ -112,7 +148,7 @@ class Publisher {
   // tracked: counted in the heartbeat and reported to lockstep (false for the
   // node's own housekeeping topics).
   Publisher(Node& node, std::string topic, eprosima::fastdds::dds::DataWriter* writer, bool tracked = true)
-      : node_(node), topic_(std::move(topic)), writer_(writer), tracked_(tracked) {}
+      : node_(node), topic_(std::move(topic)), writer_(writer), guid_(guid_of(writer->guid())), tracked_(tracked) {}
 
   // Stamps header.seq (and header.stamp_ns from the node's clock when it is 0, and
   // frame_id "world" when empty), refuses samples with non-finite fields, writes.
@@ -127,11 +163,18 @@ class Publisher {
   bool flush(std::chrono::nanoseconds timeout) const;
   const std::string& topic() const { return topic_; }
   uint64_t last_seq() const { return seq_; }
+  const WriterGuid& guid() const { return guid_; }
+  // The participants (GUID prefixes, as WriterGuid with entity 0) of the matched readers.
+  std::vector<WriterGuid> matched_participants() const;
 
  private:
+  // Writes and tells lockstep the sample's RTPS sequence number. Holds mutex_.
+  bool write_locked(T& sample);
+
   Node& node_;
   std::string topic_;
   eprosima::fastdds::dds::DataWriter* writer_;
+  WriterGuid guid_;
   bool tracked_;
   std::mutex mutex_;
   uint64_t seq_ = 0;
@@ -140,6 +183,9 @@ class Publisher {
 
 struct SubscriptionOptions {
   bool check_ranges = true;  // non-finite samples are always dropped
+  // false: the node's housekeeping (clock, lockstep, health): outside the lockstep
+  // bookkeeping, never waited for, never reported.
+  bool tracked = true;
   // false: no samples written before this reader matched, even where the profile (or
   // lockstep) keeps them for late joiners; a late-joining lockstep participant must not
   // replay the clock steps it missed.
@@ -150,14 +196,15 @@ template <class T>
 class Subscription : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&)>;
-  Subscription(Node& node, std::string topic, Callback callback, SubscriptionOptions options)
+  using SourcedCallback = std::function<void(const T&, const SampleSource&)>;
+  Subscription(Node& node, std::string topic, SourcedCallback callback, SubscriptionOptions options)
       : node_(node), topic_(std::move(topic)), callback_(std::move(callback)), options_(options) {}
 
-  // The newest valid sample, if any arrived. In lockstep, the newest one the
-  // current step may see: samples peers publish while answering the same step
-  // stay invisible until the next one (docs/lockstep.md).
+  // The newest valid sample, if any arrived. In lockstep, the newest one the current
+  // step may see: only samples a clock has named are visible (docs/lockstep.md); among
+  // several writers of the topic, the one whose samples were named last (ties: the later
+  // header stamp, then the larger GUID), never the one that happened to arrive last.
   std::optional<T> latest() const;
-  static constexpr uint64_t kNoCut = ~uint64_t{0};
   uint64_t count() const { return count_.load(); }
   uint64_t rejected() const { return rejected_.load(); }
   const std::string& topic() const { return topic_; }
@@ -178,15 +225,29 @@ class Subscription : public eprosima::fastdds::dds::DataReaderListener {
  private:
   Node& node_;
   std::string topic_;
-  Callback callback_;
+  SourcedCallback callback_;
   std::mutex callback_mutex_;  // held while the callback runs; close() takes it
   bool closed_ = false;
   SubscriptionOptions options_;
   mutable std::mutex mutex_;
   std::optional<T> latest_;
-  // Lockstep only: the last samples, newest last, for the step's visibility cut.
-  std::deque<T> history_;
+  // Lockstep only: per writer, its last samples with their sequence numbers, newest
+  // last, for the step's visibility cut. Per writer, so that a flood from one writer
+  // cannot push another's visible sample out; at most kWriters writers are kept (the
+  // one heard of longest ago goes first).
+  struct Entry {
+    uint64_t sequence;
+    T sample;
+  };
+  struct WriterHistory {
+    WriterGuid writer;
+    std::deque<Entry> entries;
+    uint64_t last_arrival = 0;
+  };
+  std::vector<WriterHistory> history_;
+  uint64_t arrivals_ = 0;
   static constexpr size_t kHistory = 32;
+  static constexpr size_t kWriters = 8;
   std::atomic<uint64_t> count_{0};
   std::atomic<uint64_t> rejected_{0};
   RateLimitedLog rejected_log_;
@@ -209,7 +270,9 @@ class Node {
   template <class T>
   std::shared_ptr<Publisher<T>> publisher(const std::string& topic, QosProfile profile) {
     auto* writer = create_writer(topic, make_type<T>(), profile);
-    return std::make_shared<Publisher<T>>(*this, topic, writer);
+    auto publisher = std::make_shared<Publisher<T>>(*this, topic, writer);
+    note_writer(WriterKey{topic, publisher->guid()});
+    return publisher;
   }
 
   // A publisher of the node's housekeeping (heartbeats, lockstep messages): not
@@ -224,8 +287,18 @@ class Node {
   std::shared_ptr<Subscription<T>> subscribe(const std::string& topic, QosProfile profile,
                                              typename Subscription<T>::Callback callback = {},
                                              SubscriptionOptions subscription_options = {}) {
+    typename Subscription<T>::SourcedCallback sourced;
+    if (callback) sourced = [callback = std::move(callback)](const T& sample, const SampleSource&) { callback(sample); };
+    return subscribe_sourced<T>(topic, profile, std::move(sourced), subscription_options);
+  }
+  // The same, with the sample's writer and sequence number passed to the callback.
+  template <class T>
+  std::shared_ptr<Subscription<T>> subscribe_sourced(const std::string& topic, QosProfile profile,
+                                                     typename Subscription<T>::SourcedCallback callback,
+                                                     SubscriptionOptions subscription_options = {}) {
     auto subscription = std::make_shared<Subscription<T>>(*this, topic, std::move(callback), subscription_options);
-    subscription->reader = create_reader(topic, make_type<T>(), profile, subscription.get(), subscription_options.history);
+    subscription->reader = create_reader(topic, make_type<T>(), profile, subscription.get(), subscription_options.history,
+                                         subscription_options.tracked);
     keep_alive_.push_back(subscription);
     return subscription;
   }
@@ -246,20 +319,35 @@ class Node {
 
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
 
-  // Lockstep bookkeeping, used by Publisher/Subscription and LockstepMaster.
-  void note_published(const std::string& topic, uint64_t seq);
-  void note_received(const std::string& topic, uint64_t seq);
-  // Topic -> last seq published since the previous call.
-  std::vector<std::pair<std::string, uint64_t>> take_published();
-  // Waits until every listed (topic, seq) that this node subscribes to has been
-  // received. False on timeout.
-  bool wait_received(const std::vector<std::pair<std::string, uint64_t>>& required,
-                     std::chrono::nanoseconds timeout);
-  bool subscribes_to(const std::string& topic) const;
-  // Lockstep: the highest seq of `topic` the current step may read, or ~0 for
-  // "no limit" (topics no lockstep writer announced, or outside lockstep).
-  uint64_t visible_seq(const std::string& topic) const;
-  void set_visible(const std::vector<std::pair<std::string, uint64_t>>& cuts);
+  // Lockstep bookkeeping (docs/lockstep.md), used by Publisher, Subscription and
+  // LockstepMaster. Samples are counted per writer by their RTPS sequence numbers.
+  void note_writer(const WriterKey& key);
+  void note_published(const WriterKey& key, uint64_t sequence);
+  // Every sample received on a tracked subscription, valid or not: a dropped sample
+  // is delivered too (a bad sample cannot stall a step), and since the number comes
+  // from DDS, not from the sample, a bad header cannot claim more than it is.
+  void note_received(const WriterKey& key, uint64_t sequence);
+  // This node's tracked writers, with the last sequence number each wrote.
+  SampleCounts writers() const;
+  // Per writer, the last sequence published since the previous call.
+  SampleCounts take_published();
+  // Per writer, what this node holds beyond what the clocks named so far (writers
+  // outside lockstep, or peers' samples of the current step): for the acknowledgement.
+  SampleCounts unannounced() const;
+  // Adds a clock's deliveries to what this node must hold before its next due step.
+  void note_announced(const SampleCounts& deliveries);
+  // Waits until every sample announced so far on a topic this node subscribes to has
+  // arrived. On timeout gives up what did not come (the bar drops to what arrived, so
+  // one bogus number costs one timeout) and returns false.
+  bool wait_announced(std::chrono::nanoseconds timeout);
+  // Waits until every listed sample on a topic this node subscribes to has arrived.
+  bool wait_received(const SampleCounts& required, std::chrono::nanoseconds timeout);
+  // Lockstep: may the current step read this sample? Only what a clock named.
+  bool visible(const WriterKey& key, uint64_t sequence, uint64_t* named_at_step = nullptr) const;
+  // Makes the listed samples (and everything before them of the same writer) visible,
+  // as named at `step`. Participants: all announced samples; the master: the ones it read.
+  void set_visible(const SampleCounts& cuts, uint64_t step);
+  void set_visible_announced(uint64_t step);
 
  private:
   template <class T>
@@ -272,7 +360,7 @@ class Node {
   eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     QosProfile profile,
                                                     eprosima::fastdds::dds::DataReaderListener* listener,
-                                                    bool history = true);
+                                                    bool history, bool tracked);
   void spin_wall();
   void spin_sim();
   void heartbeat_loop();
@@ -303,10 +391,16 @@ class Node {
   // Lockstep state.
   mutable std::mutex lockstep_mutex_;
   std::condition_variable received_cv_;
-  std::map<std::string, uint64_t> received_seq_;
-  std::map<std::string, uint64_t> published_since_ack_;
-  std::map<std::string, int> subscribed_topics_;
-  std::map<std::string, uint64_t> visible_seq_;
+  SampleCounts received_;
+  SampleCounts published_since_ack_;
+  SampleCounts writers_;
+  SampleCounts announced_;  // every delivery the clocks named so far
+  std::map<std::string, int> subscribed_topics_;  // tracked subscriptions only
+  struct Cut {
+    uint64_t sequence = 0;
+    uint64_t step = 0;
+  };
+  std::map<WriterKey, Cut> visible_;
   std::mutex clock_mutex_;
   std::condition_variable clock_cv_;
   std::deque<msg::Clock> clock_queue_;
@@ -330,40 +424,43 @@ bool Publisher<T>::publish(T& sample) {
   if (sample.header().stamp_ns() == 0) sample.header().stamp_ns(node_.now_ns());
   if (sample.header().frame_id().size() == 0) sample.header().frame_id("world");
   sample.header().seq(seq_ + 1);
-  if (auto error = finite_error(sample)) {
-    node_.counters().rejected++;
-    if (auto suppressed = refused_log_.allow())
-      spdlog::error("refusing to publish on '{}': non-finite {} ({} more refused)", topic_, *error, *suppressed);
-    return false;
-  }
-  if (!writer_->write(&sample)) {
-    spdlog::error("write on '{}' failed", topic_);
-    return false;
-  }
+  if (!write_locked(sample)) return false;
   ++seq_;
-  if (tracked_) {
-    node_.counters().published++;
-    node_.note_published(topic_, seq_);
-  }
   return true;
 }
 
 template <class T>
 bool Publisher<T>::publish_as_is(const T& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
+  if (!write_locked(const_cast<T&>(sample))) return false;
+  seq_ = sample.header().seq();
+  return true;
+}
+
+template <class T>
+bool Publisher<T>::write_locked(T& sample) {
   if (auto error = finite_error(sample)) {
     node_.counters().rejected++;
     if (auto suppressed = refused_log_.allow())
       spdlog::error("refusing to publish on '{}': non-finite {} ({} more refused)", topic_, *error, *suppressed);
     return false;
   }
-  if (!writer_->write(const_cast<T*>(&sample))) return false;
-  seq_ = sample.header().seq();
+  eprosima::fastrtps::rtps::WriteParams params;
+  if (!writer_->write(&sample, params)) {
+    spdlog::error("write on '{}' failed", topic_);
+    return false;
+  }
   if (tracked_) {
     node_.counters().published++;
-    node_.note_published(topic_, seq_);
+    node_.note_published(WriterKey{topic_, guid_},
+                         static_cast<uint64_t>(params.sample_identity().sequence_number().to64long()));
   }
   return true;
+}
+
+template <class T>
+std::vector<WriterGuid> Publisher<T>::matched_participants() const {
+  return matched_reader_participants(writer_);
 }
 
 template <class T>
@@ -392,11 +489,29 @@ bool Publisher<T>::flush(std::chrono::nanoseconds timeout) const {
 template <class T>
 std::optional<T> Subscription<T>::latest() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const uint64_t cut = node_.visible_seq(topic_);
-  if (cut == kNoCut) return latest_;
-  for (auto it = history_.rbegin(); it != history_.rend(); ++it)
-    if (it->header().seq() <= cut) return *it;
-  return std::nullopt;
+  if (!node_.options().lockstep || !options_.tracked) return latest_;
+  // Per writer the newest sample a clock named; across writers, the one named last.
+  const T* best = nullptr;
+  uint64_t best_step = 0;
+  const WriterGuid* best_writer = nullptr;
+  for (const auto& writer : history_) {
+    for (auto it = writer.entries.rbegin(); it != writer.entries.rend(); ++it) {
+      uint64_t step = 0;
+      if (!node_.visible(WriterKey{topic_, writer.writer}, it->sequence, &step)) continue;
+      const bool better = !best || step > best_step ||
+                          (step == best_step && (it->sample.header().stamp_ns() > best->header().stamp_ns() ||
+                                                 (it->sample.header().stamp_ns() == best->header().stamp_ns() &&
+                                                  writer.writer > *best_writer)));
+      if (better) {
+        best = &it->sample;
+        best_step = step;
+        best_writer = &writer.writer;
+      }
+      break;
+    }
+  }
+  if (!best) return std::nullopt;
+  return *best;
 }
 
 template <class T>
@@ -421,6 +536,8 @@ void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data
   eprosima::fastdds::dds::SampleInfo info;
   while (data_reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    const SampleSource source{guid_of(info.sample_identity.writer_guid()),
+                              static_cast<uint64_t>(info.sample_identity.sequence_number().to64long())};
     node_.counters().received++;
     std::optional<std::string> error = validation_error(sample);
     if (error && !options_.check_ranges) {
@@ -433,21 +550,36 @@ void Subscription<T>::on_data_available(eprosima::fastdds::dds::DataReader* data
       if (auto suppressed = rejected_log_.allow())
         spdlog::warn("dropped a sample on '{}': {} ({} more dropped since the last report)", topic_, *error,
                      *suppressed);
-      node_.note_received(topic_, sample.header().seq());
+      if (options_.tracked) node_.note_received(WriterKey{topic_, source.writer}, source.sequence);
       continue;
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       latest_ = sample;
-      if (node_.options().lockstep) {
-        history_.push_back(sample);
-        if (history_.size() > kHistory) history_.pop_front();
+      if (node_.options().lockstep && options_.tracked) {
+        auto it = std::find_if(history_.begin(), history_.end(),
+                               [&](const WriterHistory& h) { return h.writer == source.writer; });
+        if (it == history_.end()) {
+          if (history_.size() >= kWriters) {
+            auto oldest = std::min_element(history_.begin(), history_.end(), [](const auto& a, const auto& b) {
+              return a.last_arrival < b.last_arrival;
+            });
+            spdlog::warn("'{}': more than {} writers; forgetting the samples of {}", topic_, kWriters,
+                         guid_text(oldest->writer));
+            history_.erase(oldest);
+          }
+          history_.push_back(WriterHistory{source.writer, {}, 0});
+          it = std::prev(history_.end());
+        }
+        it->entries.push_back(Entry{source.sequence, sample});
+        if (it->entries.size() > kHistory) it->entries.pop_front();
+        it->last_arrival = ++arrivals_;
       }
     }
     count_++;
-    if (callback_) callback_(sample);
+    if (callback_) callback_(sample, source);
     // After the callback: a lockstep step waiting for this sample sees its effects.
-    node_.note_received(topic_, sample.header().seq());
+    if (options_.tracked) node_.note_received(WriterKey{topic_, source.writer}, source.sequence);
   }
 }
 

@@ -69,6 +69,7 @@ struct SampleLimits {
   double map_resolution_min_m = 1e-3;      // OctoMap leaf size, m
   double map_resolution_max_m = 10.0;
   std::size_t map_bytes = 64u << 20;       // OctoMap blob, bytes
+  std::size_t lockstep_samples = 4096;     // entries of one Clock, StepAck or LockstepAnnounce list
 };
 inline constexpr SampleLimits kLimits{};
 
@@ -85,6 +86,7 @@ std::optional<std::string> range_error(const msg::MapUpdate& sample);
 std::optional<std::string> range_error(const msg::Trajectory& sample);
 std::optional<std::string> range_error(const msg::Clock& sample);
 std::optional<std::string> range_error(const msg::LockstepAnnounce& sample);
+std::optional<std::string> range_error(const msg::StepAck& sample);
 template <class T>
 std::optional<std::string> range_error(const T&) {
   return std::nullopt;
