@@ -18,6 +18,13 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(AUTOTRANS_BUILD_TESTS "Build unit and conformance tests" ON)
+# AddressSanitizer (with its leak checker) on everything built here: scripts/test builds
+# a second tree with it and runs the conformance suite there (tests/CMakeLists.txt).
+option(AUTOTRANS_ASAN "Build with AddressSanitizer" OFF)
+if(AUTOTRANS_ASAN)
+  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)

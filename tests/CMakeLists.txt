@@ -1,3 +1,12 @@
+set(AUTOTRANS_ASAN_REPORTS ${CMAKE_BINARY_DIR}/asan-reports)
+# Every process of every test writes what AddressSanitizer finds (memory errors and, at
+# exit, leaks) to a file of its own; the suite fails if any was written.
+# new_delete_type_mismatch=0: Fast DDS 2.9 itself deletes its StatisticsReaderImpl
+# through a base of another size (~RTPSReader, in every participant's destructor); ASan's
+# suppression files cannot name this check, so it is off for all code.
+set(AUTOTRANS_ASAN_ENVIRONMENT
+    "ASAN_OPTIONS=log_path=${AUTOTRANS_ASAN_REPORTS}/report:detect_leaks=1:new_delete_type_mismatch=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan/suppressions.txt"
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan/leak_suppressions.txt")
 # Conformance tests: real participant processes in an isolated network namespace
 # (tests/isolated.sh), with their own /dev/shm. Skipped (77) without root.
 add_executable(lockstep_fixture conformance/lockstep_fixture.cpp)
@@ -19,7 +28,17 @@ foreach(name lockstep topic_tools validation launch launcher_signals launcher_va
   set_tests_properties(conformance_${name} PROPERTIES
     LABELS conformance SKIP_RETURN_CODE 77 TIMEOUT 240 RUN_SERIAL TRUE
     ENVIRONMENT "AUTOTRANS_CONFIG_DIR=${CMAKE_SOURCE_DIR}/config")
+  if(AUTOTRANS_ASAN)
+    set_tests_properties(conformance_${name} PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED asan_reports
+                         ENVIRONMENT "AUTOTRANS_CONFIG_DIR=${CMAKE_SOURCE_DIR}/config;${AUTOTRANS_ASAN_ENVIRONMENT}")
+  endif()
 endforeach()
+if(AUTOTRANS_ASAN)
+  add_test(NAME asan_reports_clear COMMAND ${CMAKE_COMMAND} -E rm -rf ${AUTOTRANS_ASAN_REPORTS})
+  add_test(NAME asan_reports_none COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/asan/no_reports.sh ${AUTOTRANS_ASAN_REPORTS})
+  set_tests_properties(asan_reports_clear PROPERTIES FIXTURES_SETUP asan_reports LABELS conformance)
+  set_tests_properties(asan_reports_none PROPERTIES FIXTURES_CLEANUP asan_reports LABELS conformance)
+endif()
 
 # One vehicle file reaches every part (unit label: no processes, no DDS).
 autotrans_unit_test(vehicle_everywhere_tests SOURCES vehicle/vehicle_everywhere_test.cpp
@@ -27,4 +46,12 @@ autotrans_unit_test(vehicle_everywhere_tests SOURCES vehicle/vehicle_everywhere_
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/interop/CMakeLists.txt)
   add_subdirectory(interop)
+endif()
+
+# Everything the conformance scripts start (scripts/test-asan builds only these).
+add_custom_target(conformance_binaries)
+add_dependencies(conformance_binaries autotrans autotrans-estimator autotrans-indi autotrans-nmpc autotrans-planner
+                 autotrans-sim-bridge large_samples lockstep_fixture planner_map_publisher planner_nan_goal raw_publisher)
+if(TARGET interop_fastdds_side)
+  add_dependencies(conformance_binaries interop_fastdds_side interop_cyclone_peer)
 endif()

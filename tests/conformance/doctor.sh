@@ -27,13 +27,19 @@ controller=$!
 "$AUTOTRANS" topic pub state '{quad_attitude: {w: 1.0}, cable_direction: {z: -1.0}}' --rate 5 --count 100 \
   --log-level error > /dev/null 2>&1 &
 publisher=$!
+# And a lockstep clock master (it waits for participants that never come): its readers of
+# housekeeping topics must match everyone's writers (before, its transient-local reader of
+# `health` met every participant outside lockstep with incompatible durability).
+"$BIN/lockstep_fixture" plant --steps 10 --log "$WORK/plant.csv" --log-level error > /dev/null 2>&1 &
+plant=$!
 sleep 1
 status=0; "$AUTOTRANS" doctor > "$WORK/qos.txt" 2>&1 || status=$?
-kill -INT $controller $publisher 2>/dev/null || true
+kill -INT $controller $publisher $plant 2>/dev/null || true
 check "... and calls no live participant's shared memory leftover" bash -c "! grep -q 'leftover shared-memory' '$WORK/qos.txt'"
-wait $controller $publisher 2>/dev/null || true
+wait $controller $publisher $plant 2>/dev/null || true
 cat "$WORK/qos.txt"
 check "incompatible QoS on the domain: doctor exits 1" test $status -eq 1
+check "exactly that one pair is reported: nothing on health" test "$(grep -c 'incompatible QoS (' "$WORK/qos.txt")" -eq 1
 check "it names the topic, both participants and their QoS" grep -Eq \
   "incompatible QoS \(reliability\) on 'uav0/state': the writer of uav0/topic-pub \(best effort, volatile\) cannot reach the reader of uav0/controller \(reliable, transient local\)" \
   "$WORK/qos.txt"

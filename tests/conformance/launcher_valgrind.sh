@@ -7,6 +7,10 @@ if ! command -v valgrind > /dev/null; then
   echo "SKIP: valgrind is not installed (apt-get install valgrind): the launcher's memory use is not checked"
   exit 77
 fi
+if [ -n "${ASAN_OPTIONS:-}" ]; then
+  echo "SKIP: an AddressSanitizer build (valgrind cannot run it); the plain build runs this test"
+  exit 77
+fi
 cat > "$WORK/launch.yaml" <<YAML
 format: autotrans-launch/1
 participants:

@@ -41,8 +41,14 @@ check "a foreign writer sent 5 NaN motor commands and the bridge acknowledged th
 wait $bridge || true
 rate_of() { grep -oE 'average rate [0-9.]+' "$1" | tail -n 1 | awk '{print $3}'; }
 state_rate=$(rate_of "$WORK/state_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt")
-check "state at ${state_rate:-?} Hz (configured 200)" python3 -c "import sys; sys.exit(0 if abs(float('${state_rate:-0}') - 200) < 20 else 1)"
-check "imu at ${imu_rate:-?} Hz (configured 500)" python3 -c "import sys; sys.exit(0 if abs(float('${imu_rate:-0}') - 500) < 50 else 1)"
+if [ -z "${ASAN_OPTIONS:-}" ]; then
+  check "state at ${state_rate:-?} Hz (configured 200)" python3 -c "import sys; sys.exit(0 if abs(float('${state_rate:-0}') - 200) < 20 else 1)"
+  check "imu at ${imu_rate:-?} Hz (configured 500)" python3 -c "import sys; sys.exit(0 if abs(float('${imu_rate:-0}') - 500) < 50 else 1)"
+else
+  # An AddressSanitizer build keeps neither real time nor up with best-effort sensor
+  # streams on this machine: rates in wall time say nothing there; the plain build checks them.
+  echo "SKIP: sensor rates not checked under AddressSanitizer (imu ${imu_rate:-?} Hz, state ${state_rate:-?} Hz)"
+fi
 cat "$WORK/rt.out"
 check "a depth frame of the room arrived" python3 - "$WORK/depth.yaml" <<'PY'
 import re, sys

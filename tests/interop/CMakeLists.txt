@@ -84,3 +84,7 @@ set_tests_properties(interop_cyclone PROPERTIES
   TIMEOUT 120
   # Cyclone: loopback is the only interface in the namespace; use it, with multicast.
   ENVIRONMENT "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_loopback.xml")
+if(AUTOTRANS_ASAN)  # the AddressSanitizer run of the conformance suite (tests/CMakeLists.txt)
+  set_tests_properties(interop_cyclone PROPERTIES FIXTURES_REQUIRED asan_reports TIMEOUT 300 ENVIRONMENT
+    "CYCLONEDDS_URI=file://${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_loopback.xml;${AUTOTRANS_ASAN_ENVIRONMENT}")
+endif()

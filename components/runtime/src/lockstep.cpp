@@ -33,9 +33,14 @@ LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period,
   ack_subscription_ = node_.subscribe_sourced<msg::StepAck>(
       "lockstep/ack", QosProfile::Lockstep, [this](const msg::StepAck& a, const SampleSource& s) { on_ack(a, s); },
       housekeeping());
+  // Volatile: only the latest heartbeats matter, and a transient-local reader (the
+  // lockstep QoS) could never match the heartbeat writers of the participants outside
+  // lockstep on the domain (launcher, tools), each of which would then log the mismatch.
+  SubscriptionOptions heartbeats = housekeeping();
+  heartbeats.history = false;
   heartbeat_subscription_ = node_.subscribe_sourced<msg::Heartbeat>(
       "health", QosProfile::Status, [this](const msg::Heartbeat& h, const SampleSource& s) { on_heartbeat(h, s); },
-      housekeeping());
+      heartbeats);
 }
 
 LockstepMaster::~LockstepMaster() {
@@ -261,7 +266,7 @@ LockstepMaster::StepReport LockstepMaster::step(uint64_t step) {
       reported = std::max(reported, sequence);
     }
     const size_t before = external_admitted_;
-    admit_external(reported_unannounced_, step);
+    if (lockstep_) admit_external(reported_unannounced_, step);  // in real time nobody waits: nothing to admit
     reported_unannounced_.clear();
     if (external_admitted_ != before)
       for (const auto& [key, sequence] : admitted_) admitted_now[key] = sequence;

@@ -7,6 +7,7 @@
 
 #include <thread>
 
+#include "autotrans/runtime/lockstep.hpp"
 #include "autotrans/runtime/node.hpp"
 
 namespace autotrans::runtime {
@@ -124,6 +125,41 @@ TEST(LockstepBookkeeping, PublisherReportsTheRtpsSequenceOfEachWrite) {
   EXPECT_EQ(published.at(key), 4u);
   EXPECT_EQ(node.writers().at(key), 4u);
   EXPECT_TRUE(node.take_published().empty());
+}
+
+// The master's start-up check: every member's own clock reader must be matched. Before,
+// it compared the number of matched clock readers with the number of members, so a
+// reader that was not a member's (an `autotrans topic echo clock`) let the first step go
+// out to a member that could not hear it yet.
+TEST(LockstepBookkeeping, StartsOnlyWhenEveryMembersOwnClockReaderMatched) {
+  NodeOptions master_options = options("master", true);
+  master_options.clock = ClockSource::Master;
+  Node master_node(master_options);
+  LockstepMaster master(master_node, std::chrono::milliseconds(1), true, {"uav0/member"}, std::chrono::seconds(1));
+
+  // A member that announced itself but has no clock reader yet, and a bystander that
+  // reads the clock without being a member.
+  NodeOptions member_options = options("member", true);
+  member_options.clock = ClockSource::Wall;  // lockstep QoS, no clock reader of its own
+  Node member_node(member_options);
+  auto announce = member_node.publisher<msg::LockstepAnnounce>("lockstep/announce", QosProfile::Latched);
+  msg::LockstepAnnounce hello;
+  hello.participant("uav0/member");
+  hello.period_ns(1000000);
+  ASSERT_TRUE(announce->wait_for_matched(1, std::chrono::seconds(10)));
+  ASSERT_TRUE(announce->publish(hello));
+  NodeOptions bystander_options = options("bystander", false);
+  bystander_options.clock = ClockSource::Sim;
+  Node bystander(bystander_options);
+  ASSERT_TRUE(eventually([&] { return master.participants().size() == 1; }));
+  EXPECT_FALSE(master.wait_for_participants(std::chrono::milliseconds(1500)));
+
+  // Its own clock reader: now the first step may go.
+  SubscriptionOptions volatile_clock;
+  volatile_clock.history = false;
+  volatile_clock.tracked = false;
+  auto clock = member_node.subscribe<msg::Clock>("clock", QosProfile::Lockstep, {}, volatile_clock);
+  EXPECT_TRUE(master.wait_for_participants(std::chrono::seconds(10)));
 }
 
 }  // namespace

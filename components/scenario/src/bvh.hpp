@@ -24,10 +24,10 @@ struct Aabb {
 class Bvh {
  public:
   struct Node {
-    Eigen::Vector3d lo;
-    Eigen::Vector3d hi;
-    std::uint32_t first;  // leaf: first position in items(); inner: right child
-    std::uint32_t count;  // leaf: number of items; inner: 0 (left child follows the node)
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hi = Eigen::Vector3d::Zero();
+    std::uint32_t first = 0;  // leaf: first position in items(); inner: right child
+    std::uint32_t count = 0;  // leaf: number of items; inner: 0 (left child follows the node)
   };
 
   // Item i has box boxes[i]; leaves hold at most leaf_size items.
