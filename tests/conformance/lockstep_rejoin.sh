@@ -8,13 +8,15 @@
 #     run reported "0 incomplete" as if nothing had happened.
 #  2. Restarted late: killed during a 1 s pause, lost at its next due step (no heartbeat
 #     for 3 s), a new filter started 5 s after the kill.
+#  3. Stopped cleanly (SIGINT: it announces that it leaves), not restarted: the summary
+#     names the leaving.
 # In both the run finishes every step, and the new filter's outputs reach the controller
 # (the plant reaches the target).
 source "$(dirname "$0")/lib.sh"
 FIXTURE="$BIN/lockstep_fixture"
 
-run() {  # run NAME PAUSE_S RESTART_AFTER_S
-  local name=$1 pause=$2 after=$3
+run() {  # run NAME PAUSE_S RESTART_AFTER_S|never [SIGNAL]
+  local name=$1 pause=$2 after=$3 signal=${4:-KILL}
   "$FIXTURE" filter --clock sim --lockstep --log-level warn > "$WORK/$name.filter1.out" 2>&1 &
   local filter=$!
   "$FIXTURE" controller --clock sim --lockstep --log-level warn > "$WORK/$name.controller.out" 2>&1 &
@@ -23,11 +25,14 @@ run() {  # run NAME PAUSE_S RESTART_AFTER_S
     --log-level warn > "$WORK/$name.out" 2>&1 &
   local plant=$!
   wait_for_text "$WORK/$name.out" "pausing after step" 30 || true
-  kill -KILL $filter
+  kill -$signal $filter
   wait $filter 2>/dev/null || true
-  sleep "$after"
-  "$FIXTURE" filter --clock sim --lockstep --log-level warn > "$WORK/$name.filter2.out" 2>&1 &
-  local filter2=$!
+  local filter2=
+  if [ "$after" != never ]; then
+    sleep "$after"
+    "$FIXTURE" filter --clock sim --lockstep --log-level warn > "$WORK/$name.filter2.out" 2>&1 &
+    filter2=$!
+  fi
   local status=0
   wait $plant || status=$?
   kill -INT $filter2 $controller 2>/dev/null || true
@@ -58,4 +63,9 @@ check "restarted late: every step logged" test "$(wc -l < "$WORK/late.csv")" -eq
 check "the summary names the loss and the return" \
   grep -qE "not reproducible: uav0/filter was lost at step 20[0-9][0-9]; uav0/filter rejoined at step [0-9]+" "$WORK/late.out"
 check "the new filter's outputs closed the loop" near_target "$WORK/late.csv"
+
+STEPS=4000
+run left 2 never INT
+check "stopped cleanly: every step logged" test "$(wc -l < "$WORK/left.csv")" -eq 4000
+check "the summary names the leaving" grep -qE "not reproducible: uav0/filter left at step 2000" "$WORK/left.out"
 finish

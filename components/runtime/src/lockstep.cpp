@@ -103,7 +103,8 @@ void LockstepMaster::on_announce(const msg::LockstepAnnounce& announce, const Sa
           lost_.push_back(name);
           pending_required_loss_.push_back(name);
         } else {
-          spdlog::info("lockstep step {}: {} left", current_step_, name);
+          // When it stops answering depended on when it was stopped.
+          note_determinism_lost(name + " left at step " + std::to_string(current_step_));
         }
       }
     } else {
