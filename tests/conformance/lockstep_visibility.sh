@@ -60,10 +60,17 @@ print(f"final error {err:.4f} m")
 sys.exit(0 if err < 0.05 else 1)
 PY
 
-check "run with a goal written during a pause completes" run during 4000 during --pause-at 1000 --pause-s 2
-check "the goal is seen after the pause" grep -qE "goal first seen at t = (10[1-9][0-9]|1[1-9][0-9][0-9]) ms" \
-  "$WORK/during.controller.out"
-check "the master says the run is not reproducible, naming the topic and the step" \
-  grep -qE "not reproducible: a sample on 'uav0/goal' from [0-9a-f:]+, a writer outside lockstep, entered at step 10[0-9][0-9]" \
-  "$WORK/during.out"
+check "run with a goal written during a pause completes" run during 8000 during --pause-at 1000 --pause-s 2
+# When it enters depends on how soon the outsider starts (usually during the pause, at
+# step 1011; later on a loaded machine): asserted is only that it is after the pause and
+# that the master's summary names that very step.
+check "the goal is seen after the pause, at the step after it entered" python3 - "$WORK/during.controller.out" "$WORK/during.out" <<'PY'
+import re, sys
+seen = re.search(r"goal first seen at t = (\d+) ms", open(sys.argv[1]).read())
+entered = re.search(r"not reproducible: a sample on 'uav0/goal' from [0-9a-f:]+, a writer outside lockstep, "
+                    r"entered at step (\d+)", open(sys.argv[2]).read())
+print("seen at", seen and seen.group(1), "ms; entered at step", entered and entered.group(1))
+ok = seen and entered and 1000 < int(entered.group(1)) <= int(seen.group(1)) < int(entered.group(1)) + 20
+sys.exit(0 if ok else 1)
+PY
 finish
