@@ -102,13 +102,18 @@ void Lbfgs::compute_direction() {
 }
 
 void Lbfgs::update_memory(const Eigen::VectorXd& x) {
+  // Test the pair before storing it: when the memory is full, the slot after the newest
+  // pair holds the oldest pair still in use, which a rejected pair must not overwrite.
+  // (Lazy expressions: no temporaries, no allocation.)
+  const auto s = x - previous_x_;
+  const auto y = gradient_ - previous_gradient_;
+  const double sy = s.dot(y);
+  const double scale = s.norm() * y.norm();
+  if (!(sy > params_.cautious_epsilon * scale) || !(sy > 0.0)) return;  // skip the pair
   const int m = params_.memory;
   const int slot = (newest_ + 1) % m;
-  steps_.col(slot).noalias() = x - previous_x_;
-  changes_.col(slot).noalias() = gradient_ - previous_gradient_;
-  const double sy = steps_.col(slot).dot(changes_.col(slot));
-  const double scale = steps_.col(slot).norm() * changes_.col(slot).norm();
-  if (!(sy > params_.cautious_epsilon * scale) || !(sy > 0.0)) return;  // skip the pair
+  steps_.col(slot).noalias() = s;
+  changes_.col(slot).noalias() = y;
   inverse_sy_(slot) = 1.0 / sy;
   newest_ = slot;
   stored_ = std::min(stored_ + 1, m);

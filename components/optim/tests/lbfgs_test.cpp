@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "test_functions.hpp"
 
@@ -108,6 +109,108 @@ TEST(Lbfgs, AcceptedStepsSatisfyWeakWolfe) {
   EXPECT_LE(worst_armijo, 0.0);
   EXPECT_LE(worst_curvature, 0.0);
   EXPECT_LT(result.cost, 1e-6 + 0.0);  // minimiser x = 1 lies in the hinge-free region
+}
+
+// Reference for the direction L-BFGS should take: -H g with H built by explicit BFGS
+// inverse updates H <- V' H V + rho s s', V = I - rho y s', rho = 1/(s.y), over the stored
+// pairs oldest first, from H0 = (s.y / y.y) I of the newest pair (Nocedal & Wright eq. 7.19
+// and 7.20). Dense matrices, independent of the solver's ring buffer and two-loop recursion.
+struct Pair {
+  Eigen::VectorXd s, y;
+};
+Eigen::VectorXd reference_direction(const std::vector<Pair>& pairs, const Eigen::VectorXd& g) {
+  const Eigen::Index n = g.size();
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(n, n);
+  const Pair& newest = pairs.back();
+  Eigen::MatrixXd h = newest.s.dot(newest.y) / newest.y.squaredNorm() * identity;
+  for (const Pair& p : pairs) {
+    const double rho = 1.0 / p.s.dot(p.y);
+    const Eigen::MatrixXd v = identity - rho * p.y * p.s.transpose();
+    h = (v.transpose() * h * v + rho * p.s * p.s.transpose()).eval();
+  }
+  return -h * g;
+}
+
+TEST(Lbfgs, ReferenceDirectionMatchesClosedForm) {  // the reference itself (review's pairs)
+  // Two axis-aligned pairs of the quadratic diag(2, 3): H is exactly diag(1/2, 1/3).
+  std::vector<Pair> pairs(2);
+  pairs[0].s = Eigen::Vector2d(1.0, 0.0);
+  pairs[0].y = Eigen::Vector2d(2.0, 0.0);
+  pairs[1].s = Eigen::Vector2d(0.0, 1.0);
+  pairs[1].y = Eigen::Vector2d(0.0, 3.0);
+  const Eigen::VectorXd d = reference_direction(pairs, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_NEAR(d(0), -0.5, 1e-15);
+  EXPECT_NEAR(d(1), -1.0 / 3.0, 1e-15);
+}
+
+// A pair rejected by the cautious test must leave the memory as it was, also when the memory
+// is full (issue 19: the rejected s and y used to overwrite the oldest pair, which then
+// entered the two-loop recursion with the old pair's 1/(s.y)). Memory 2, cautious epsilon
+// 0.5. The cost is a scripted oracle: a quadratic for the first two steps (two accepted
+// pairs fill the memory), then a gradient jump whose y meets the weak-Wolfe curvature
+// condition but is far from parallel to s (cos(s, y) = 1/sqrt(17) < 0.5, rejected), then
+// the first trial point of the next search is recorded: with stored pairs the search tries
+// step 1, so that trial point minus the iterate is the direction itself.
+TEST(Lbfgs, RejectedPairLeavesFullMemoryIntact) {
+  LbfgsParams params;
+  params.memory = 2;
+  params.cautious_epsilon = 0.5;
+  params.gradient_tolerance = 1e-9;
+  Eigen::Matrix2d b;
+  b << 2.0, 0.5, 0.5, 3.0;
+  const Eigen::Vector2d centre(1.0, -2.0);
+  std::vector<Eigen::VectorXd> xs, gs;  // accepted iterates x_0, x_1, ... and gradients
+  std::vector<double> fs;
+  Eigen::VectorXd trial_direction;
+  const auto cost = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) -> double {
+    const int accepted = static_cast<int>(xs.size()) - 1;  // -1: the start point
+    if (accepted < 2) {  // f = 0.5 (x - c)' B (x - c)
+      g = b * (x - centre);
+      const double f = 0.5 * (x - centre).dot(g);
+      if (accepted < 0) {
+        xs.push_back(x);
+        gs.push_back(g);
+        fs.push_back(f);
+      }
+      return f;
+    }
+    const Eigen::VectorXd s = x - xs.back();
+    const double gs_slope = gs.back().dot(s);  // < 0 along a descent direction
+    if (accepted == 2) {  // curvature y.s = 2 (1 - c2) |g.s| >= (1 - c2) |g.s|: weak Wolfe
+      const Eigen::Vector2d along = s.normalized();
+      const Eigen::Vector2d across(-along(1), along(0));
+      const double a = 2.0 * (1.0 - params.wolfe) * std::abs(gs_slope) / s.norm();
+      g = gs.back() + a * along + 4.0 * a * across;
+      return fs.back() + gs_slope;  // Armijo holds since c1 < 1
+    }
+    if (trial_direction.size() == 0) trial_direction = s;
+    g.setZero();  // accepted and converged: ends the run
+    return fs.back() - 1e6;
+  };
+  const auto observer = [&](const LbfgsStep& step) {
+    xs.push_back(step.x);
+    gs.push_back(step.gradient);
+    fs.push_back(step.cost);
+  };
+  Lbfgs solver(2, params);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2);
+  const LbfgsResult result = solver.minimize(cost, x, observer);
+  ASSERT_EQ(result.status, LbfgsStatus::kConverged) << to_string(result.status);
+  ASSERT_EQ(result.iterations, 4);
+  ASSERT_EQ(trial_direction.size(), 2);
+
+  std::vector<Pair> pairs;
+  for (int k = 0; k < 3; ++k) pairs.push_back({xs[k + 1] - xs[k], gs[k + 1] - gs[k]});
+  const auto cosine = [](const Pair& p) { return p.s.dot(p.y) / (p.s.norm() * p.y.norm()); };
+  ASSERT_GT(cosine(pairs[0]), params.cautious_epsilon);  // the premise: two stored pairs
+  ASSERT_GT(cosine(pairs[1]), params.cautious_epsilon);
+  ASSERT_GT(pairs[2].s.dot(pairs[2].y), 0.0);  // a weak-Wolfe step, rejected by the cosine
+  ASSERT_LT(cosine(pairs[2]), params.cautious_epsilon);
+  ASSERT_GT(gs[3].norm(), 1e-3);
+
+  const Eigen::VectorXd expected = reference_direction({pairs[0], pairs[1]}, gs[3]);
+  EXPECT_NEAR(trial_direction(0), expected(0), 1e-12) << trial_direction.transpose();
+  EXPECT_NEAR(trial_direction(1), expected(1), 1e-12) << trial_direction.transpose();
 }
 
 TEST(Lbfgs, NonFiniteCostStopsAtLastFinitePoint) {

@@ -50,6 +50,37 @@ TEST_P(EsdfAgainstWorld, ErrorWithinResolvedGeometryBound) {
   }
 }
 
+// The slope of the field between random point pairs of the scene, near the solids: within
+// Esdf::kLipschitzBound, while the exact distance it approximates stays 1-Lipschitz. The
+// planner's sphere tracing and bubble arguments assume slope 1, which holds only for the
+// exact distance (kinodynamic_astar.hpp, trajectory_cost.hpp).
+TEST_P(EsdfAgainstWorld, SlopeWithinLipschitzBound) {
+  const scenario::World world = testing::room_world(shapes_of(GetParam()));
+  const double h = 0.1;
+  const Esdf esdf(world, Vector3d(-1.0, -1.0, -1.0), Vector3d(7.0, 6.0, 4.0), {h, 5.0});
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> x(-0.2, 6.2), y(-0.2, 5.2), z(-0.2, 3.2), unit(-1.0, 1.0);
+  double steepest = 0.0, steepest_exact = 0.0;
+  int pairs = 0;
+  while (pairs < 40000) {
+    const Vector3d p(x(rng), y(rng), z(rng));
+    if (std::abs(world.signed_distance(p)) > 0.5) continue;  // where clearance is decided
+    const double length = (pairs % 3 == 0) ? 1e-4 : (pairs % 3 == 1) ? 0.05 : 0.5;
+    const Vector3d q = p + length * Vector3d(unit(rng), unit(rng), unit(rng));
+    const double separation = (p - q).norm();
+    if (separation == 0.0) continue;
+    steepest = std::max(steepest, std::abs(esdf.distance(p) - esdf.distance(q)) / separation);
+    steepest_exact = std::max(
+        steepest_exact, std::abs(world.signed_distance(p) - world.signed_distance(q)) / separation);
+    ++pairs;
+  }
+  EXPECT_LE(steepest, Esdf::kLipschitzBound) << GetParam();
+  EXPECT_GT(steepest, 1.1) << GetParam();  // measured 1.23-1.32: steeper than 1 in scenes too
+  EXPECT_LE(steepest_exact, 1.0 + 1e-6) << GetParam();
+  std::printf("%s h=%.2f: steepest slope esdf %.4f, exact %.4f (bound %.4f)\n", GetParam(), h,
+              steepest, steepest_exact, Esdf::kLipschitzBound);
+}
+
 TEST_P(EsdfAgainstWorld, OccupiedExactlyWhereVoxelCentresAreInsideSolids) {
   const scenario::World world = testing::room_world(shapes_of(GetParam()));
   const Esdf esdf(world, Vector3d(-1.0, -1.0, -1.0), Vector3d(7.0, 6.0, 4.0), {0.1, 5.0});

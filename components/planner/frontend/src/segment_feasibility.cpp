@@ -121,9 +121,11 @@ KinodynamicAstar::SegmentCheck KinodynamicAstar::check_segment(const CubicSegmen
   if (!payload_stays_in_bounds(segment)) return SegmentCheck::kOutOfBounds;
 
   // Per bubble, march in time with steps of max(check_spacing, clearance excess) of body
-  // motion (sphere tracing on the 1-Lipschitz field), always ending exactly at T. A step of
+  // motion (sphere tracing), always ending exactly at T. On a 1-Lipschitz field a step of
   // the excess cannot reach the margin; a step of check_spacing between two checked points
-  // can lose at most check_spacing / 2 of clearance in between.
+  // can lose at most check_spacing / 2 of clearance in between. An Esdf is not 1-Lipschitz
+  // (the step is not divided by Esdf::kLipschitzBound): kinodynamic_astar.hpp states what
+  // holds then.
   for (const WholeBodyBubbles::Bubble& bubble : bubbles_.bubbles()) {
     const double required = bubble.radius + p.safety_margin;
     double t = 0.0;

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 #include <vector>
 
 #include "ipopt_scenes.hpp"
@@ -28,6 +30,44 @@ IpoptProblem generic_problem(const Esdf& esdf) {
   problem.initial_points.col(1) += Eigen::Vector3d(-0.11, -0.07, -0.09);
   problem.initial_durations << 0.9, 1.3, 1.05;
   return problem;
+}
+
+// The C1 interpolant is not 1-Lipschitz, which the chord constraints' argument would need
+// (ipopt_backend.hpp): between random point pairs near the solids its slope exceeds 1 but
+// stays within 1 + sqrt(3) * 1.5 * 1.25^2 (neighbouring voxel values differ by at most h; a
+// Catmull-Rom slope is at most 1.5 times that difference over h, and the other two axes'
+// weights have absolute sums <= 1.25), and it exceeds the exact distance by at most
+// ((sqrt(3) - 1/2) 1.25^3 + 2.15) h (the header's bound, for resolved geometry).
+TEST(IpoptDerivatives, SmoothDistanceSlopeAndOverestimateWithinBounds) {
+  const scenario::World world = testing::room_world({kBesideLine});
+  const auto esdf = room_esdf({kBesideLine});
+  const SmoothDistance smooth(*esdf);
+  const double h = esdf->resolution();
+  const double slope_bound = 1.0 + std::sqrt(3.0) * 1.5 * 1.25 * 1.25;
+  const double overestimate_bound = ((std::sqrt(3.0) - 0.5) * 1.25 * 1.25 * 1.25 + 2.15) * h;
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> x(0.0, 6.0), y(0.0, 5.0), z(0.0, 3.0), unit(-1.0, 1.0);
+  double steepest = 0.0, overestimate = -1e300;
+  Eigen::Vector3d unused;
+  int pairs = 0;
+  while (pairs < 20000) {
+    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    const double sd = world.signed_distance(p);
+    if (std::abs(sd) > 0.5) continue;  // where clearance is decided
+    const double length = (pairs % 3 == 0) ? 1e-4 : (pairs % 3 == 1) ? 0.05 : 0.5;
+    const Eigen::Vector3d q = p + length * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    const double separation = (p - q).norm();
+    if (separation == 0.0) continue;
+    const double at_p = smooth.distance(p, unused);
+    steepest = std::max(steepest, std::abs(at_p - smooth.distance(q, unused)) / separation);
+    overestimate = std::max(overestimate, at_p - sd);
+    ++pairs;
+  }
+  EXPECT_GT(steepest, 1.0);
+  EXPECT_LE(steepest, slope_bound);
+  EXPECT_LE(overestimate, overestimate_bound);
+  std::printf("SmoothDistance: steepest slope %.4f (bound %.4f), largest d - sd %.4f m "
+              "(bound %.4f m)\n", steepest, slope_bound, overestimate, overestimate_bound);
 }
 
 // The C1 interpolant: voxel values at the centres, gradient vs central differences, close
@@ -188,7 +228,8 @@ TEST(IpoptDerivatives, ConstraintValuesMatchIndependentEvaluation) {
     }
   }
   // Chords: the sphere swept along the straight chord between consecutive samples touches no
-  // solid when (d_k + d_k+1 - |c_k+1 - c_k|) / 2 >= radius (1-Lipschitz field).
+  // solid when (d_k + d_k+1 - |c_k+1 - c_k|) / 2 >= radius, for a 1-Lipschitz field
+  // (ipopt_backend.hpp: what holds for the interpolated one).
   const double* chord = g.data() + 9 * per_sample;
   for (int k = 0; k < 8; ++k) {
     for (int b = 0; b < 2; ++b) {

@@ -20,14 +20,18 @@ inline const Eigen::Vector3d kGoal(5.0, 2.5, 1.2);
 inline const scenario::AxisAlignedBox kBesideLine{Eigen::Vector3d(2.7, 2.6, 0.0),
                                                   Eigen::Vector3d(3.3, 3.4, 3.0)};
 
-inline std::unique_ptr<Esdf> room_esdf(std::vector<scenario::Obstacle> obstacles) {
+inline scenario::World room_world(std::vector<scenario::Obstacle> obstacles) {
   scenario::Scenario s;
   s.name = "ipopt-test";
   s.bounds = {Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(6.0, 5.0, 3.0)};
   s.start.payload = kStart;
   s.goal.payload = kGoal;
   s.obstacles = std::move(obstacles);
-  const scenario::World world(std::move(s));
+  return scenario::World(std::move(s));
+}
+
+inline std::unique_ptr<Esdf> room_esdf(std::vector<scenario::Obstacle> obstacles) {
+  const scenario::World world = room_world(std::move(obstacles));
   EsdfParams params;
   params.resolution = 0.1;
   params.max_distance = 2.0;

@@ -46,10 +46,16 @@ struct LbfgsParams {
   double wolfe = 0.9;
   // Largest step length t tried by the line search; > 0.
   double max_step = 1e20;
-  // Cautious update: a pair (s, y) is stored only if s.y > cautious_epsilon |s| |y|,
-  // which keeps the inverse-Hessian approximation positive definite (Li & Fukushima 2001,
-  // simplified); the pair is skipped otherwise (a kink of a penalty can give s.y <= 0
-  // even after a weak-Wolfe step when the gradient is not continuous); >= 0.
+  // Cautious update: a pair (s, y) is stored only if s.y > cautious_epsilon |s| |y| and
+  // s.y > 0 (cosine of s and y above the threshold; simplified from Li & Fukushima 2001,
+  // whose test is s.y >= eps |g|^a |s|^2); a skipped pair leaves the memory unchanged.
+  // Pairs come only from steps accepted by the weak-Wolfe search (a failed search ends the
+  // run), whose curvature condition gives s.y >= (1 - c2) |g.s| > 0 at the accepted point
+  // even when the gradient jumps (kinks of hinge penalties), so positive definiteness holds
+  // without this test in exact arithmetic. The test rejects pairs of small curvature
+  // relative to |s| |y| (y nearly orthogonal to s, e.g. a gradient jump across a kink),
+  // which make the update ill-conditioned, and s.y <= 0 from rounding when the step is
+  // at rounding level; >= 0 (the default 1e-12 acts as the rounding guard only).
   double cautious_epsilon = 1e-12;
 
   // Throws std::invalid_argument naming the first offending field.
@@ -117,7 +123,8 @@ class Lbfgs {
   void clear_memory();
   // direction_ = -H gradient_ by the two-loop recursion (steepest descent if no pairs).
   void compute_direction();
-  // Stores s = x - previous_x_, y = gradient_ - previous_gradient_ if cautious test passes.
+  // Stores s = x - previous_x_, y = gradient_ - previous_gradient_ if the cautious test
+  // passes; a rejected pair writes nothing (the ring's oldest pair stays intact).
   void update_memory(const Eigen::VectorXd& x);
 
   template <class Cost>

@@ -28,10 +28,17 @@
 // across piece joints), with centres c_k, c_k+1 and distances d_k, d_k+1, the chord
 //   radius_b - (d_k + d_k+1 - |c_k+1 - c_k|) / 2                                    m
 // (|.| read as sqrt(|.|^2 + (1e-4 m)^2)). A point of the straight chord lies within a of
-// c_k and b of c_k+1 with a + b = |c_k+1 - c_k|, so a 1-Lipschitz d is at least
-// max(d_k - a, d_k+1 - b) >= (d_k + d_k+1 - |c_k+1 - c_k|) / 2 there: the sphere swept
-// along the chord touches no solid. Without it a stretched piece put its samples 0.85 m
-// apart on either side of a 0.15 m wall (gap-1-0) and passed through it. The margin is
+// c_k and b of c_k+1 with a + b = |c_k+1 - c_k|, so a 1-Lipschitz d would be at least
+// max(d_k - a, d_k+1 - b) >= (d_k + d_k+1 - |c_k+1 - c_k|) / 2 there. This d is not
+// 1-Lipschitz (slope bounded by 1 + sqrt(3) * 1.5 * 1.25^2 ~ 5.1, measured 1.2), but the
+// exact distance sd is, and d exceeds sd by at most X = ((sqrt(3) - 1/2) 1.25^3 + 2.15) h
+// ~ 4.6 h (the Esdf's error at the voxel centres, esdf.hpp, through Catmull-Rom weights of
+// absolute sum <= 1.25^3, plus the weights' error on a 1-Lipschitz function, <= 2.15 h;
+// geometry resolved at h; measured 3.5 cm at h = 0.1 m; both bounds tested in
+// ipopt_derivative_test.cpp). So the sphere swept along the chord reaches at most X into
+// a solid; validity is decided by the independent check (planner/check, exact geometry).
+// Without the chords a stretched piece put its samples 0.85 m apart on either side of a
+// 0.15 m wall (gap-1-0) and passed through it. The margin is
 // the samples' business: asking it along the chords too (the bound being conservative for
 // long chords) made Ipopt's problem stricter than the penalised one in the clutter family
 // (the L-BFGS answer 8 % cheaper than Ipopt's). When both samples keep the margin, the

@@ -24,14 +24,20 @@
 // (d = l, r_Q, i.e. x_Q = x_L - l rho) and cable spheres at spacing l/n with radius l/(2n),
 // n = ceil(l / (2 cable_bubble_radius)) (WholeBodyBubbles of the front end). Every point of
 // the cable segment lies within l/(2n) of a cable-sphere centre (or inside an end sphere),
-// and E is 1-Lipschitz, so E(centre_b) >= radius_b + margin for every bubble implies that
-// the whole segment keeps a clearance >= margin (and so do both spheres).
+// and the exact distance sd is 1-Lipschitz, so sd(centre_b) >= radius_b + margin for every
+// bubble implies that the whole segment keeps a clearance >= margin (and so do both
+// spheres). E is not 1-Lipschitz (Esdf: slopes up to sqrt(3) in its grid,
+// Esdf::kLipschitzBound = 1 + sqrt(3) overall), but it exceeds sd by at most
+// X = (3 sqrt(3) - 1)/2 h (esdf.hpp, geometry resolved at resolution h), so
+// E(centre_b) >= radius_b + margin gives a clearance >= margin - X. The penalty only pushes
+// towards that; the independent check (planner/check, exact geometry) decides validity.
 //
-// Skipping (exact): with L the field's Lipschitz bound and c_m = x_L - (l/2) rho the
-// cable's midpoint, E(c_b) >= E(c_m) - L |d_b - l/2|, so bubble b has phi = 0 (value and
-// derivative) whenever E(c_m) >= radius_b + margin + L |d_b - l/2|; such bubbles are not
-// queried. Far from solids one query replaces all of them; cost and gradient are the
-// same to the last bit as without skipping (tested).
+// Skipping (exact): with L the field's Lipschitz bound (Esdf::kLipschitzBound for the
+// Esdf, not 1) and c_m = x_L - (l/2) rho the cable's midpoint, E(c_b) >= E(c_m) -
+// L |d_b - l/2|, so bubble b has phi = 0 (value and derivative) whenever
+// E(c_m) >= radius_b + margin + L |d_b - l/2|; such bubbles are not queried. Far from
+// solids one query replaces all of them; cost and gradient are the same to the last bit
+// as without skipping (tested).
 //
 // Gradient (derived in trajectory_cost.cpp): per sample, dg/dz from the penalties; then
 //   dJ/dc_i  += (T_i/K) w_j sum_{r=0..4} beta_r(t_j) (dg/dz_r)^T        beta_r = d^r/dt^r (1, t, .., t^7)
