@@ -12,6 +12,12 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   input_samples_per_axis: 3   # acceleration samples per axis on [-a_max, a_max]
   fallback_input_samples_per_axis: 5  # a second search with this many after "no path" (0: none)
   fallback_after_expansions: 600  # budget of the first search when a fallback follows
+  lean_azimuths: 0            # swing inputs of the first (coarse) search: horizontal directions (0: none)
+  fallback_lean_azimuths: 8   # swing inputs of the fallback search: 8 directions x lean_steps leans x 2 magnitudes
+  lean_steps: 2               # swing inputs' cable leans, evenly spaced up to lean_max_deg (30, 60 deg)
+  lean_max_deg: 60.0          # largest swing lean from vertical, deg (docs/benchmarks.md: 60 against 70 and 80)
+  crossing_expansions: 0      # budget of each search of the crossing seed (0: off; docs/experiments.md)
+  time_budget_ms: 80.0        # wall-clock budget of the whole seed search, ms (0: none); a lockstep planner ignores it
   guide_resolution: 0.3       # m, cell of the fallback search's geodesic guide round solids (0: none)
   guide_margin: 3.0           # m, the guide covers the start-goal box grown by this
   guide_weight: 8.0           # factor of the detour time lambda_T (G - |goal - p|) / v_max in the heuristic

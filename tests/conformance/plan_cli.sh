@@ -67,6 +67,15 @@ check "a goal inside an obstacle is a failed plan (exit 3, got $status)" test $s
 check "its reason says the goal is in an obstacle" grep -q "\"reason\": \"goal in an obstacle" "$WORK/blocked.json"
 check "the failed plan's file says failed" grep -q '"status": "failed"' "$WORK/blocked.json"
 
+# An impassable window: refused before any search, with the numbers (exit 3).
+status=0
+"$AUTOTRANS" plan --scenario "$HERE/scenarios/impassable/low_window.yaml" --out "$WORK/low.json" > "$WORK/low.txt" 2>&1 || status=$?
+cat "$WORK/low.txt"
+check "an impassable window is a failed plan (exit 3, got $status)" test $status -eq 3
+check "its reason gives the window and what the system needs" \
+  grep -q '"reason": "impassable: .*0.72 m high and 0.90 m wide.*24.6 deg.*needs 0.91 m high' "$WORK/low.json"
+check "no search ran (the file has no expansions)" bash -c "! grep -q '\"expansions\"' '$WORK/low.json'"
+
 bad() {  # bad "description" expected-text args...
   local what=$1 expected=$2; shift 2
   status=0

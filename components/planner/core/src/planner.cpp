@@ -1,6 +1,8 @@
 #include "autotrans/planner/planner.hpp"
 
+#include "autotrans/planner/crossing_seed.hpp"
 #include "autotrans/planner/ipopt_backend.hpp"
+#include "autotrans/planner/passage_condition.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -45,25 +47,8 @@ std::optional<std::string> hanging_contact(const scenario::World& world, const v
 std::optional<std::string> solve_offline(const scenario::World& world, const Esdf& esdf, const IpoptOptions& options,
                                          int samples_per_piece, const OptimizationSeed& seed, const TrajectoryCostParams& cost,
                                          const CheckLimits& check_limits, PlanOutcome& outcome) {
-  IpoptProblem problem;
-  problem.head = seed.head;
-  problem.tail = seed.tail;
-  problem.initial_points = seed.points;
-  problem.initial_durations = seed.durations;
-  problem.system = cost.system;
-  problem.limits = cost.limits;
-  const WholeBodyBubbles bubbles(cost.system.cable_length, cost.payload_radius, cost.quadrotor_radius,
-                                 cost.cable_bubble_radius);
-  for (const WholeBodyBubbles::Bubble& bubble : bubbles.bubbles()) {
-    problem.bubbles.push_back({bubble.distance_from_payload / cost.system.cable_length, bubble.radius});
-  }
-  problem.safety_margin = cost.safety_margin;
-  // Ipopt minimises energy + time_weight T; ours is energy_weight energy + time_weight T.
   const double energy_weight = std::max(cost.energy_weight, 1e-12);
-  problem.time_weight = cost.time_weight / energy_weight;
-  problem.samples_per_piece = samples_per_piece > 0 ? samples_per_piece : cost.samples_per_piece;
-  problem.esdf = &esdf;
-  const IpoptResult result = solve_with_ipopt(problem, options);
+  const IpoptResult result = solve_with_ipopt(ipopt_problem(seed, cost, samples_per_piece, esdf), options);
 
   Minco minco;
   minco.set_conditions(seed.head, seed.tail, static_cast<int>(result.durations.size()));
@@ -91,6 +76,28 @@ std::optional<std::string> solve_offline(const scenario::World& world, const Esd
 }
 
 }  // namespace
+
+IpoptProblem ipopt_problem(const OptimizationSeed& seed, const TrajectoryCostParams& cost, int samples_per_piece,
+                           const Esdf& esdf) {
+  IpoptProblem problem;
+  problem.head = seed.head;
+  problem.tail = seed.tail;
+  problem.initial_points = seed.points;
+  problem.initial_durations = seed.durations;
+  problem.system = cost.system;
+  problem.limits = cost.limits;
+  const WholeBodyBubbles bubbles(cost.system.cable_length, cost.payload_radius, cost.quadrotor_radius,
+                                 cost.cable_bubble_radius);
+  for (const WholeBodyBubbles::Bubble& bubble : bubbles.bubbles()) {
+    problem.bubbles.push_back({bubble.distance_from_payload / cost.system.cable_length, bubble.radius});
+  }
+  problem.safety_margin = cost.safety_margin;
+  // Ipopt minimises energy + time_weight T; ours is energy_weight energy + time_weight T.
+  problem.time_weight = cost.time_weight / std::max(cost.energy_weight, 1e-12);
+  problem.samples_per_piece = samples_per_piece > 0 ? samples_per_piece : cost.samples_per_piece;
+  problem.esdf = &esdf;
+  return problem;
+}
 
 const char* to_string(Backend backend) {
   return backend == Backend::kIpopt ? "ipopt" : "lbfgs";
@@ -141,15 +148,41 @@ void build_seed_guide(GeodesicGuide& guide, const PlannerParams& params, const K
 SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
                        const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,
                        const Eigen::Vector3d& goal, const DistanceField& field) {
+  const Clock::time_point deadline =
+      params.search_time_budget_ms > 0.0
+          ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double, std::milli>(params.search_time_budget_ms))
+          : Clock::time_point::max();
+  // Every stage shares the one deadline; the message then says so with the time.
+  const auto timed_between = [&](KinodynamicAstar astar, const GeodesicGuide* guide, const Eigen::Vector3d& from,
+                                 const Eigen::Vector3d& from_velocity, const Eigen::Vector3d& to) {
+    astar.set_deadline(deadline);
+    astar.set_guide(guide);
+    KinodynamicAstarResult found = astar.search(from, from_velocity, to, field);
+    if (found.status == SearchStatus::kNoPathFound && Clock::now() > deadline) {
+      char line[160];
+      std::snprintf(line, sizeof line, "no path found within the %.0f ms budget (%d expansions in this stage)",
+                    params.search_time_budget_ms, found.expansions);
+      found.message = line;
+    }
+    return found;
+  };
+  const auto timed = [&](KinodynamicAstar astar, const GeodesicGuide* guide) {
+    return timed_between(std::move(astar), guide, start_position, start_velocity, goal);
+  };
   KinodynamicAstarParams coarse = search;
   if (params.fallback_input_samples_per_axis > 0) {
     coarse.max_expansions = std::min(search.max_expansions, params.fallback_after_expansions);
   }
-  SeedSearch seed{KinodynamicAstar(coarse).search(start_position, start_velocity, goal, field), false};
-  if (seed.search.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0) return seed;
+  SeedSearch seed{timed(KinodynamicAstar(coarse), nullptr), false};
+  if (seed.search.status != SearchStatus::kNoPathFound || params.fallback_input_samples_per_axis <= 0 ||
+      Clock::now() > deadline) {
+    return seed;
+  }
   // A finer input grid reaches manoeuvres (strong cable lean) the coarse one cannot.
   KinodynamicAstarParams fine = search;
   fine.input_samples_per_axis = params.fallback_input_samples_per_axis;
+  fine.lean_input_azimuths = params.fallback_lean_azimuths;
   int expansions = seed.search.expansions;
   seed.used_fallback = true;
   if (params.guide.resolution > 0.0 && params.guided_expansions > 0) {
@@ -158,17 +191,48 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
     GeodesicGuide guide;
     build_seed_guide(guide, params, search, start_position, goal, field);
     const int guided_budget = std::min(fine.max_expansions, params.guided_expansions);
+    if (params.crossing_expansions > 0 && start_velocity.squaredNorm() == 0.0) {
+      // The crossing seed (crossing_seed.hpp): a primitive through the first opening the
+      // system cannot pass upright, the way to it found backwards in time from its entry
+      // to the start at rest, the way on from its exit to the goal.
+      KinodynamicAstarParams p = fine;
+      p.max_expansions = params.crossing_expansions;
+      CrossingParams crossing_params = params.crossing;
+      crossing_params.guide_resolution = params.guide.resolution;
+      const std::optional<Crossing> crossing =
+          find_crossing(KinodynamicAstar(p), guide, start_position, field, crossing_params);
+      if (crossing) {
+        const CubicSegment& through = crossing->segment;
+        const KinodynamicAstarResult before = timed_between(KinodynamicAstar(p), nullptr, through.start_position,
+                                                            -through.start_velocity, start_position);
+        expansions += before.expansions;
+        if (before.ok()) {
+          const KinodynamicAstarResult after = timed_between(KinodynamicAstar(p), &guide, through.position(through.duration),
+                                                             through.velocity(through.duration), goal);
+          expansions += after.expansions;
+          if (after.ok()) {
+            KinodynamicPath path = reversed_path(before.path);
+            path.segments.push_back(through);
+            path.segments.insert(path.segments.end(), after.path.segments.begin(), after.path.segments.end());
+            path.cost = before.path.cost + through.control_effort() + search.lambda_T * through.duration +
+                        after.path.cost;
+            seed.search = after;
+            seed.search.path = std::move(path);
+            seed.search.expansions = expansions;
+            return seed;
+          }
+        }
+      }
+    }
     // One guided search with `inputs`' grid and at most `budget` expansions; true when it
     // settled the seed (a path, or a failure other than "no path").
     const auto guided = [&](const KinodynamicAstarParams& inputs, int budget) {
       KinodynamicAstarParams p = inputs;
       p.max_expansions = budget;
-      KinodynamicAstar guided_search(p);
-      guided_search.set_guide(&guide);
-      seed.search = guided_search.search(start_position, start_velocity, goal, field);
+      seed.search = timed(KinodynamicAstar(p), &guide);
       expansions += seed.search.expansions;
       seed.search.expansions = expansions;
-      return seed.search.status != SearchStatus::kNoPathFound;
+      return seed.search.status != SearchStatus::kNoPathFound || Clock::now() > deadline;
     };
     // The stages (planner.hpp, guided_first_expansions): short fine, coarse, then full fine.
     const bool staged = params.guided_first_expansions > 0 && params.guided_coarse_expansions > 0 &&
@@ -180,7 +244,8 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
     if (guided(fine, guided_budget) || guided_budget >= fine.max_expansions) return seed;
     fine.max_expansions -= guided_budget;
   }
-  seed.search = KinodynamicAstar(fine).search(start_position, start_velocity, goal, field);
+  if (Clock::now() > deadline) return seed;
+  seed.search = timed(KinodynamicAstar(fine), nullptr);
   seed.search.expansions += expansions;
   return seed;
 }
@@ -321,6 +386,11 @@ PlanOutcome Planner::plan(Backend backend) {
   if (auto contact = hanging_contact(world_, vehicle_, problem.goal.payload)) {
     return fail("goal in an obstacle: " + *contact);
   }
+
+  // A wall whose every window is smaller than the hanging system can become at its
+  // largest lean: no trajectory exists (passage_condition.hpp), so no search is run.
+  const PassageVerdict passage = check_passages(problem, vehicle_);
+  if (passage.impassable) return fail("impassable: " + passage.reason);
 
   // Front end.
   PlannerSettings settings = planner_settings(params_, vehicle_, problem);

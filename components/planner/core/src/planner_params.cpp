@@ -52,6 +52,12 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   a.cable_bubble_radius = p.number("cost.cable_bubble_radius");
   out.fallback_input_samples_per_axis = integer(p, "search.fallback_input_samples_per_axis");
   out.fallback_after_expansions = integer(p, "search.fallback_after_expansions");
+  out.fallback_lean_azimuths = integer(p, "search.fallback_lean_azimuths");
+  out.search_time_budget_ms = p.number("search.time_budget_ms");
+  out.crossing_expansions = integer(p, "search.crossing_expansions");
+  a.lean_input_azimuths = integer(p, "search.lean_azimuths");
+  a.lean_input_steps = integer(p, "search.lean_steps");
+  a.lean_input_max_deg = p.number("search.lean_max_deg");
   out.guide.resolution = p.number("search.guide_resolution");
   out.guide.margin = p.number("search.guide_margin");
   out.guided_expansions = integer(p, "search.guided_expansions");
@@ -152,6 +158,16 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.guide_margin", 3.0, 0.0, 1000.0, "the guide covers the start-goal box grown by this, m")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
+      .integer("search.crossing_expansions", 0, 0, 100000000,
+               "budget of each search of the crossing seed (0: no crossing seed)")
+      .number("search.time_budget_ms", 80.0, 0.0, 1e7,
+              "wall-clock budget of the seed search, ms (0: expansion budgets only; lockstep ignores it)")
+      .integer("search.fallback_lean_azimuths", 8, 0, 64,
+               "swing inputs of the fallback search: horizontal directions (0: none)")
+      .integer("search.lean_azimuths", 0, 0, 64,
+               "swing inputs of the first (coarse) search: horizontal directions (0: none)")
+      .integer("search.lean_steps", 2, 1, 16, "swing inputs: cable leans evenly spaced up to lean_max_deg")
+      .number("search.lean_max_deg", 60.0, 1.0, 89.0, "swing inputs: the largest cable lean from vertical, degrees")
       .integer("search.max_expansions", 50000, 1, 100000000, "A* node budget")
       .integer("search.shot_interval", 3, 1, 1000, "expansions between analytic shots")
       .integer("search.shot_retries", 3, 0, 100, "slower shots tried after a limit violation")

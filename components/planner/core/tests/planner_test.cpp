@@ -16,7 +16,10 @@ namespace {
 
 const std::string kSource = AUTOTRANS_SOURCE_DIR;
 
-PlannerParams config() { return PlannerParams::from_file(kSource + "/config/planner.yaml", {}); }
+// Tests must not depend on how fast this machine is: the seed search's wall-clock budget
+// (search.time_budget_ms) is off, its expansion budgets stay.
+constexpr const char* kNoTimeBudget = "search.time_budget_ms=0";
+PlannerParams config() { return PlannerParams::from_file(kSource + "/config/planner.yaml", {kNoTimeBudget}); }
 
 std::string failures(const PlanOutcome& outcome) {
   std::string all = outcome.file.reason + "\n";
@@ -313,7 +316,7 @@ TEST(Planner, StartInCollisionFailsWithItsReason) {
 // Penalty weights far too small for feasibility: without retries the plan fails with the
 // checker's first failure; with retries (weights x 10 each time) it succeeds.
 std::vector<std::string> weak_penalties(int retries) {
-  std::vector<std::string> overrides{"retries.count=" + std::to_string(retries)};
+  std::vector<std::string> overrides{"retries.count=" + std::to_string(retries), kNoTimeBudget};
   for (const char* term : {"collision", "thrust", "tilt", "speed", "acceleration", "cable_taut"}) {
     overrides.push_back(std::string("cost.") + term + ".weight=1.0");
   }
@@ -357,7 +360,7 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
   const scenario::Scenario s = sphere_beside_the_line();
   const scenario::World world(s);
   // Both backends start from the same seed.
-  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(kSource + "/config/planner.yaml", {}));
+  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(kSource + "/config/planner.yaml", {kNoTimeBudget}));
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome ipopt = planner.plan(Backend::kIpopt);
   ASSERT_EQ(lbfgs.exit_code, 0) << lbfgs.file.reason;
@@ -379,8 +382,8 @@ TEST(Planner, IpoptBackendAgreesWithTheRealTimeOne) {
 TEST(Planner, IpoptFromTheLbfgsAnswerChecksItsLocalOptimality) {
   const scenario::World world(sphere_beside_the_line());
   const std::string config = kSource + "/config/planner.yaml";
-  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {}));
-  Planner checker(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {"ipopt.start=lbfgs"}));
+  Planner planner(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {kNoTimeBudget}));
+  Planner checker(world, vehicle::default_vehicle(), PlannerParams::from_file(config, {"ipopt.start=lbfgs", kNoTimeBudget}));
   const PlanOutcome lbfgs = planner.plan(Backend::kLbfgs);
   const PlanOutcome from_seed = planner.plan(Backend::kIpopt);
   const PlanOutcome from_answer = checker.plan(Backend::kIpopt);

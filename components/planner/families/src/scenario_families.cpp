@@ -1,6 +1,7 @@
 #include "autotrans/planner/scenario_families.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -61,6 +62,63 @@ void add_gap_wall(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptio
   s.limits.a_max = 10.0;
 }
 
+// A wall of `thickness` across the whole volume, centred on x = wall_x and turned by
+// `yaw_deg` about the vertical through (wall_x, 0), with one window: `window_width` wide
+// about wall-frame y = window_y, from z0 to z1. The wall spans y in [-span, span] in its own
+// frame, enough to close the volume at any turn used here.
+void add_window_wall(scenario::Scenario& s, double wall_x, double yaw_deg, double thickness, double window_y,
+                     double window_width, double z0, double z1) {
+  const double span = 2.0 * kHalfWidth, top = s.bounds.max.z();
+  const double left = window_y - 0.5 * window_width, right = window_y + 0.5 * window_width;
+  const double yaw = yaw_deg * std::numbers::pi / 180.0;
+  // Pieces as (wall-frame y range, z range).
+  const double pieces[4][4] = {{-span, span, 0.0, z0}, {-span, span, z1, top}, {-span, left, z0, z1}, {right, span, z0, z1}};
+  for (const auto& piece : pieces) {
+    if (piece[1] <= piece[0] || piece[3] <= piece[2]) continue;
+    const double yc = 0.5 * (piece[0] + piece[1]), zc = 0.5 * (piece[2] + piece[3]);
+    const Vector3d size(thickness, piece[1] - piece[0], piece[3] - piece[2]);
+    const Vector3d centre(wall_x - std::sin(yaw) * yc, std::cos(yaw) * yc, zc);
+    if (yaw_deg == 0.0) {
+      s.obstacles.push_back(scenario::AxisAlignedBox{centre - 0.5 * size, centre + 0.5 * size});
+    } else {
+      s.obstacles.push_back(scenario::TurnedBox{centre, size, yaw_deg});
+    }
+  }
+}
+
+// The widened gap families (issue 18). Each scene has one wall, or two in a row; windows
+// in the middle heights, near the floor or near the ceiling; some walls turned.
+// `held_out` selects the held-out ranges (wider in every quantity; never used for tuning).
+void add_window_walls(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options, bool held_out) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto in = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  const double t_lo = held_out ? 0.15 : 0.2, t_hi = held_out ? 0.45 : 0.4;
+  const double w_lo = held_out ? 0.65 : 0.7, w_hi = held_out ? 1.3 : 1.2;
+  const double h_lo = held_out ? 0.78 : 0.75, h_hi = held_out ? 1.05 : 1.0;
+  const double turn = held_out ? 40.0 : 30.0;
+  const int walls = unit(rng) < (held_out ? 0.3 : 0.25) ? 2 : 1;
+  const double kind = unit(rng);  // where the windows are: middle, near the floor, near the ceiling
+  const double length = options.length;
+  for (int k = 0; k < walls; ++k) {
+    const double wall_x = walls == 1 ? in(0.4, 0.6) * length : (k == 0 ? in(0.3, 0.4) : in(0.6, 0.7)) * length;
+    const double thickness = in(t_lo, t_hi), width = in(w_lo, w_hi), height = in(h_lo, h_hi);
+    double z0;
+    if (kind < 0.6) {
+      z0 = held_out ? in(0.6, 1.8) : in(0.75, 1.5);
+    } else if (kind < 0.8) {
+      z0 = held_out ? in(0.05, 0.4) : in(0.1, 0.4);  // near the floor
+    } else {
+      z0 = kHeight - height - (held_out ? in(0.05, 0.4) : in(0.1, 0.4));  // near the ceiling
+    }
+    const double yaw = unit(rng) < (held_out ? 0.35 : 0.3) ? in(-turn, turn) : 0.0;
+    add_window_wall(s, wall_x, yaw, thickness, in(-1.5, 1.5), width, z0, z0 + height);
+  }
+  // Start and goal off the windows' axis, at cruise heights.
+  s.start.payload = Vector3d(0.0, in(-2.5, 2.5), in(0.8, 2.0));
+  s.goal.payload = Vector3d(length, in(-2.5, 2.5), in(0.8, 2.0));
+  s.limits.a_max = 10.0;
+}
+
 void add_clutter(scenario::Scenario& s, std::mt19937_64& rng, const FamilyOptions& options) {
   const double area = (options.length - 3.0) * 2.0 * kHalfWidth;
   const int trunks = static_cast<int>(std::lround(options.clutter_density * area));
@@ -113,6 +171,10 @@ const char* family_name(ScenarioFamily family) {
       return "clutter";
     case ScenarioFamily::kFloating:
       return "floating";
+    case ScenarioFamily::kGapWide:
+      return "gap_wide";
+    case ScenarioFamily::kGapHeldOut:
+      return "gap_heldout";
   }
   return "?";
 }
@@ -122,7 +184,10 @@ ScenarioFamily family_from_name(const std::string& name) {
   if (name == "gap") return ScenarioFamily::kGap;
   if (name == "clutter") return ScenarioFamily::kClutter;
   if (name == "floating") return ScenarioFamily::kFloating;
-  throw std::invalid_argument("unknown scenario family '" + name + "' (squares, gap, clutter, floating)");
+  if (name == "gap_wide") return ScenarioFamily::kGapWide;
+  if (name == "gap_heldout") return ScenarioFamily::kGapHeldOut;
+  throw std::invalid_argument("unknown scenario family '" + name +
+                              "' (squares, gap, clutter, floating, gap_wide, gap_heldout)");
 }
 
 scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, int index,
@@ -147,6 +212,12 @@ scenario::Scenario generate_scenario(ScenarioFamily family, std::uint64_t seed, 
         break;
       case ScenarioFamily::kFloating:
         add_floating(s, rng, options);
+        break;
+      case ScenarioFamily::kGapWide:
+        add_window_walls(s, rng, options, false);
+        break;
+      case ScenarioFamily::kGapHeldOut:
+        add_window_walls(s, rng, options, true);
         break;
     }
     scenario::validate_scenario(s);

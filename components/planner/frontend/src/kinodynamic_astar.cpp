@@ -28,6 +28,29 @@ const KinodynamicAstarParams& validated(const KinodynamicAstarParams& params) {
   return params;
 }
 
+// The swing inputs of KinodynamicAstarParams::lean_input_azimuths. The cable direction is
+// w / |w| with w = u + g e_z; for the unit direction d at lean phi, w = s d and
+// |s d - g e_z|^2 = s^2 - 2 s g cos(phi) + g^2 <= a_max^2 gives
+// s in [g cos(phi) - r, g cos(phi) + r], r = sqrt(a_max^2 - g^2 sin^2(phi)),
+// and the taut cable needs s cos(phi) >= tension_epsilon.
+void append_lean_inputs(const KinodynamicAstarParams& p, std::vector<Eigen::Vector3d>& inputs) {
+  if (p.lean_input_azimuths <= 0) return;
+  const double g = p.gravity, pi = 3.14159265358979323846;
+  for (int step = 1; step <= p.lean_input_steps; ++step) {
+    const double lean = p.lean_input_max_deg * pi / 180.0 * step / p.lean_input_steps;
+    const double reach = p.a_max * p.a_max - g * g * std::sin(lean) * std::sin(lean);
+    if (reach < 0.0) continue;  // this lean needs more than a_max
+    const double s_low = std::max(g * std::cos(lean) - std::sqrt(reach), p.tension_epsilon / std::cos(lean));
+    const double s_high = (g * std::cos(lean) + std::sqrt(reach)) * (1.0 - 1e-9);
+    if (s_low > s_high) continue;
+    for (int k = 0; k < p.lean_input_azimuths; ++k) {
+      const double azimuth = 2.0 * pi * k / p.lean_input_azimuths;
+      const Eigen::Vector3d d(std::sin(lean) * std::cos(azimuth), std::sin(lean) * std::sin(azimuth), std::cos(lean));
+      for (const double s : {s_high, s_low}) inputs.push_back(s * d - g * Eigen::Vector3d::UnitZ());
+    }
+  }
+}
+
 }  // namespace
 
 // ---- cell table: linear probing, power-of-two capacity, load <= 1/2 ----
@@ -88,6 +111,7 @@ KinodynamicAstar::KinodynamicAstar(const KinodynamicAstarParams& params)
       }
     }
   }
+  append_lean_inputs(params_, inputs_);
   const Eigen::Array3d extent = params_.bounds_max - params_.bounds_min;
   position_cells_ = (extent / params_.position_resolution).floor().cast<int>() + 1;
   velocity_cells_ = static_cast<int>(std::floor(2.0 * params_.v_max / params_.velocity_resolution)) + 1;
@@ -179,6 +203,10 @@ KinodynamicAstarResult KinodynamicAstar::search(const Eigen::Vector3d& start_pos
       continue;  // stale entry of a node improved or expanded since
     }
     if (result.expansions >= p.max_expansions) break;
+    if (result.expansions % 16 == 0 && std::chrono::steady_clock::now() > deadline_) {
+      return fail(SearchStatus::kNoPathFound,
+                  "no path found within the time budget (" + std::to_string(result.expansions) + " expansions)");
+    }
     nodes_[static_cast<std::size_t>(current)].closed = true;
     const Eigen::Vector3d position = nodes_[static_cast<std::size_t>(current)].position;
     const Eigen::Vector3d velocity = nodes_[static_cast<std::size_t>(current)].velocity;

@@ -44,6 +44,10 @@ void KinodynamicAstarParams::validate() const {
   // Between samples a clearance may drop by check_spacing / 2; the margin must absorb it.
   require(positive(check_spacing) && check_spacing < 2.0 * safety_margin, "check_spacing",
           "must be > 0 m and < 2 * safety_margin");
+  require(lean_input_azimuths >= 0, "lean_input_azimuths", "must be >= 0");
+  require(lean_input_steps >= 1, "lean_input_steps", "must be >= 1");
+  require(std::isfinite(lean_input_max_deg) && lean_input_max_deg > 0.0 && lean_input_max_deg < 90.0,
+          "lean_input_max_deg", "must be in (0, 90) degrees");
   require(bounds_min.allFinite(), "bounds_min", "must be finite");
   require(bounds_max.allFinite() && (bounds_max.array() > bounds_min.array()).all(), "bounds_max",
           "must be finite and > bounds_min on every axis");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -322,6 +323,59 @@ TEST(KinodynamicAstar, InputSetRespectsTheNormAndTensionLimits) {
     EXPECT_LE(u.norm(), 10.0 + 1e-12);
     EXPECT_GE(u.z(), -p.gravity + p.tension_epsilon);
   }
+}
+
+TEST(KinodynamicAstar, SwingInputsLeanTheCableAsAskedWithinTheLimits) {
+  KinodynamicAstarParams p;
+  p.a_max = 9.5;
+  p.input_samples_per_axis = 3;
+  p.lean_input_azimuths = 8;
+  p.lean_input_steps = 2;
+  p.lean_input_max_deg = 60.0;
+  const KinodynamicAstar planner(p);
+  const KinodynamicAstar grid_only([&] {
+    KinodynamicAstarParams q = p;
+    q.lean_input_azimuths = 0;
+    return q;
+  }());
+  const std::size_t grid = grid_only.inputs().size();
+  // Leans 30 and 60 degrees, 8 azimuths, two magnitudes each.
+  ASSERT_EQ(planner.inputs().size(), grid + 2 * 8 * 2);
+  for (std::size_t i = grid; i < planner.inputs().size(); ++i) {
+    const Eigen::Vector3d u = planner.inputs()[i];
+    const Eigen::Vector3d w = u + Eigen::Vector3d(0, 0, p.gravity);  // along the cable
+    const double lean = std::acos(w.z() / w.norm()) * 180.0 / M_PI;
+    const int step = static_cast<int>((i - grid) / 16) + 1;
+    EXPECT_NEAR(lean, 30.0 * step, 1e-9);
+    EXPECT_LE(u.norm(), p.a_max + 1e-9);
+    EXPECT_GE(u.z(), -p.gravity + p.tension_epsilon - 1e-9);
+    const double azimuth = std::atan2(w.y(), w.x());
+    const double expected = 2.0 * M_PI * static_cast<double>(((i - grid) % 16) / 2) / 8.0;
+    EXPECT_NEAR(std::remainder(azimuth - expected, 2.0 * M_PI), 0.0, 1e-9);
+  }
+  // The two magnitudes are the ends of the feasible range: the larger reaches |u| = a_max.
+  EXPECT_NEAR(planner.inputs()[grid].norm(), p.a_max, 1e-6);
+  // The grid's corners lean at most 45 degrees here (u = (9.5, 0, 0) / sqrt 2 ...); the
+  // swing inputs reach 60.
+  double grid_lean = 0.0;
+  for (const Eigen::Vector3d& u : grid_only.inputs()) {
+    const Eigen::Vector3d w = u + Eigen::Vector3d(0, 0, p.gravity);
+    grid_lean = std::max(grid_lean, std::acos(w.z() / w.norm()));
+  }
+  EXPECT_LT(grid_lean * 180.0 / M_PI, 50.0);
+}
+
+TEST(KinodynamicAstar, DeadlineEndsTheSearchWithNoPath) {
+  KinodynamicAstarParams p = base_params();
+  p.max_expansions = 1000000;
+  KinodynamicAstar planner(p);
+  planner.set_deadline(std::chrono::steady_clock::now());  // already passed
+  AnalyticField field = with_floor({});
+  field.add_box({4, -10, 0}, {4.2, 10, 10});  // a wall across the whole volume: no way through
+  const KinodynamicAstarResult result = planner.search({0, 0, 1}, Eigen::Vector3d::Zero(), {8, 0, 1}, field);
+  EXPECT_EQ(result.status, SearchStatus::kNoPathFound);
+  EXPECT_EQ(result.expansions, 0);  // the clock is read before the first expansion (then every 16)
+  EXPECT_EQ(result.message, "no path found within the time budget (0 expansions)");
 }
 
 }  // namespace

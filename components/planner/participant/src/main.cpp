@@ -398,8 +398,9 @@ int run(std::vector<std::string> args) {
   const Options options = parse(args);
   auto node_options = runtime::node_options_from_args("planner", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
-  const auto planner_params =
-      planner::PlannerParams::from_file(runtime::config_dir() + "/planner.yaml", options.planner_sets);
+  auto planner_params = planner::PlannerParams::from_file(runtime::config_dir() + "/planner.yaml", options.planner_sets);
+  // A lockstep flight repeats only if its plans do not depend on how fast this machine is.
+  if (node_options.lockstep) planner_params.search_time_budget_ms = 0.0;
   const auto params = planner::ParticipantParams::from_file(runtime::config_dir() + "/planner_participant.yaml",
                                                             options.participant_sets);
   const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");

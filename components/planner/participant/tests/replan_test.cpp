@@ -53,7 +53,7 @@ TEST(PlanFromState, ContinuesTheHeadStateAndEndsAtTheGoalAtRest) {
 // thrust from a 60 ms seed.
 TEST(PlanFromState, MovingHeadMillimetresFromTheGoalSettlesThere) {
   const scenario::World world(room());
-  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {"search.time_budget_ms=0"});
   const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
   ReplanRequest request;
   request.goal << 2.0, 0.0, 1.3;
@@ -69,7 +69,7 @@ TEST(PlanFromState, MovingHeadMillimetresFromTheGoalSettlesThere) {
 // "Hold here": the goal is where the payload already rests.
 TEST(PlanFromState, GoalAtTheRestingHeadIsAHold) {
   const scenario::World world(room());
-  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {"search.time_budget_ms=0"});
   const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
   ReplanRequest request;
   request.goal << 1.0, -1.0, 1.3;
@@ -87,7 +87,7 @@ TEST(PlanFromState, GoalAtTheRestingHeadIsAHold) {
 TEST(PlanFromState, ContinuationCarriesASwingThroughTheSlot) {
   const scenario::Scenario problem = generate_scenario(ScenarioFamily::kGap, 1, 0);
   const scenario::World world(problem);
-  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {});
+  const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml", {"search.time_budget_ms=0"});
   const PlanOutcome flown = Planner(world, vehicle::default_vehicle(), params).plan();
   ASSERT_EQ(flown.exit_code, 0) << flown.file.reason;
   const Esdf esdf(world, problem.bounds.min, problem.bounds.max, params.esdf);
@@ -108,7 +108,7 @@ TEST(PlanFromState, GoalBehindAClosedWallFailsWithAReason) {
   // A wall across the whole room between start and goal.
   const scenario::World world(room({box({1.0, -5.0, 0.0}, {1.2, 5.0, 4.0})}));
   const PlannerParams params = PlannerParams::from_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/planner.yaml",
-                                                        {"search.max_expansions=2000"});
+                                                        {"search.max_expansions=2000", "search.time_budget_ms=0"});
   const Esdf esdf(world, world.scenario().bounds.min, world.scenario().bounds.max, params.esdf);
   ReplanRequest request;
   request.head.col(0) << 0.0, 0.0, 1.0;

@@ -30,6 +30,7 @@
 
 #include "autotrans/planner/esdf.hpp"
 #include "autotrans/planner/ipopt_backend.hpp"
+#include "autotrans/planner/crossing_seed.hpp"
 #include "autotrans/planner/kinodynamic_astar.hpp"
 #include "autotrans/planner/trajectory.hpp"
 #include "autotrans/planner/trajectory_check.hpp"
@@ -46,6 +47,12 @@ namespace autotrans::planner {
 
 enum class Backend { kLbfgs, kIpopt };
 const char* to_string(Backend backend);  // "lbfgs", "ipopt"
+
+// The offline backend's problem from a seed: the same limits, bubbles, margin and
+// energy + time cost as the real-time optimiser's, with the limits as constraints at
+// `samples_per_piece` points per piece (0: cost.samples_per_piece).
+IpoptProblem ipopt_problem(const OptimizationSeed& seed, const TrajectoryCostParams& cost, int samples_per_piece,
+                           const Esdf& esdf);
 
 // A subset of the optimiser's penalty terms (TrajectoryCostParams: collision and the five
 // feasibility terms); default all.
@@ -75,6 +82,16 @@ struct PlannerParams {
   // When the search finds no path, it runs once more with this many input samples per
   // axis (0: no second search).
   int fallback_input_samples_per_axis = 5;
+  /// Wall-clock budget of the whole seed search (every stage), ms; 0: none (expansion
+  /// budgets only, the same answer on every machine: what lockstep flights use).
+  double search_time_budget_ms = 80.0;
+  /// Expansion budget of each of the crossing seed's two searches (crossing_seed.hpp),
+  /// tried after the coarse search and before the guided stages when the start is at
+  /// rest; 0: no crossing seed.
+  int crossing_expansions = 0;
+  CrossingParams crossing;
+  /// Swing inputs of the fallback search (KinodynamicAstarParams::lean_input_azimuths; 0: none).
+  int fallback_lean_azimuths = 8;
   // With a fallback configured, the first search gives up after this many expansions
   // (a coarse grid that cannot pass a low slot exhausts itself slowly).
   int fallback_after_expansions = 600;

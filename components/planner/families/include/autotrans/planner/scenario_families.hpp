@@ -12,6 +12,14 @@
 //            not), floor-to-ceiling cylinders and spheres; start and goal at random
 //            sides and heights at the two ends. A robustness family for the front end;
 //            a dense draw can close every way (no generator check that a path exists).
+//   gap_wide one wall, or two in a row, each with one window a swing must pass (issue 18):
+//            walls 0.2-0.4 m thick, windows 0.7-1.2 m wide and 0.75-1.0 m high, bottoms
+//            0.75-1.5 m (60 %), or the window near the floor (20 %) or the ceiling (20 %);
+//            30 % of walls turned by up to 30 degrees, 25 % of scenes two walls; start and
+//            goal off the windows' axis (y in [-2.5, 2.5], z in [0.8, 2.0]); a_max 10.
+//   gap_heldout the same kinds of scene with wider ranges (walls 0.15-0.45 m, windows
+//            0.65-1.3 x 0.78-1.05 m, bottoms 0.6-1.8 m, turns to 40 degrees) and its own
+//            random stream: the held-out set, never used to tune the planner.
 // Every generated scenario passes validate_scenario, and its start and goal keep the
 // whole hanging system (both spheres and the cable) clear of every solid by at least
 // `clearance`. World frame ENU, metres.
@@ -26,10 +34,10 @@
 
 namespace autotrans::planner {
 
-enum class ScenarioFamily { kSquares, kGap, kClutter, kFloating };
+enum class ScenarioFamily { kSquares, kGap, kClutter, kFloating, kGapWide, kGapHeldOut };
 
 const char* family_name(ScenarioFamily family);
-// "squares", "gap", "clutter" or "floating"; throws std::invalid_argument otherwise.
+// "squares", "gap", "clutter", "floating", "gap_wide" or "gap_heldout"; throws std::invalid_argument otherwise.
 ScenarioFamily family_from_name(const std::string& name);
 
 struct FamilyOptions {

@@ -27,13 +27,21 @@
 // bubbles (whole_body_bubbles.hpp) clear by safety_margin at samples spaced so that no body
 // point moves more than max(check_spacing, its clearance excess) between samples (sphere
 // tracing). Body-point speed is bounded by max|v| + l |jerk| / min|a + g e_z|
-// (|d rho/dt| <= |jerk| / |a + g e_z|). Between samples the clearance can drop by at most
-// check_spacing / 2, so a returned path keeps every body surface at least
-// safety_margin - check_spacing / 2 from solids (1-Lipschitz field).
+// (|d rho/dt| <= |jerk| / |a + g e_z|). On a 1-Lipschitz field (an exact distance) the
+// clearance can drop between samples by at most check_spacing / 2, so a returned path keeps
+// every body surface at least safety_margin - check_spacing / 2 from solids. The Esdf is
+// not 1-Lipschitz (Esdf::kLipschitzBound = 1 + sqrt(3)): a step of its excess can take the
+// field itself below the margin. What holds with it: the exact distance is 1-Lipschitz and
+// the Esdf exceeds it by at most X = (3 sqrt(3) - 1)/2 h (esdf.hpp; solids and gaps resolved
+// at resolution h, no solid unseen beyond the grid), so the bodies keep at least
+// safety_margin - check_spacing / 2 - X from the real solids (X = 0.21 m at h = 0.1 m;
+// measured Esdf errors are 0.06-0.14 m). X exceeds usual margins, so this guarantees
+// nothing by itself: the independent check (planner/check, exact geometry) decides.
 // Within a primitive rho is constant (u is); at primitive joints (and where a shot starts)
 // rho jumps, which the quasi-static model accepts; with check_joint_swing the cable swept
 // between the two directions about the payload must clear the obstacles too
 // (joint_is_clear). The MINCO optimiser smooths the swing.
+#include <chrono>
 #include <concepts>
 #include <cstdint>
 #include <string>
@@ -91,6 +99,16 @@ struct KinodynamicAstarParams {
   /// margin (brute force over start state, input and duration), and the search runs out
   /// of expansions.
   bool check_joint_swing = false;
+  /// Swing inputs added to the grid: for each of `lean_input_steps` cable leans evenly
+  /// spaced up to `lean_input_max_deg` from vertical and each of `lean_input_azimuths`
+  /// horizontal directions, the two accelerations of the largest and the smallest
+  /// magnitude that give that lean (cable direction = (u + g e_z)/|u + g e_z|) within
+  /// |u| <= a_max and u.z >= -g + tension_epsilon. The grid's corners lean at most
+  /// atan(a_max / (g - a_max)); a window lower than the hanging system in a thick wall
+  /// needs more, held for a whole primitive. 0 azimuths: none.
+  int lean_input_azimuths = 0;
+  int lean_input_steps = 2;
+  double lean_input_max_deg = 60.0;
   Eigen::Vector3d bounds_min{-10.0, -10.0, 0.0};  ///< m, search box for the payload position
   Eigen::Vector3d bounds_max{10.0, 10.0, 5.0};    ///< m
 
@@ -147,6 +165,12 @@ class KinodynamicAstar {
     return search(start_position, start_velocity, goal_position,
                   static_cast<const DistanceField&>(ref));
   }
+
+  /// Wall-clock limit of the searches that follow (checked every 16 expansions; the
+  /// default, time_point::max(), means none). A search that reaches it ends with
+  /// kNoPathFound. Budgets in time make results depend on the machine; a lockstep
+  /// participant leaves this unset so that its flights repeat.
+  void set_deadline(std::chrono::steady_clock::time_point deadline) { deadline_ = deadline; }
 
   /// Guide for the heuristic (nullptr: none); must outlive the searches that use it.
   void set_guide(const GeodesicGuide* guide) { guide_ = guide; }
@@ -211,6 +235,7 @@ class KinodynamicAstar {
 
   KinodynamicAstarParams params_;
   const GeodesicGuide* guide_ = nullptr;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   WholeBodyBubbles bubbles_;
   std::vector<Eigen::Vector3d> inputs_;
   Eigen::Vector3i position_cells_;
