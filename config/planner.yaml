@@ -17,7 +17,8 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   lean_steps: 2               # swing inputs' cable leans, evenly spaced up to lean_max_deg (30, 60 deg)
   lean_max_deg: 60.0          # largest swing lean from vertical, deg (docs/benchmarks.md: 60 against 70 and 80)
   crossing_expansions: 0      # budget of each search of the crossing seed (0: off; docs/experiments.md)
-  time_budget_ms: 80.0        # wall-clock budget of the whole seed search, ms (0: none); a lockstep planner ignores it
+  time_budget_ms: 0.0         # wall-clock budget of the whole seed search, ms (0: none); the participant sets its own
+                              # (planner_participant.yaml search_time_budget_ms) in real time
   guide_resolution: 0.3       # m, cell of the fallback search's geodesic guide round solids (0: none)
   guide_margin: 3.0           # m, the guide covers the start-goal box grown by this
   guide_weight: 8.0           # factor of the detour time lambda_T (G - |goal - p|) / v_max in the heuristic

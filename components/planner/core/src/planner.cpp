@@ -189,7 +189,9 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
     // The guided search first; its greedy pull can also trap it in front of an opening the
     // whole body needs a run-up for, so the plain one gets the rest of the budget.
     GeodesicGuide guide;
+    const Clock::time_point guide_start = Clock::now();
     build_seed_guide(guide, params, search, start_position, goal, field);
+    seed.guide_ms = milliseconds_since(guide_start);
     const int guided_budget = std::min(fine.max_expansions, params.guided_expansions);
     if (params.crossing_expansions > 0 && start_velocity.squaredNorm() == 0.0) {
       // The crossing seed (crossing_seed.hpp): a primitive through the first opening the
@@ -400,6 +402,7 @@ PlanOutcome Planner::plan(Backend backend) {
   const KinodynamicAstarResult& path = seed_search.search;
   file.stats["time_ms.frontend"] = milliseconds_since(start);
   file.stats["expansions"] = path.expansions;
+  if (seed_search.used_fallback) file.stats["time_ms.guide"] = seed_search.guide_ms;
   if (path.status == SearchStatus::kStartInCollision) {
     return fail("start in collision: the hanging system is within the search safety margin (" +
                 std::to_string(search.safety_margin) + " m) of a solid");

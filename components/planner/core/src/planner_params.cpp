@@ -160,8 +160,8 @@ runtime::ParamSchema PlannerParams::schema() {
                "input samples per axis of a second search after no path (0: none)")
       .integer("search.crossing_expansions", 0, 0, 100000000,
                "budget of each search of the crossing seed (0: no crossing seed)")
-      .number("search.time_budget_ms", 80.0, 0.0, 1e7,
-              "wall-clock budget of the seed search, ms (0: expansion budgets only; lockstep ignores it)")
+      .number("search.time_budget_ms", 0.0, 0.0, 1e7,
+              "wall-clock budget of the seed search, ms (0: expansion budgets only)")
       .integer("search.fallback_lean_azimuths", 8, 0, 64,
                "swing inputs of the fallback search: horizontal directions (0: none)")
       .integer("search.lean_azimuths", 0, 0, 64,

@@ -399,10 +399,10 @@ int run(std::vector<std::string> args) {
   auto node_options = runtime::node_options_from_args("planner", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
   auto planner_params = planner::PlannerParams::from_file(runtime::config_dir() + "/planner.yaml", options.planner_sets);
-  // A lockstep flight repeats only if its plans do not depend on how fast this machine is.
-  if (node_options.lockstep) planner_params.search_time_budget_ms = 0.0;
   const auto params = planner::ParticipantParams::from_file(runtime::config_dir() + "/planner_participant.yaml",
                                                             options.participant_sets);
+  // A lockstep flight repeats only if its plans do not depend on how fast this machine is.
+  planner_params.search_time_budget_ms = node_options.lockstep ? 0.0 : params.search_time_budget_ms;
   const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   runtime::Node node(node_options);
   PlannerParticipant participant(node, options, vehicle, planner_params, params);

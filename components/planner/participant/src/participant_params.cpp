@@ -36,6 +36,8 @@ runtime::ParamSchema ParticipantParams::schema() {
   s.number("drift_threshold", d.drift_threshold, 1e-3, kBig, "replan when the payload is this far from the reference, m")
       .number("replan_period", d.replan_period, 1e-3, 60.0, "period of the goal, map and drift checks, s")
       .number("look_ahead", d.look_ahead, 0.0, 10.0, "the new trajectory starts this long after a replan begins, s")
+      .number("search_time_budget_ms", d.search_time_budget_ms, 0.0, 1e7,
+              "wall-clock budget of a replan's seed search in real time, ms (0: none; lockstep: none)")
       .number("collision_clearance", d.collision_clearance, -1.0, 10.0,
               "replan when the remaining trajectory's surface clearance in the map is below this, m")
       .number("goal_clearance", d.goal_clearance, 0.0, 10.0,
@@ -64,6 +66,7 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   out.drift_threshold = values.number("drift_threshold");
   out.replan_period = values.number("replan_period");
   out.look_ahead = values.number("look_ahead");
+  out.search_time_budget_ms = values.number("search_time_budget_ms");
   out.collision_clearance = values.number("collision_clearance");
   out.goal_clearance = values.number("goal_clearance");
   out.map_margin = values.number("map_margin");

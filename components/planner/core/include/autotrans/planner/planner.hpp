@@ -84,7 +84,7 @@ struct PlannerParams {
   int fallback_input_samples_per_axis = 5;
   /// Wall-clock budget of the whole seed search (every stage), ms; 0: none (expansion
   /// budgets only, the same answer on every machine: what lockstep flights use).
-  double search_time_budget_ms = 80.0;
+  double search_time_budget_ms = 0.0;
   /// Expansion budget of each of the crossing seed's two searches (crossing_seed.hpp),
   /// tried after the coarse search and before the guided stages when the start is at
   /// rest; 0: no crossing seed.
@@ -187,6 +187,7 @@ std::vector<GuidePoint> hanging_guide_body(const KinodynamicAstarParams& search)
 struct SeedSearch {
   KinodynamicAstarResult search;
   bool used_fallback = false;  // the second search ran
+  double guide_ms = 0.0;       // wall time spent building the fallback's geodesic guide
 };
 SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams& search,
                        const Eigen::Vector3d& start_position, const Eigen::Vector3d& start_velocity,

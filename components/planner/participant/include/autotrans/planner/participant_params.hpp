@@ -21,6 +21,10 @@ struct ParticipantParams {
   // s, >= 0: the new trajectory starts this long after the replan begins (the
   // planning time the controller keeps following the old one).
   double look_ahead = 0.3;
+  // ms, >= 0: wall-clock budget of a replan's seed search when flying in real time
+  // (PlannerParams::search_time_budget_ms; a lockstep flight uses expansion budgets only,
+  // so that it repeats). A replan that finds no path says so within it; 0: no budget.
+  double search_time_budget_ms = 80.0;
   // m: replan when the remaining trajectory's worst whole-body surface clearance in
   // the latest map drops below this (0: only when a body touches a solid).
   double collision_clearance = 0.0;
