@@ -16,7 +16,6 @@ search:                       # kinodynamic A* front end (seed of the optimiser)
   fallback_lean_azimuths: 8   # swing inputs of the fallback search: 8 directions x lean_steps leans x 2 magnitudes
   lean_steps: 2               # swing inputs' cable leans, evenly spaced up to lean_max_deg (30, 60 deg)
   lean_max_deg: 60.0          # largest swing lean from vertical, deg (docs/benchmarks.md: 60 against 70 and 80)
-  crossing_expansions: 0      # budget of each search of the crossing seed (0: off; docs/experiments.md)
   time_budget_ms: 0.0         # wall-clock budget of the whole seed search, ms (0: none); the participant sets its own
                               # (planner_participant.yaml search_time_budget_ms) in real time
   guide_resolution: 0.3       # m, cell of the fallback search's geodesic guide round solids (0: none)

@@ -7,7 +7,6 @@ add_library(autotrans_frontend STATIC
   src/kinodynamic_astar_params.cpp
   src/segment_feasibility.cpp
   src/geodesic_guide.cpp
-  src/crossing_seed.cpp
   src/kinodynamic_astar.cpp)
 target_include_directories(autotrans_frontend PUBLIC include)
 target_link_libraries(autotrans_frontend PUBLIC Eigen3::Eigen)

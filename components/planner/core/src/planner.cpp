@@ -1,6 +1,5 @@
 #include "autotrans/planner/planner.hpp"
 
-#include "autotrans/planner/crossing_seed.hpp"
 #include "autotrans/planner/ipopt_backend.hpp"
 #include "autotrans/planner/passage_condition.hpp"
 
@@ -154,11 +153,10 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
                                std::chrono::duration<double, std::milli>(params.search_time_budget_ms))
           : Clock::time_point::max();
   // Every stage shares the one deadline; the message then says so with the time.
-  const auto timed_between = [&](KinodynamicAstar astar, const GeodesicGuide* guide, const Eigen::Vector3d& from,
-                                 const Eigen::Vector3d& from_velocity, const Eigen::Vector3d& to) {
+  const auto timed = [&](KinodynamicAstar astar, const GeodesicGuide* guide) {
     astar.set_deadline(deadline);
     astar.set_guide(guide);
-    KinodynamicAstarResult found = astar.search(from, from_velocity, to, field);
+    KinodynamicAstarResult found = astar.search(start_position, start_velocity, goal, field);
     if (found.status == SearchStatus::kNoPathFound && Clock::now() > deadline) {
       char line[160];
       std::snprintf(line, sizeof line, "no path found within the %.0f ms budget (%d expansions in this stage)",
@@ -166,9 +164,6 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
       found.message = line;
     }
     return found;
-  };
-  const auto timed = [&](KinodynamicAstar astar, const GeodesicGuide* guide) {
-    return timed_between(std::move(astar), guide, start_position, start_velocity, goal);
   };
   KinodynamicAstarParams coarse = search;
   if (params.fallback_input_samples_per_axis > 0) {
@@ -193,39 +188,6 @@ SeedSearch search_seed(const PlannerParams& params, const KinodynamicAstarParams
     build_seed_guide(guide, params, search, start_position, goal, field);
     seed.guide_ms = milliseconds_since(guide_start);
     const int guided_budget = std::min(fine.max_expansions, params.guided_expansions);
-    if (params.crossing_expansions > 0 && start_velocity.squaredNorm() == 0.0) {
-      // The crossing seed (crossing_seed.hpp): a primitive through the first opening the
-      // system cannot pass upright, the way to it found backwards in time from its entry
-      // to the start at rest, the way on from its exit to the goal.
-      KinodynamicAstarParams p = fine;
-      p.max_expansions = params.crossing_expansions;
-      CrossingParams crossing_params = params.crossing;
-      crossing_params.guide_resolution = params.guide.resolution;
-      const std::optional<Crossing> crossing =
-          find_crossing(KinodynamicAstar(p), guide, start_position, field, crossing_params);
-      if (crossing) {
-        const CubicSegment& through = crossing->segment;
-        const KinodynamicAstarResult before = timed_between(KinodynamicAstar(p), nullptr, through.start_position,
-                                                            -through.start_velocity, start_position);
-        expansions += before.expansions;
-        if (before.ok()) {
-          const KinodynamicAstarResult after = timed_between(KinodynamicAstar(p), &guide, through.position(through.duration),
-                                                             through.velocity(through.duration), goal);
-          expansions += after.expansions;
-          if (after.ok()) {
-            KinodynamicPath path = reversed_path(before.path);
-            path.segments.push_back(through);
-            path.segments.insert(path.segments.end(), after.path.segments.begin(), after.path.segments.end());
-            path.cost = before.path.cost + through.control_effort() + search.lambda_T * through.duration +
-                        after.path.cost;
-            seed.search = after;
-            seed.search.path = std::move(path);
-            seed.search.expansions = expansions;
-            return seed;
-          }
-        }
-      }
-    }
     // One guided search with `inputs`' grid and at most `budget` expansions; true when it
     // settled the seed (a path, or a failure other than "no path").
     const auto guided = [&](const KinodynamicAstarParams& inputs, int budget) {

@@ -54,7 +54,6 @@ void fill(const runtime::Params& p, PlannerParams& out) {
   out.fallback_after_expansions = integer(p, "search.fallback_after_expansions");
   out.fallback_lean_azimuths = integer(p, "search.fallback_lean_azimuths");
   out.search_time_budget_ms = p.number("search.time_budget_ms");
-  out.crossing_expansions = integer(p, "search.crossing_expansions");
   a.lean_input_azimuths = integer(p, "search.lean_azimuths");
   a.lean_input_steps = integer(p, "search.lean_steps");
   a.lean_input_max_deg = p.number("search.lean_max_deg");
@@ -158,8 +157,6 @@ runtime::ParamSchema PlannerParams::schema() {
       .number("search.guide_margin", 3.0, 0.0, 1000.0, "the guide covers the start-goal box grown by this, m")
       .integer("search.fallback_input_samples_per_axis", 5, 0, 15,
                "input samples per axis of a second search after no path (0: none)")
-      .integer("search.crossing_expansions", 0, 0, 100000000,
-               "budget of each search of the crossing seed (0: no crossing seed)")
       .number("search.time_budget_ms", 0.0, 0.0, 1e7,
               "wall-clock budget of the seed search, ms (0: expansion budgets only)")
       .integer("search.fallback_lean_azimuths", 8, 0, 64,

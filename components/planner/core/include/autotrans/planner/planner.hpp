@@ -30,7 +30,6 @@
 
 #include "autotrans/planner/esdf.hpp"
 #include "autotrans/planner/ipopt_backend.hpp"
-#include "autotrans/planner/crossing_seed.hpp"
 #include "autotrans/planner/kinodynamic_astar.hpp"
 #include "autotrans/planner/trajectory.hpp"
 #include "autotrans/planner/trajectory_check.hpp"
@@ -85,11 +84,6 @@ struct PlannerParams {
   /// Wall-clock budget of the whole seed search (every stage), ms; 0: none (expansion
   /// budgets only, the same answer on every machine: what lockstep flights use).
   double search_time_budget_ms = 0.0;
-  /// Expansion budget of each of the crossing seed's two searches (crossing_seed.hpp),
-  /// tried after the coarse search and before the guided stages when the start is at
-  /// rest; 0: no crossing seed.
-  int crossing_expansions = 0;
-  CrossingParams crossing;
   /// Swing inputs of the fallback search (KinodynamicAstarParams::lean_input_azimuths; 0: none).
   int fallback_lean_azimuths = 8;
   // With a fallback configured, the first search gives up after this many expansions
