@@ -1,10 +1,10 @@
 // `autotrans bench planning`: the paper's Table I on this machine. Plans every
-// scenario of three generated families (or of a folder), checks each trajectory
+// scenario of the generated families (or of a folder), checks each trajectory
 // with the independent check, and reports success rate and planning times, with
 // the Ipopt backend on a subset side by side; optionally the scaling of planning
 // time with trajectory length and obstacle density. A benchmark, not a test: the
 // targets are reported, never asserted.
-//   autotrans bench planning [--families squares,gap,clutter] [--count N] [--seed S]
+//   autotrans bench planning [--families squares,gap,clutter,gap_wide] [--count N] [--seed S]
 //                            [--scenarios DIR] [--ipopt N] [--scaling] [--out DIR]
 //                            [--set key=value ...] [--planner-config FILE] [--vehicle-config FILE]
 // Exit: 0 the benchmark ran, 2 bad input.
@@ -33,7 +33,8 @@ namespace {
 using runtime::ConfigError;
 
 constexpr const char* kUsage = R"(usage: autotrans bench planning [options]
-  --families LIST      comma-separated: squares,gap,clutter,floating (default the paper's three)
+  --families LIST      comma-separated: squares,gap,clutter,floating,gap_wide,gap_heldout
+                       (default the paper's three and gap_wide; gap_heldout is the held-out set)
   --count N            scenarios per family (default 30)
   --seed S             seed of the generated families (default 1)
   --scenarios DIR      plan every *.yaml in DIR instead of the families
@@ -238,7 +239,7 @@ int bench_planning(std::vector<std::string> args) {
     for (const auto& file : files) problems.emplace_back(scenarios_dir, load_world(file.string()).scenario());
   } else {
     const std::vector<std::string> names =
-        families_text.empty() ? std::vector<std::string>{"squares", "gap", "clutter"} : split_list(families_text);
+        families_text.empty() ? std::vector<std::string>{"squares", "gap", "clutter", "gap_wide"} : split_list(families_text);
     for (const std::string& name : names) {
       planner::ScenarioFamily family;
       try {
