@@ -26,3 +26,4 @@ qp:
 use_external_forces: true    # false: NMPC without force compensation (ablation)
 trajectory_file: ""           # autotrans-trajectory/1 file to track without a planner (empty: wait for the topic)
 trajectory_start_s: 0.0      # clock time at which the file's t = 0, s
+max_yaw_rate: 1.0            # the yaw reference turns toward a trajectory's yaw at most this fast (continuous), rad/s

@@ -52,4 +52,16 @@ void TrajectorySchedule::sample(const ReferenceSampler& sampler, int64_t t_ns, d
   }
 }
 
+void TrajectorySchedule::sample(const ReferenceSampler& sampler, int64_t t_ns, double step_s, const YawLimiter& yaw,
+                                std::vector<nmpc::ReferencePoint>& out) const {
+  if (!in_force(t_ns)) throw std::logic_error("TrajectorySchedule::sample: no trajectory received");
+  for (size_t k = 0; k < out.size(); ++k) {
+    const double ahead_s = static_cast<double>(k) * step_s;
+    const int64_t node_ns = t_ns + std::llround(ahead_s * 1e9);
+    const ScheduledTrajectory* node_trajectory = in_force(node_ns);
+    out[k] = sampler.at(node_trajectory->trajectory, yaw.predict(node_trajectory->yaw, ahead_s),
+                        seconds_since(node_trajectory->start_ns, node_ns));
+  }
+}
+
 }  // namespace autotrans::control_reference

@@ -58,6 +58,7 @@ runtime::ParamSchema nmpc_schema() {
   s.number("qp.tolerance", d.qp.tolerance, 1e-14, 1, "QP residual tolerance");
   s.text("trajectory_file", "", {}, "autotrans-trajectory/1 file to track without a planner (empty: none)");
   s.number("trajectory_start_s", 0, 0, 1e9, "clock time at which trajectory_file's t = 0, s");
+  s.number("max_yaw_rate", 1.0, 1e-3, 100, "the yaw reference turns toward a trajectory's yaw at most this fast, rad/s");
   s.boolean("use_external_forces", true, "feed external_forces to the model (false: the ablation without force)");
   return s;
 }
@@ -149,12 +150,16 @@ int run(std::vector<std::string> args) {
   uint64_t skipped = 0, qp_failures = 0, published = 0;
 
   // Reference of the nodes at clock time t_ns + k step.
+  // The yaw asked of the NMPC turns toward the trajectory's at most max_yaw_rate, from the
+  // measured heading at the start (yaw_limiter.hpp): a replan's new yaw is no step.
+  control_reference::YawLimiter yaw(params.number("max_yaw_rate"));
   auto set_reference = [&](int64_t t_ns) {
     schedule.advance(t_ns);
+    yaw.update(schedule.empty() ? hover_yaw : schedule.in_force(t_ns)->yaw, t_ns);
     if (schedule.empty()) {
-      sampler.hover(hover_position, hover_yaw, nodes);
+      sampler.hover(hover_position, yaw.reference(), nodes);
     } else {
-      schedule.sample(sampler, t_ns, controller_params.step, nodes);
+      schedule.sample(sampler, t_ns, controller_params.step, yaw, nodes);
     }
     controller.set_reference(nodes);
   };
@@ -179,6 +184,7 @@ int run(std::vector<std::string> args) {
     if (!started) {
       hover_position = x.segment<3>(nmpc::index::kPayloadPosition);
       hover_yaw = control_reference::zxy_yaw(Eigen::Quaterniond(x(18), x(19), x(20), x(21)));
+      yaw.reset(hover_yaw, node.now_ns());
       set_reference(node.now_ns());
       controller.initialize(x);
       controller.prepare();

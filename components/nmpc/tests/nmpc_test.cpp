@@ -118,6 +118,35 @@ TEST(Nmpc, OffsetHoverConvergesWithinOneCentimetreInThreeSeconds) {
   EXPECT_LT(loop.controller().last_qp_result().residual, 1e-6);
 }
 
+// Issue 19: the AutoTrans NMPC stopped with an infeasible QP when the measured velocity
+// left a hard bound. This one bounds only its inputs (thrust, body rates), so every state
+// has a feasible QP: from 8 m/s sideways and 3 m/s down (2.8 times the planner's speed
+// limit) with the cable swung 40 degrees, every cycle returns bounded finite inputs and
+// the vehicle comes back to the hover point.
+TEST(Nmpc, AStateFarOutsideTheFlightEnvelopeStillGetsBoundedInputsAndRecovers) {
+  const NmpcParams params;
+  const PayloadModel model(params.model);
+  State start = model.hover_state(kHoverPayload, 0.0);
+  const Eigen::Vector3d velocity(8.0, 0.0, -3.0);
+  start.segment<3>(index::kPayloadVelocity) = velocity;
+  start.segment<3>(index::kQuadVelocity) = velocity;
+  const double swing = 40.0 * M_PI / 180.0;
+  const Eigen::Vector3d rho(std::sin(swing), 0.0, -std::cos(swing));  // quadrotor to payload
+  start.segment<3>(index::kCableDirection) = rho;
+  start.segment<3>(index::kQuadPosition) =
+      start.segment<3>(index::kPayloadPosition) - params.model.cable_length * rho;
+  ClosedLoop loop(params, start, hover_reference(model, kHoverPayload));
+  double worst_residual = 0, final_error = 0;
+  while (loop.time() < 10.0 - 1e-9) {
+    expect_valid_input(loop.step(), params, loop.time());
+    worst_residual = std::max(worst_residual, loop.controller().last_qp_result().residual);
+    final_error = payload_error(loop.state(), kHoverPayload);
+  }
+  std::printf("far state: worst QP residual %.2e, payload error after 10 s %.3f m\n", worst_residual, final_error);
+  EXPECT_LT(worst_residual, 1e-5);  // every QP solved (qp.tolerance 1e-6)
+  EXPECT_LT(final_error, 0.05);
+}
+
 TEST(Nmpc, TracksASlowCircle) {
   // 1 m radius at 0.5 rad/s (0.5 m/s), starting on the reference.
   const NmpcParams params;

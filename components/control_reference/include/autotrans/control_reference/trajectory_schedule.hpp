@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "autotrans/control_reference/reference_sampler.hpp"
+#include "autotrans/control_reference/yaw_limiter.hpp"
 #include "autotrans/planner/trajectory.hpp"
 
 namespace autotrans::control_reference {
@@ -45,6 +46,10 @@ class TrajectorySchedule {
   // its own time (so a horizon reaching past a switch follows the new trajectory there).
   // Requires !empty(). Allocation-free.
   void sample(const ReferenceSampler& sampler, int64_t t_ns, double step_s, std::vector<nmpc::ReferencePoint>& out) const;
+  // The same with the yaw of node k taken from `yaw` (updated to t_ns by the caller):
+  // yaw.predict(the yaw of the trajectory in force at node k, k step_s).
+  void sample(const ReferenceSampler& sampler, int64_t t_ns, double step_s, const YawLimiter& yaw,
+              std::vector<nmpc::ReferencePoint>& out) const;
 
  private:
   // entries_[0] is in force (or, alone, will be); the rest by increasing start.
