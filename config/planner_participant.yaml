@@ -6,6 +6,8 @@ replan_period: 0.1          # period of the goal, map and drift checks, s
 look_ahead: 0.3             # the new trajectory starts this long after a replan begins, s
 search_time_budget_ms: 80.0 # wall-clock budget of a replan's seed search in real time ("no path" within it), ms;
                             # a lockstep flight has none (expansion budgets only: it repeats)
+braking_deceleration: 2.0   # a failed replan while the flown trajectory runs into a solid: stop at this, m/s^2
+retry_period: 1.0           # ... and plan again this often from where the vehicle is, s
 collision_clearance: 0.0    # replan when the remaining trajectory's surface clearance in the map drops below, m
 goal_clearance: 0.1         # reject a goal whose hanging system has less surface clearance, m
 map_margin: 3.0             # without --scenario the ESDF covers the vehicle, the goal and the remaining trajectory

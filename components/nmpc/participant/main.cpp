@@ -60,6 +60,8 @@ runtime::ParamSchema nmpc_schema() {
   s.number("trajectory_start_s", 0, 0, 1e9, "clock time at which trajectory_file's t = 0, s");
   s.number("max_yaw_rate", 1.0, 1e-3, 100, "the yaw reference turns toward a trajectory's yaw at most this fast, rad/s");
   s.boolean("use_external_forces", true, "feed external_forces to the model (false: the ablation without force)");
+  s.number("external_forces_max_age_s", 0.5, 1e-3, 1e3,
+           "an external_forces sample older than this (clock in use) is dropped: the model flies without, s");
   return s;
 }
 
@@ -113,6 +115,8 @@ int run(std::vector<std::string> args) {
     throw ConfigError("", 0, "nmpc parameters", error.what());
   }
   const bool use_forces = params.boolean("use_external_forces");
+  const double forces_max_age_s = params.number("external_forces_max_age_s");
+  bool forces_stale = false;
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
   const double period_s = static_cast<double>(period.count()) * 1e-9;
   if (period_s > controller_params.step) throw ConfigError("", 0, "rate_hz", "the period must not exceed step_s");
@@ -191,11 +195,27 @@ int run(std::vector<std::string> args) {
       started = true;
       node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
     }
+    // Estimator gone (docs/reliability.md): a force older than its age limit is dropped,
+    // and the heartbeat says so until a fresh one arrives.
     nmpc::ExternalForces external;
     if (use_forces) {
       if (auto f = forces->latest()) {
-        external.on_quad = eigen(f->force_quad());
-        external.on_payload = eigen(f->force_payload());
+        const double age_s = 1e-9 * static_cast<double>(node.now_ns() - f->header().stamp_ns());
+        const bool fresh = age_s <= forces_max_age_s;
+        if (fresh) {
+          external.on_quad = eigen(f->force_quad());
+          external.on_payload = eigen(f->force_payload());
+        }
+        if (fresh == forces_stale) {
+          forces_stale = !fresh;
+          if (forces_stale) {
+            spdlog::warn("external forces {:.2f} s old (limit {:.2f} s): flying without them", age_s, forces_max_age_s);
+            node.set_state(msg::PARTICIPANT_DEGRADED, "external forces stale: flying without them");
+          } else {
+            spdlog::info("external forces fresh again");
+            node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
+          }
+        }
       }
     }
     controller.set_external_forces(external);

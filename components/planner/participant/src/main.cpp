@@ -183,6 +183,7 @@ class PlannerParticipant {
       why = "the payload drifted from the trajectory";
       from_measurement = true;
     }
+    if (!why && braking_ && now >= retry_ns_) why = "retrying after a failed plan";
     if (!why) return;
     if (!state && !current_) return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
     resume_goal_ = false;
@@ -315,11 +316,32 @@ class PlannerParticipant {
     timings_ = {stat("time_ms.total"), stat("time_ms.frontend"), stat("time_ms.backend")};
     if (!result.ok()) {
       ++plans_failed_;
-      return report(msg::PLANNER_FAILED,
-                    "planning failed (" + why + "): " + result.file.reason +
-                        (current_ ? "; keeping the current trajectory" : "; no trajectory published"),
+      std::string fallback = current_ ? "; keeping the current trajectory" : "; no trajectory published";
+      if (current_ && (!current_clear || braking_)) {
+        // Flying on would meet the solid the map shows: stop (docs/reliability.md), and
+        // try again every retry period from where the vehicle is.
+        if (!braking_) {
+          const planner::PayloadTrajectory stop =
+              planner::braking_trajectory(request.head, params_.braking_deceleration, 0.5);
+          planner::TrajectoryFile file = result.file;
+          file.status = "ok";
+          file.reason = "braking: " + result.file.reason;
+          file.trajectory = stop;
+          auto braking = trajectory_message::to_message(file, switch_ns);
+          if (trajectory_pub_->publish(braking)) {
+            current_ = stop;
+            current_start_ns_ = switch_ns;
+            published_.receive({*current_, switch_ns, goal_->yaw()});
+          }
+        }
+        braking_ = true;
+        retry_ns_ = now + static_cast<int64_t>(params_.retry_period * 1e9);
+        fallback = "; braking to a stop, retrying every " + std::to_string(params_.retry_period).substr(0, 4) + " s";
+      }
+      return report(msg::PLANNER_FAILED, "planning failed (" + why + "): " + result.file.reason + fallback,
                     goal_->header().seq());
     }
+    braking_ = false;
     auto sample = trajectory_message::to_message(result.file, switch_ns);
     if (!trajectory_pub_->publish(sample)) {
       return report(msg::PLANNER_FAILED, "the trajectory could not be published", goal_->header().seq());
@@ -391,6 +413,8 @@ class PlannerParticipant {
   uint64_t dropped_goals_seen_ = 0, goals_rejected_ = 0, plans_published_ = 0, plans_failed_ = 0;
   std::array<double, 3> timings_{};
   std::optional<msg::PlannerState> last_state_;
+  bool braking_ = false;   // a failed replan left the vehicle stopping (braking_trajectory)
+  int64_t retry_ns_ = 0;   // when to plan again from where it is
   std::string last_reason_;
 };
 

@@ -38,6 +38,9 @@ runtime::ParamSchema ParticipantParams::schema() {
       .number("look_ahead", d.look_ahead, 0.0, 10.0, "the new trajectory starts this long after a replan begins, s")
       .number("search_time_budget_ms", d.search_time_budget_ms, 0.0, 1e7,
               "wall-clock budget of a replan's seed search in real time, ms (0: none; lockstep: none)")
+      .number("braking_deceleration", d.braking_deceleration, 0.1, 20.0,
+              "a failed replan in front of a solid stops the vehicle at this deceleration, m/s^2")
+      .number("retry_period", d.retry_period, 0.01, 60.0, "then plans again this often, s")
       .number("collision_clearance", d.collision_clearance, -1.0, 10.0,
               "replan when the remaining trajectory's surface clearance in the map is below this, m")
       .number("goal_clearance", d.goal_clearance, 0.0, 10.0,
@@ -67,6 +70,8 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   out.replan_period = values.number("replan_period");
   out.look_ahead = values.number("look_ahead");
   out.search_time_budget_ms = values.number("search_time_budget_ms");
+  out.braking_deceleration = values.number("braking_deceleration");
+  out.retry_period = values.number("retry_period");
   out.collision_clearance = values.number("collision_clearance");
   out.goal_clearance = values.number("goal_clearance");
   out.map_margin = values.number("map_margin");

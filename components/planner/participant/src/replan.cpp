@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "autotrans/planner/trajectory_optimizer.hpp"
 #include "autotrans/planner/whole_body_bubbles.hpp"
 
 namespace autotrans::planner {
@@ -223,6 +224,20 @@ std::optional<std::string> goal_rejection(const Eigen::Vector3d& goal, const sce
     return std::string(line);
   }
   return std::nullopt;
+}
+
+PayloadTrajectory braking_trajectory(const BoundaryState& head, double deceleration, double min_duration) {
+  if (!(deceleration > 0.0) || !(min_duration > 0.0) || !head.allFinite()) {
+    throw std::invalid_argument("braking_trajectory: deceleration and min_duration must be > 0, the head finite");
+  }
+  const Eigen::Vector3d velocity = head.col(1);
+  const double duration = std::max(velocity.norm() / deceleration, min_duration);
+  BoundaryState tail = BoundaryState::Zero();
+  tail.col(0) = head.col(0) + 0.5 * duration * velocity;
+  Minco minco;
+  minco.set_conditions(head, tail, 1);
+  minco.set_parameters(Eigen::Matrix3Xd(3, 0), Eigen::VectorXd::Constant(1, duration));
+  return to_payload_trajectory(minco);
 }
 
 }  // namespace autotrans::planner

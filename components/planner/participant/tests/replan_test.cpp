@@ -182,3 +182,39 @@ TEST(GoalRejection, NamesObstacleAndBoundsAndAcceptsAFreeGoal) {
 
 }  // namespace
 }  // namespace autotrans::planner
+
+namespace autotrans::planner {
+namespace {
+
+// The stop after a failed replan in front of a solid: from 2 m/s, at rest 1 m further on
+// after 1 s (2 m/s^2), moving forward only, its peak deceleration bounded.
+TEST(BrakingTrajectory, StopsStraightOnWithinItsDistance) {
+  BoundaryState head = BoundaryState::Zero();
+  head.col(0) << 3.0, -1.0, 1.2;
+  head.col(1) << 2.0, 0.0, 0.0;
+  head.col(2) << 0.5, 0.0, 0.0;  // still speeding up when the stop begins
+  const PayloadTrajectory stop = braking_trajectory(head, 2.0, 0.5);
+  EXPECT_NEAR(stop.duration(), 1.0, 1e-12);
+  EXPECT_LT((stop.position(0.0) - head.col(0)).norm(), 1e-9);
+  EXPECT_LT((stop.derivative(0.0, 1) - head.col(1)).norm(), 1e-9);
+  EXPECT_LT((stop.derivative(0.0, 2) - head.col(2)).norm(), 1e-9);
+  EXPECT_LT((stop.position(1.0) - Eigen::Vector3d(4.0, -1.0, 1.2)).norm(), 1e-9);
+  EXPECT_LT(stop.derivative(1.0, 1).norm(), 1e-9);
+  EXPECT_LT(stop.derivative(1.0, 2).norm(), 1e-9);
+  double peak = 0.0, x = stop.position(0.0).x();
+  for (int k = 1; k <= 1000; ++k) {
+    const double t = 1e-3 * k;
+    EXPECT_GE(stop.position(t).x(), x - 1e-12) << "t = " << t;  // never back
+    x = stop.position(t).x();
+    peak = std::max(peak, stop.derivative(t, 2).norm());
+  }
+  std::printf("braking from 2 m/s: peak deceleration %.2f m/s^2\n", peak);
+  EXPECT_LT(peak, 5.0);
+  // A slow vehicle still gets min_duration; a bad argument is refused.
+  head.col(1) << 0.1, 0.0, 0.0;
+  EXPECT_NEAR(braking_trajectory(head, 2.0, 0.5).duration(), 0.5, 1e-12);
+  EXPECT_THROW(braking_trajectory(head, 0.0, 0.5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace autotrans::planner

@@ -25,6 +25,11 @@ struct ParticipantParams {
   // (PlannerParams::search_time_budget_ms; a lockstep flight uses expansion budgets only,
   // so that it repeats). A replan that finds no path says so within it; 0: no budget.
   double search_time_budget_ms = 80.0;
+  // When a replan fails while the trajectory being flown runs into a solid, the planner
+  // publishes a stop (braking_trajectory) at this deceleration, m/s^2 (> 0), and plans
+  // again every retry_period s (> 0) until one succeeds.
+  double braking_deceleration = 2.0;
+  double retry_period = 1.0;
   // m: replan when the remaining trajectory's worst whole-body surface clearance in
   // the latest map drops below this (0: only when a body touches a solid).
   double collision_clearance = 0.0;

@@ -69,6 +69,14 @@ double hanging_clearance(const Esdf& esdf, const vehicle::Vehicle& vehicle, cons
 // x_L and its first three derivatives at time t of the trajectory (clamped): a head.
 BoundaryState state_at(const PayloadTrajectory& trajectory, double t);
 
+// The stop a planner falls back to when the trajectory being flown runs into a solid and
+// no new one is found: one minimum-snap piece (degree 7) from `head` to rest at
+// x_L + v_L T / 2 (straight on, where a constant deceleration would stop), lasting
+// T = max(|v_L| / deceleration, min_duration). deceleration in m/s^2 (> 0), min_duration
+// in s (> 0). Its peak deceleration exceeds |v_L| / T by the polynomial's shape (about
+// 1.9x for a start at constant speed).
+PayloadTrajectory braking_trajectory(const BoundaryState& head, double deceleration, double min_duration);
+
 }  // namespace autotrans::planner
 
 namespace autotrans::planner {
