@@ -4,12 +4,14 @@
 # restarted planner takes up the goal it had accepted (participant.goal_memory_s) and
 # plans to it again. A clean stop (SIGTERM) forgets it: the next start plans nothing.
 source "$(dirname "$0")/lib.sh"
+# The planner runs in real time here; its wall-clock search budget is off
+# (participant.search_time_budget_ms=0) so that no check depends on this machine's speed.
 SCENARIO="$(dirname "$0")/scenarios/open_room.yaml"   # start payload (0, 0, 1)
 cp -r "${AUTOTRANS_CONFIG_DIR:-$(dirname "$0")/../../config}" "$WORK/config"
 sed -i 's/^transport: default/transport: udp/' "$WORK/config/runtime.yaml"
 export AUTOTRANS_CONFIG_DIR="$WORK/config"
 GOAL_FILE="$WORK/goal"
-PLANNER=("$BIN/autotrans-planner" --scenario "$SCENARIO" --set participant.goal_file="$GOAL_FILE")
+PLANNER=("$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 --scenario "$SCENARIO" --set participant.goal_file="$GOAL_FILE")
 
 "$AUTOTRANS" topic echo planner_status > "$WORK/status.yaml" 2> /dev/null &
 echo_status=$!

@@ -7,6 +7,8 @@
 # answers a new goal within 20 s (a status for that goal); its heartbeat never says
 # degraded; SIGTERM exits 0.
 source "$(dirname "$0")/lib.sh"
+# The planner runs in real time here; its wall-clock search budget is off
+# (participant.search_time_budget_ms=0) so that no check depends on this machine's speed.
 cp -r "${AUTOTRANS_CONFIG_DIR:-$(dirname "$0")/../../config}" "$WORK/config"
 sed -i 's/^transport: default/transport: udp/' "$WORK/config/runtime.yaml"
 export AUTOTRANS_CONFIG_DIR="$WORK/config"
@@ -21,7 +23,7 @@ sleep 0.3
   payload_position: {x: -8.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
 state_pub=$!
 sleep 0.3
-"$BIN/autotrans-planner" --set participant.bounds.max.z=4 > "$WORK/planner.log" 2>&1 &
+"$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 --set participant.bounds.max.z=4 > "$WORK/planner.log" 2>&1 &
 planner=$!
 check "the planner waits for a map" wait_for_text "$WORK/status.yaml" 'reason: "waiting for a map on uav0/map"' 20
 check "map version 1 published" "$BIN/planner_map_publisher" 1 -9.5 -9.5 0 -9 -9 1

@@ -7,11 +7,13 @@
 # trajectory makes it replan around it, and a way that leaves the local field (an opening
 # beyond map_margin) is found over the whole bounds.
 source "$(dirname "$0")/lib.sh"
+# The planner runs in real time here; its wall-clock search budget is off
+# (participant.search_time_budget_ms=0) so that no check depends on this machine's speed.
 SCENARIO="$(dirname "$0")/scenarios/low_ceiling.yaml"  # ceiling box [-1,1]^2 x [2.3,2.5]
 
 # Shutdown with the default transports (shared memory + UDP): SIGTERM ends the planner
 # with exit 0 and its shared-memory files go with it.
-"$BIN/autotrans-planner" --scenario "$SCENARIO" > "$WORK/planner_shm.log" 2>&1 &
+"$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 --scenario "$SCENARIO" > "$WORK/planner_shm.log" 2>&1 &
 planner=$!
 end=$((SECONDS + 20))
 while [ -z "$(dds_shm_files)" ] && [ $SECONDS -lt $end ]; do sleep 0.1; done
@@ -55,7 +57,7 @@ sleep 0.3
 # The payload's speed limit is lowered to 0.8 m/s so that the first trajectory lasts about
 # 15 s: the second goal then arrives mid-flight however slowly the machine runs.
 { cat "$SCENARIO"; printf 'limits:\n  v_max: 0.8\n'; } > "$WORK/slow_ceiling.yaml"
-"$BIN/autotrans-planner" --scenario "$WORK/slow_ceiling.yaml" --set participant.drift_threshold=1000 \
+"$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 --scenario "$WORK/slow_ceiling.yaml" --set participant.drift_threshold=1000 \
   > "$WORK/planner.log" 2>&1 &
 planner=$!
 sleep 1.5
@@ -170,7 +172,7 @@ sleep 0.3
   payload_position: {x: -8.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
 state_pub1=$!
 sleep 0.3
-"$BIN/autotrans-planner" "${planner1_args[@]}" --set participant.bounds.max.z=4 > "$WORK/planner1.log" 2>&1 &
+"$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 "${planner1_args[@]}" --set participant.bounds.max.z=4 > "$WORK/planner1.log" 2>&1 &
 planner1=$!
 check "map mode: the planner waits for a map" \
   wait_for_text "$WORK/status1.yaml" 'reason: "waiting for a map on uav1/map"' 20
@@ -223,7 +225,7 @@ echo_status2=$!
   payload_position: {x: -8.0, y: 0.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
 state_pub2=$!
 sleep 0.3
-"$BIN/autotrans-planner" --vehicle uav2 --set participant.drift_threshold=1000 --set participant.bounds.max.z=4 \
+"$BIN/autotrans-planner" --set participant.search_time_budget_ms=0 --vehicle uav2 --set participant.drift_threshold=1000 --set participant.bounds.max.z=4 \
   > "$WORK/planner2.log" 2>&1 &
 planner2=$!
 check "opening map published" "$BIN/planner_map_publisher" 1 -0.2 -10 0 0.2 5 4 --vehicle uav2
