@@ -61,17 +61,22 @@ sleep 0.3
 bridge=$!
 sleep 4
 check "real time: a late-joining reader gets a full map with the wall in it" \
-  "$BIN/mapper_map_reader" --duration 4 "${WALL[@]}" --log-level warn > "$WORK/late.reader" 2>&1 ||
+  "$BIN/mapper_map_reader" --duration 7 "${WALL[@]}" --log-level warn > "$WORK/late.reader" 2>&1 ||
   { cat "$WORK/late.reader"; false; }
 tail -4 "$WORK/late.reader"
-check "real time: the late reader's full map came within 2.5 s of its start" python3 - "$WORK/late.reader" <<'PY'
+# Counted, not timed (a slow machine, an ASan build, must not fail it): between two full
+# maps the mapper sends at most rate_hz x full_period_s = 20 increments, so the late
+# reader's first full map comes after the latched sample and at most 20 increments more:
+# at most 21 other samples. (On 2026-12-21 under
+# AddressSanitizer it came 3.2 s after the reader's start, after 1 other sample.)
+check "real time: the late reader's full map came after at most 21 other samples" python3 - "$WORK/late.reader" <<'PY'
 import re, sys
 lines = [l for l in open(sys.argv[1]) if l.startswith("version ")]
 full = [l for l in lines if " full on " in l and ": applied" in l]
 if not full: sys.exit("no full map applied")
-at = float(re.search(r"\(at ([0-9.]+) s\)", full[0]).group(1))
-print(f"first full map applied at {at:.3f} s, after {lines.index(full[0])} other samples")
-sys.exit(0 if at <= 2.5 else 1)
+at = re.search(r"\(at ([0-9.]+) s\)", full[0])  # the reader prints the time only when it has one
+print(f"first full map applied{f' at {float(at.group(1)):.3f} s' if at else ''}, after {lines.index(full[0])} other samples")
+sys.exit(0 if lines.index(full[0]) <= 21 else 1)
 PY
 wait $bridge || true
 kill -INT $mapper $motors 2>/dev/null || true
