@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace autotrans::planner {
@@ -35,7 +36,7 @@ const KinodynamicAstarParams& validated(const KinodynamicAstarParams& params) {
 // and the taut cable needs s cos(phi) >= tension_epsilon.
 void append_lean_inputs(const KinodynamicAstarParams& p, std::vector<Eigen::Vector3d>& inputs) {
   if (p.lean_input_azimuths <= 0) return;
-  const double g = p.gravity, pi = 3.14159265358979323846;
+  const double g = p.gravity, pi = std::numbers::pi;
   for (int step = 1; step <= p.lean_input_steps; ++step) {
     const double lean = p.lean_input_max_deg * pi / 180.0 * step / p.lean_input_steps;
     const double reach = p.a_max * p.a_max - g * g * std::sin(lean) * std::sin(lean);
