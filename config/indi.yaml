@@ -9,3 +9,18 @@ rate_gain:                 # K_omega, 1/s
   z: 20
 filter:
   cutoff_hz: 10.0          # Butterworth cut-off of gyro and rotor speeds, Hz
+pid:                       # mode plain: the baseline rate PID (rate_pid.hpp, ArduPilot's form);
+  roll_pitch:              # gains and the grid that chose them: docs/control.md
+    p: 30                  # K_p, 1/s
+    i: 150                 # K_i, 1/s^2
+    imax: 20               # integrator limit, rad/s^2
+    d: 0                   # K_d on the measured angular acceleration
+    ff: 0                  # K_ff on the commanded rate, 1/s
+  yaw:                     # low: the rotors' reaction torque (docs/control.md)
+    p: 5
+    i: 10
+    imax: 10
+    d: 0
+    ff: 0
+  gyro_cutoff_hz: 40.0     # second-order low-pass on the gyro, Hz
+  derivative_cutoff_hz: 20.0  # first-order low-pass on the measured angular acceleration, Hz

@@ -41,10 +41,9 @@ rotor_telemetry:              # bi-directional DShot-like
   rate_hz: 500
   noise_rpm: 30
   delay_s: 0.002
-mocap:                        # the `state` topic: motion capture of quadrotor and payload
+mocap:                        # the `mocap` topic: quadrotor pose and payload position
   rate_hz: 200
   position_noise: 0.0005      # m
-  velocity_noise: 0.01        # m/s
   attitude_noise_deg: 0.2
   latency_s: 0.004
 depth:                        # depth camera on the quadrotor (about a RealSense D435, reduced resolution)

@@ -3,7 +3,9 @@
 // it (docs/lockstep.md); in real time it steps on the wall clock and waits for
 // nobody. It reads `motor_command` (the last valid one is kept: a sample with
 // non-finite values is dropped and counted by the runtime) and publishes
-// `ground_truth`, `state`, `imu`, `cable_imu`, `rotor_speeds`, `depth_points` and `clock`.
+// raw sensors only: `mocap`, `imu`, `cable_imu`, `rotor_speeds` and `depth_points`
+// (the state estimator turns them into `state`), the exact `ground_truth` (for logs
+// and benchmarks, never the control stack) and `clock`.
 //
 //   autotrans-sim-bridge --scenario FILE [--duration S] [--lockstep --participants uav0/indi,...]
 //                        [--set key=value ...] [--log truth.csv] [runtime flags]
@@ -105,7 +107,7 @@ int run(std::vector<std::string> args) {
 
   runtime::Node node(node_options);
   auto truth_pub = node.publisher<msg::VehicleState>(node.ns("ground_truth"), QosProfile::Sensor);
-  auto state_pub = node.publisher<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto mocap_pub = node.publisher<msg::MotionCapture>(node.ns("mocap"), QosProfile::Sensor);
   auto imu_pub = node.publisher<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
   auto cable_imu_pub = node.publisher<msg::ImuSample>(node.ns("cable_imu"), QosProfile::Sensor);
   auto rotor_pub = node.publisher<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
@@ -174,9 +176,9 @@ int run(std::vector<std::string> args) {
       auto m = bridge::to_msg(*out.rotor_speeds, t);
       rotor_pub->publish(m);
     }
-    if (out.state) {
-      auto m = bridge::to_msg(*out.state);
-      state_pub->publish(m);
+    if (out.mocap) {
+      auto m = bridge::to_msg(*out.mocap);
+      mocap_pub->publish(m);
     }
     if (k % depth_every == 0) {
       const auto& s = simulator.physics().state();

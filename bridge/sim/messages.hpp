@@ -27,6 +27,16 @@ inline msg::VehicleState to_msg(const sim::StateEstimate& e) {
   return m;
 }
 
+inline msg::MotionCapture to_msg(const sim::MocapReading& r) {
+  msg::MotionCapture m;
+  m.header().stamp_ns(to_ns(r.stamp));
+  m.header().frame_id("world");
+  m.quad_position(to_msg(r.quad_position));
+  m.quad_attitude(runtime::quaternion(r.quad_attitude.w(), r.quad_attitude.x(), r.quad_attitude.y(), r.quad_attitude.z()));
+  m.payload_position(to_msg(r.payload_position));
+  return m;
+}
+
 inline msg::ImuSample to_msg(const sim::ImuReading& r, double stamp, const char* frame) {
   msg::ImuSample m;
   m.header().stamp_ns(to_ns(stamp));

@@ -22,6 +22,7 @@ add_executable(autotrans
   mission_observer.cpp
   report_command.cpp
   flight_report.cpp
+  plot_series.cpp
   flight_video.cpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_include_directories(autotrans SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

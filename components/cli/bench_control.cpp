@@ -1,18 +1,23 @@
 // `autotrans bench control`: the control ablation of AutoTrans (Table II) through the
-// full DDS stack. For every condition x controller it starts, as separate processes,
-// autotrans-estimator (controllers with force), autotrans-nmpc, autotrans-indi
-// (mode indi or plain) and autotrans-sim-bridge (lockstep clock master, ground truth
-// logged every step), publishes the figure-eight (control_reference/figure_eight.hpp)
-// on <vehicle>/trajectory to start after `--hover` seconds, and afterwards compares
-// the logged ground truth with the reference over the figure-eight: quadrotor and
-// payload position error |x - x_ref| (reference from the flatness map), RMSE and MAX
-// in cm. Prints the table in the paper's layout and writes results.csv, results.md
-// and, for the +200 g condition, weight200.png (reference vs flown payload path and
-// payload error over time for each controller).
+// full DDS stack. For every condition x controller x seed it starts, as separate
+// processes, autotrans-state-estimator (the state from motion capture and the IMUs),
+// autotrans-estimator (controllers with force), autotrans-nmpc,
+// autotrans-indi (mode indi, or plain: the baseline rate PID) and autotrans-sim-bridge
+// (lockstep clock master, simulator seed = the run's seed, ground truth logged),
+// publishes the figure-eight (control_reference/figure_eight.hpp) on <vehicle>/trajectory
+// to start after `--hover` seconds, and afterwards compares the logged ground truth
+// with the reference: quadrotor and payload position error |x - x_ref| (reference from
+// the flatness map), RMSE and MAX in cm, over two windows: the whole figure-eight with
+// its ramps in and out, and its full-speed part only (ramps left out). Prints and
+// writes the tables in the paper's layout (mean over seeds, with the spread),
+// results.csv (every run), and the paper's two figures: weight200.png (XY and Z
+// tracking errors of both bodies with +200 g, NMPC against NMPC w Force & INDI) and
+// hook50.png (the estimated external force when 50 g is hooked on in flight).
 //
-//   autotrans bench control [--conditions a,b,..] [--controllers a,b,..] [--out DIR]
-//                           [--hover S] [--laps N] [--set [sim.|nmpc.|indi.|estimator.]key=value ...]
-// conditions: speed1.5 speed2.5 speed4.0 speed5.9 weight50 weight200 wind4.5 wind9
+//   autotrans bench control [--conditions a,b,..] [--controllers a,b,..] [--seeds 1,2,3]
+//                           [--out DIR] [--hover S] [--laps N]
+//                           [--set [sim.|nmpc.|indi.|estimator.|state_estimator.]key=value ...]
+// conditions: speed1.5 speed2.5 speed4.0 speed5.9 weight50 weight200 wind4.5 wind9 hook50
 // controllers: nmpc indi force force_indi.  --set without a prefix goes to the simulator.
 #include <signal.h>
 #include <sys/wait.h>
@@ -25,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -39,6 +45,7 @@
 #include "autotrans/vehicle/vehicle.hpp"
 #include "commands.hpp"
 #include "options.hpp"
+#include "plot_series.hpp"
 
 namespace autotrans::cli {
 
@@ -60,8 +67,12 @@ const std::vector<Condition>& all_conditions() {
       {"speed5.9", "None", 5.9, 9.0, {}},
       {"weight50", "Weight +50g", 4.0, 5.7, {"added_mass=0.05"}},
       {"weight200", "Weight +200g", 4.0, 5.7, {"added_mass=0.2"}},
-      {"wind4.5", "Wind 4.5m/s", 4.0, 5.7, {"wind.mean_x=4.5"}},
-      {"wind9", "Wind 9m/s", 4.0, 5.7, {"wind.mean_x=9"}},
+      // A fan's jet (docs/simulator.md, "Fan wind"): 15 % turbulence, 1 m length scale.
+      {"wind4.5", "Wind 4.5m/s", 4.0, 5.7, {"wind.mean_x=4.5", "wind.gust_sigma=0.675", "wind.gust_length=1.0"}},
+      {"wind9", "Wind 9m/s", 4.0, 5.7, {"wind.mean_x=9", "wind.gust_sigma=1.35", "wind.gust_length=1.0"}},
+      // Not a Table II row: the paper's force-estimation figure, 50 g hooked on 5 s into
+      // the slowest figure-eight (after the default 3 s hover).
+      {"hook50", "Hook +50g in flight", 1.5, 2.1, {"added_mass=0.05", "added_mass_time=8"}},
   };
   return conditions;
 }
@@ -155,11 +166,28 @@ struct Sample {
   Eigen::Vector3d quad_ref = Eigen::Vector3d::Zero(), payload_ref = Eigen::Vector3d::Zero();
 };
 
+// The estimator's output as the bench heard it (sim time).
+struct ForceSample {
+  double t = 0;
+  Eigen::Vector3d quad = Eigen::Vector3d::Zero(), payload = Eigen::Vector3d::Zero();
+};
+
+// RMSE and MAX of the position errors over one window, cm.
+struct Errors {
+  double quad_rmse = 0, quad_max = 0, payload_rmse = 0, payload_max = 0;
+};
+
+// The two error windows: the whole figure-eight (ramps in) and its full-speed part.
+enum Window { kWithRamps = 0, kFullSpeed = 1 };
+constexpr const char* kWindowNames[] = {"with ramps", "full speed"};
+
 struct RunResult {
   bool ok = false;
   std::string failure;
-  double quad_rmse = 0, quad_max = 0, payload_rmse = 0, payload_max = 0;  // cm
+  Errors errors[2];  // by Window
   std::vector<Sample> samples;
+  std::vector<ForceSample> forces;
+  double hook_time = -1;  // s of sim time the weight was hooked on (hook50)
 };
 
 // The bridge's ground-truth log (sim/truth_log.hpp), positions only.
@@ -187,13 +215,14 @@ std::string write_scenario(const std::string& dir, const Eigen::Vector3d& centre
 struct BenchOptions {
   std::string out = "bench_control";
   double hover = 3.0, laps = 1.0;
-  std::map<std::string, std::vector<std::string>> sets;  // by process: sim, nmpc, indi, estimator
+  std::vector<int> seeds{1, 2, 3};
+  std::map<std::string, std::vector<std::string>> sets;  // by process: sim, nmpc, indi, estimator, state_estimator
 };
 
-RunResult run_one(const Condition& condition, const Controller& controller, const BenchOptions& options,
+RunResult run_one(const Condition& condition, const Controller& controller, int seed, const BenchOptions& options,
                   const std::string& bin) {
   RunResult result;
-  const std::string dir = options.out + "/" + condition.id + "_" + controller.id;
+  const std::string dir = options.out + "/" + condition.id + "_" + controller.id + "_s" + std::to_string(seed);
   std::system(("mkdir -p '" + dir + "'").c_str());
   control_reference::FigureEightParams eight_params;
   eight_params.max_speed = condition.v_max;
@@ -213,11 +242,21 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
     argv.insert(argv.end(), common.begin(), common.end());
     return argv;
   };
+  // Declared before the node, so it outlives the subscription on every return path.
+  std::mutex forces_mutex;
+  std::vector<ForceSample> forces;
   runtime::NodeOptions node_options;
   node_options.name = "bench_control";
   node_options.log_level = "warn";
   runtime::Node node(node_options);
   auto trajectory_pub = node.publisher<msg::Trajectory>(node.ns("trajectory"), runtime::QosProfile::Latched);
+  auto forces_sub = node.subscribe<msg::ExternalForces>(
+      node.ns("external_forces"), runtime::QosProfile::Sensor, [&](const msg::ExternalForces& f) {
+        const std::lock_guard<std::mutex> lock(forces_mutex);
+        forces.push_back({static_cast<double>(f.header().stamp_ns()) * 1e-9,
+                                 {f.force_quad().x(), f.force_quad().y(), f.force_quad().z()},
+                                 {f.force_payload().x(), f.force_payload().y(), f.force_payload().z()}});
+      });
   planner::TrajectoryFile reference;
   reference.backend = "figure_eight";
   reference.trajectory = trajectory;
@@ -227,7 +266,10 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
   trajectory_pub->publish(message);
 
   std::vector<std::unique_ptr<Process>> participants;
-  std::string names = "uav0/nmpc,uav0/indi";
+  std::string names = "uav0/state_estimator,uav0/nmpc,uav0/indi";
+  participants.push_back(std::make_unique<Process>(
+      "state_estimator", with_sets({bin + "/autotrans-state-estimator"}, "state_estimator", {}),
+      dir + "/state_estimator.log"));
   if (controller.force) {
     participants.push_back(std::make_unique<Process>(
         "estimator", with_sets({bin + "/autotrans-estimator"}, "estimator", {}), dir + "/estimator.log"));
@@ -250,11 +292,14 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
                                        "--log", dir + "/truth.csv", "--ground-truth-rate", "100",
                                        "--log-level", "warn"};
   std::vector<std::string> sim_sets = condition.sim_sets;
+  sim_sets.push_back("seed=" + std::to_string(seed));
   for (const auto& s : options.sets.count("sim") ? options.sets.at("sim") : std::vector<std::string>{})
     sim_sets.push_back(s);
   for (const auto& s : sim_sets) bridge_argv.insert(bridge_argv.end(), {"--set", s});
   Process bridge("sim", bridge_argv, dir + "/sim.log");
   const int bridge_status = bridge.wait();
+  forces_sub->close();
+  result.forces = std::move(forces);
   std::string participant_failures;
   for (auto& p : participants) {
     const int status = p->stop(10.0);
@@ -269,10 +314,12 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
     result.failure = participant_failures;
     return result;
   }
-  // Errors over the figure-eight: trajectory time 0 .. duration.
+  // Errors over the figure-eight, trajectory time tau in [0, T] (with ramps) and in
+  // [T_r, T - T_r] (full speed, ramps left out).
   const control_reference::ReferenceSampler sampler(
       control_config::model_of(vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml")));
-  double quad_sum = 0, payload_sum = 0;
+  double quad_sum[2] = {0, 0}, payload_sum[2] = {0, 0};
+  int count[2] = {0, 0};
   for (Sample s : read_truth(dir + "/truth.csv")) {
     const double tau = s.t - options.hover;
     if (tau < 0 || tau > eight.duration()) continue;
@@ -280,70 +327,122 @@ RunResult run_one(const Condition& condition, const Controller& controller, cons
     s.quad_ref = ref.state.segment<3>(nmpc::index::kQuadPosition);
     s.payload_ref = ref.state.segment<3>(nmpc::index::kPayloadPosition);
     const double eq = 100 * (s.quad - s.quad_ref).norm(), el = 100 * (s.payload - s.payload_ref).norm();
-    quad_sum += eq * eq;
-    payload_sum += el * el;
-    result.quad_max = std::max(result.quad_max, eq);
-    result.payload_max = std::max(result.payload_max, el);
+    const bool full_speed = tau >= eight.ramp_time() && tau <= eight.duration() - eight.ramp_time();
+    for (int w : {kWithRamps, kFullSpeed}) {
+      if (w == kFullSpeed && !full_speed) continue;
+      quad_sum[w] += eq * eq;
+      payload_sum[w] += el * el;
+      ++count[w];
+      result.errors[w].quad_max = std::max(result.errors[w].quad_max, eq);
+      result.errors[w].payload_max = std::max(result.errors[w].payload_max, el);
+    }
     result.samples.push_back(s);
   }
-  if (result.samples.empty()) {
+  if (count[kFullSpeed] == 0) {
     result.failure = "no ground truth over the figure-eight";
     return result;
   }
-  const double n = static_cast<double>(result.samples.size());
-  result.quad_rmse = std::sqrt(quad_sum / n);
-  result.payload_rmse = std::sqrt(payload_sum / n);
+  for (int w : {kWithRamps, kFullSpeed}) {
+    result.errors[w].quad_rmse = std::sqrt(quad_sum[w] / count[w]);
+    result.errors[w].payload_rmse = std::sqrt(payload_sum[w] / count[w]);
+  }
+  for (const std::string& set : sim_sets)
+    if (set.rfind("added_mass_time=", 0) == 0) result.hook_time = std::stod(set.substr(16));
   result.ok = true;
   return result;
 }
 
-std::string cell(const RunResult* r, bool quad) {
-  if (!r) return "-";
-  if (!r->ok) return "fail";
+// Mean and sample standard deviation over the seeds of one condition x controller.
+struct Spread {
+  double mean = 0, sd = 0;
+};
+
+Spread spread(const std::vector<double>& values) {
+  Spread out;
+  for (double v : values) out.mean += v / static_cast<double>(values.size());
+  if (values.size() > 1) {
+    double sum = 0;
+    for (double v : values) sum += (v - out.mean) * (v - out.mean);
+    out.sd = std::sqrt(sum / static_cast<double>(values.size() - 1));
+  }
+  return out;
+}
+
+// "RMSE/MAX +-sd(RMSE)" over the runs (cm), "fail k/n" when any run failed, "-" when none.
+std::string cell(const std::vector<const RunResult*>& runs, Window window, bool quad) {
+  if (runs.empty()) return "-";
+  std::vector<double> rmse, max;
+  for (const RunResult* r : runs) {
+    if (!r->ok) continue;
+    const Errors& e = r->errors[window];
+    rmse.push_back(quad ? e.quad_rmse : e.payload_rmse);
+    max.push_back(quad ? e.quad_max : e.payload_max);
+  }
   char text[64];
-  std::snprintf(text, sizeof text, "%.1f/%.1f", quad ? r->quad_rmse : r->payload_rmse,
-                quad ? r->quad_max : r->payload_max);
+  if (rmse.size() < runs.size()) {
+    std::snprintf(text, sizeof text, "fail %zu/%zu", runs.size() - rmse.size(), runs.size());
+    return text;
+  }
+  const Spread r = spread(rmse), m = spread(max);
+  if (runs.size() > 1)
+    std::snprintf(text, sizeof text, "%.1f/%.1f ±%.1f", r.mean, m.mean, r.sd);
+  else
+    std::snprintf(text, sizeof text, "%.1f/%.1f", r.mean, m.mean);
   return text;
 }
 
-// weight200.png: payload path (x-y) and payload error over time per controller.
-void plot(const std::string& path, const std::vector<std::pair<std::string, const RunResult*>>& runs) {
-  const int width = 1200, height = 1000, margin = 60;
-  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Scalar colors[] = {{200, 0, 0}, {0, 150, 0}, {0, 0, 220}, {180, 0, 180}};
-  double extent = 0.1, t0 = 1e9, t1 = -1e9, e_max = 1.0;
-  for (const auto& [label, r] : runs)
-    for (const auto& s : r->samples) {
-      extent = std::max({extent, std::abs(s.payload_ref.x()), std::abs(s.payload_ref.y()), std::abs(s.payload.x()),
-                         std::abs(s.payload.y())});
-      t0 = std::min(t0, s.t), t1 = std::max(t1, s.t);
-      e_max = std::max(e_max, 100 * (s.payload - s.payload_ref).norm());
-    }
-  const int top_h = 560;
-  auto xy = [&](const Eigen::Vector3d& p) {
-    const double scale = (std::min(width, top_h) - 2 * margin) / (2 * extent * 1.05);
-    return cv::Point(static_cast<int>(width / 2 + scale * p.x()), static_cast<int>(top_h / 2 - scale * p.y()));
-  };
-  auto te = [&](double t, double e) {
-    return cv::Point(static_cast<int>(margin + (width - 2 * margin) * (t - t0) / std::max(1e-9, t1 - t0)),
-                     static_cast<int>(height - margin - (height - top_h - 2 * margin) * e / e_max));
-  };
-  cv::putText(image, "payload path x-y (black: reference), +200 g", {margin, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.7, {0, 0, 0});
-  cv::rectangle(image, te(t0, 0), te(t1, e_max), {0, 0, 0});
-  char axis[96];
-  std::snprintf(axis, sizeof axis, "payload error |x_L - x_L,ref| over time, 0..%.1f cm, %.1f..%.1f s", e_max, t0, t1);
-  cv::putText(image, axis, {margin, top_h + 30}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0});
+const cv::Scalar kControllerColours[] = {{200, 0, 0}, {0, 150, 0}, {0, 0, 220}, {180, 0, 180}};
+
+// weight200.png, the paper's tracking figure with +200 g: the quadrotor's error in the
+// X-Y plane, and the payload's and the quadrotor's error along Z, over time, one curve
+// per controller (one seed).
+void plot_tracking(const std::string& path, const std::vector<std::pair<std::string, const RunResult*>>& runs) {
+  const int width = 1200, panel = 300;
+  cv::Mat image(3 * panel, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<Curve> xy, payload_z, quad_z;
+  double t0 = 1e18, t1 = -1e18;
   for (size_t c = 0; c < runs.size(); ++c) {
-    const auto& samples = runs[c].second->samples;
-    for (size_t i = 1; i < samples.size(); ++i) {
-      if (c == 0) cv::line(image, xy(samples[i - 1].payload_ref), xy(samples[i].payload_ref), {0, 0, 0}, 2);
-      cv::line(image, xy(samples[i - 1].payload), xy(samples[i].payload), colors[c % 4], 1, cv::LINE_AA);
-      cv::line(image, te(samples[i - 1].t, 100 * (samples[i - 1].payload - samples[i - 1].payload_ref).norm()),
-               te(samples[i].t, 100 * (samples[i].payload - samples[i].payload_ref).norm()), colors[c % 4], 1,
-               cv::LINE_AA);
+    const cv::Scalar colour = kControllerColours[c % 4];
+    Curve a{runs[c].first, colour, {}}, b = a, d = a;
+    for (const Sample& s : runs[c].second->samples) {
+      a.points.emplace_back(s.t, 100 * (s.quad - s.quad_ref).head<2>().norm());
+      b.points.emplace_back(s.t, 100 * (s.payload.z() - s.payload_ref.z()));
+      d.points.emplace_back(s.t, 100 * (s.quad.z() - s.quad_ref.z()));
+      t0 = std::min(t0, s.t), t1 = std::max(t1, s.t);
     }
-    cv::putText(image, runs[c].first, {width - 260, 60 + 25 * static_cast<int>(c)}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
-                colors[c % 4], 2);
+    xy.push_back(a), payload_z.push_back(b), quad_z.push_back(d);
+  }
+  draw_series(image, {0, 0, width, panel}, "(a) quadrotor error in the X-Y plane, +200 g, over sim time [s]", "cm", xy,
+              t0, t1);
+  draw_series(image, {0, panel, width, panel}, "(b) payload error along Z (flown - reference)", "cm", payload_z, t0, t1);
+  draw_series(image, {0, 2 * panel, width, panel}, "(c) quadrotor error along Z (flown - reference)", "cm", quad_z, t0,
+              t1);
+  cv::imwrite(path, image);
+}
+
+// hook50.png, the paper's force-estimation figure: the estimated external force on the
+// quadrotor f_Q (x, y, z) and the added weight -m g as truth, over time, one panel
+// per controller with force estimation. The weight hangs on the payload; the
+// estimator's payload force is orthogonal to the cable, so the weight appears in f_Q.
+void plot_hook(const std::string& path, const std::vector<std::pair<std::string, const RunResult*>>& runs,
+               double added_mass, double gravity) {
+  const int width = 1200, panel = 320;
+  cv::Mat image(static_cast<int>(runs.size()) * panel, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (size_t c = 0; c < runs.size(); ++c) {
+    const RunResult& r = *runs[c].second;
+    if (r.forces.empty()) continue;
+    Curve x{"f_Q x", {200, 0, 0}, {}}, y{"f_Q y", {0, 150, 0}, {}}, z{"f_Q z", {0, 0, 220}, {}};
+    Curve truth{"added weight (truth, z)", {0, 0, 0}, {}};
+    const double t0 = r.forces.front().t, t1 = r.forces.back().t;
+    for (const ForceSample& f : r.forces) {
+      x.points.emplace_back(f.t, f.quad.x());
+      y.points.emplace_back(f.t, f.quad.y());
+      z.points.emplace_back(f.t, f.quad.z());
+    }
+    truth.points = {{t0, 0.0}, {r.hook_time, 0.0}, {r.hook_time, -added_mass * gravity}, {t1, -added_mass * gravity}};
+    draw_series(image, {0, static_cast<int>(c) * panel, width, panel},
+                runs[c].first + ": estimated external force on the quadrotor, 50 g hooked on in flight, over sim time [s]",
+                "N", {x, y, z, truth}, t0, t1);
   }
   cv::imwrite(path, image);
 }
@@ -352,12 +451,14 @@ void plot(const std::string& path, const std::vector<std::pair<std::string, cons
 
 constexpr const char* kControlUsage = R"(usage: autotrans bench control [options]   (run inside tests/isolated.sh or on a quiet domain)
   --conditions LIST    comma-separated: speed1.5,speed2.5,speed4.0,speed5.9,weight50,weight200,wind4.5,wind9
-                       (default all: the rows of the paper's Table II)
+                       (the rows of the paper's Table II) and hook50 (50 g hooked on in flight:
+                       the force-estimation figure); default all
   --controllers LIST   comma-separated: nmpc,indi,force,force_indi (default all four)
-  --out DIR            results.csv, results.md and weight200.png (default bench_control)
+  --seeds LIST         simulator seeds, every row runs on each (default 1,2,3)
+  --out DIR            results.csv, results.md, weight200.png, hook50.png (default bench_control)
   --hover S            hover before the figure-eight, s (default 3)
   --laps N             laps of the figure-eight (default 1)
-  --set [sim.|nmpc.|indi.|estimator.]key=value
+  --set [sim.|nmpc.|indi.|estimator.|state_estimator.]key=value
                        override a simulator or controller parameter (no prefix: simulator)
 )";
 
@@ -370,11 +471,21 @@ int bench_control(std::vector<std::string> args) {
   const auto conditions = select(all_conditions(), take_option(args, "--conditions"), "--conditions");
   const auto controllers = select(all_controllers(), take_option(args, "--controllers"), "--controllers");
   if (auto out = take_option(args, "--out"); !out.empty()) options.out = out;
+  if (auto list = take_option(args, "--seeds"); !list.empty()) {
+    options.seeds.clear();
+    std::stringstream stream(list);
+    for (std::string item; std::getline(stream, item, ',');) {
+      char* end = nullptr;
+      const long seed = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || seed < 1) throw ConfigError("", 0, "--seeds", "'" + item + "' is not a seed >= 1");
+      options.seeds.push_back(static_cast<int>(seed));
+    }
+  }
   options.hover = take_number(args, "--hover", 3.0);
   options.laps = take_number(args, "--laps", 1.0);
   for (const auto& s : take_all(args, "--set")) {
     std::string who = "sim", assignment = s;
-    for (const char* prefix : {"sim.", "nmpc.", "indi.", "estimator."})
+    for (const char* prefix : {"sim.", "nmpc.", "indi.", "estimator.", "state_estimator."})
       if (s.rfind(prefix, 0) == 0) who = std::string(prefix, std::strlen(prefix) - 1), assignment = s.substr(std::strlen(prefix));
     options.sets[who].push_back(assignment);
   }
@@ -382,66 +493,106 @@ int bench_control(std::vector<std::string> args) {
   std::filesystem::create_directories(options.out);
   const std::string bin = executable_dir();
 
-  std::map<std::string, RunResult> results;  // condition/controller
+  std::map<std::string, std::vector<RunResult>> results;  // condition/controller, by seed
   for (const auto& condition : conditions)
-    for (const auto& controller : controllers) {
-      const auto start = std::chrono::steady_clock::now();
-      RunResult r = run_one(condition, controller, options, bin);
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (r.ok)
-        std::printf("%-10s %-11s quadrotor %5.1f/%5.1f cm  payload %5.1f/%5.1f cm  (%.0f s wall)\n", condition.id.c_str(),
-                    controller.id.c_str(), r.quad_rmse, r.quad_max, r.payload_rmse, r.payload_max, wall);
-      else
-        std::printf("%-10s %-11s FAILED: %s\n", condition.id.c_str(), controller.id.c_str(), r.failure.c_str());
-      std::fflush(stdout);
-      results[condition.id + "/" + controller.id] = std::move(r);
-    }
+    for (const auto& controller : controllers)
+      for (int seed : options.seeds) {
+        const auto start = std::chrono::steady_clock::now();
+        RunResult r = run_one(condition, controller, seed, options, bin);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (r.ok) {
+          const Errors& e = r.errors[kWithRamps];
+          std::printf("%-10s %-11s seed %d  quadrotor %5.1f/%5.1f cm  payload %5.1f/%5.1f cm  (%.0f s wall)\n",
+                      condition.id.c_str(), controller.id.c_str(), seed, e.quad_rmse, e.quad_max, e.payload_rmse,
+                      e.payload_max, wall);
+        } else {
+          std::printf("%-10s %-11s seed %d  FAILED: %s\n", condition.id.c_str(), controller.id.c_str(), seed,
+                      r.failure.c_str());
+        }
+        std::fflush(stdout);
+        results[condition.id + "/" + controller.id].push_back(std::move(r));
+      }
 
-  auto find = [&](const std::string& c, const std::string& k) -> const RunResult* {
-    auto it = results.find(c + "/" + k);
-    return it == results.end() ? nullptr : &it->second;
+  auto runs_of = [&](const std::string& c, const std::string& k) {
+    std::vector<const RunResult*> runs;
+    if (auto it = results.find(c + "/" + k); it != results.end())
+      for (const RunResult& r : it->second) runs.push_back(&r);
+    return runs;
   };
   std::ofstream csv(options.out + "/results.csv"), md(options.out + "/results.md");
-  csv << "condition,v_max,a_max,controller,ok,quad_rmse_cm,quad_max_cm,payload_rmse_cm,payload_max_cm,failure\n";
-  md << "| v_max [m/s] | a_max [m/s^2] | condition |";
-  std::printf("\n%-5s %-5s %-13s |", "v_max", "a_max", "condition");
-  for (const char* part : {"quadrotor", "payload"})
-    for (const auto& k : all_controllers()) {
-      md << " " << part << " " << k.label << " |";
-      std::printf(" %-14s", (std::string(part).substr(0, 4) + " " + k.id).c_str());
+  csv << "condition,v_max,a_max,controller,seed,window,ok,quad_rmse_cm,quad_max_cm,payload_rmse_cm,payload_max_cm,"
+         "failure\n";
+  for (const auto& condition : conditions)
+    for (const auto& k : controllers) {
+      const std::vector<const RunResult*> runs = runs_of(condition.id, k.id);
+      for (size_t i = 0; i < runs.size(); ++i)
+        for (int w : {kWithRamps, kFullSpeed}) {
+          const Errors& e = runs[i]->errors[w];
+          csv << condition.id << "," << condition.v_max << "," << condition.a_max << "," << k.id << ","
+              << options.seeds[i] << "," << kWindowNames[w] << "," << (runs[i]->ok ? 1 : 0) << "," << e.quad_rmse << ","
+              << e.quad_max << "," << e.payload_rmse << "," << e.payload_max << ",\"" << runs[i]->failure << "\"\n";
+        }
     }
-  md << "\n|---|---|---|";
-  for (int i = 0; i < 8; ++i) md << "---|";
-  md << "\n";
-  std::printf("\n");
-  for (const auto& condition : conditions) {
-    char speeds[64];
-    std::snprintf(speeds, sizeof speeds, "| %.1f | %.1f | ", condition.v_max, condition.a_max);
-    md << speeds << condition.label << " |";
-    std::printf("%-5.1f %-5.1f %-13s |", condition.v_max, condition.a_max, condition.label.c_str());
-    for (bool quad : {true, false})
+  char seeds_text[128] = "";
+  for (size_t i = 0; i < options.seeds.size(); ++i)
+    std::snprintf(seeds_text + std::strlen(seeds_text), sizeof seeds_text - std::strlen(seeds_text), "%s%d",
+                  i ? "," : "", options.seeds[i]);
+  for (int w : {kWithRamps, kFullSpeed}) {
+    md << "\n**Window: " << kWindowNames[w]
+       << (w == kWithRamps ? "** (the whole figure-eight, ramps in and out)"
+                           : "** (the full-speed laps only, ramps left out)")
+       << ". RMSE/MAX in cm, mean over seeds " << seeds_text << ", ± the standard deviation of the RMSE.\n\n";
+    md << "| v_max [m/s] | a_max [m/s^2] | condition |";
+    std::printf("\nwindow: %s; RMSE/MAX cm, mean over seeds %s, +- sd of RMSE\n%-5s %-5s %-19s |", kWindowNames[w],
+                seeds_text, "v_max", "a_max", "condition");
+    for (const char* part : {"quadrotor", "payload"})
       for (const auto& k : all_controllers()) {
-        const std::string text = cell(find(condition.id, k.id), quad);
-        md << " " << text << " |";
-        std::printf(" %-14s", text.c_str());
+        md << " " << part << " " << k.label << " |";
+        std::printf(" %-17s", (std::string(part).substr(0, 4) + " " + k.id).c_str());
       }
+    md << "\n|---|---|---|";
+    for (int i = 0; i < 8; ++i) md << "---|";
     md << "\n";
     std::printf("\n");
-    for (const auto& k : controllers) {
-      const RunResult* r = find(condition.id, k.id);
-      csv << condition.id << "," << condition.v_max << "," << condition.a_max << "," << k.id << "," << (r->ok ? 1 : 0)
-          << "," << r->quad_rmse << "," << r->quad_max << "," << r->payload_rmse << "," << r->payload_max << ",\""
-          << r->failure << "\"\n";
+    for (const auto& condition : conditions) {
+      char speeds[64];
+      std::snprintf(speeds, sizeof speeds, "| %.1f | %.1f | ", condition.v_max, condition.a_max);
+      md << speeds << condition.label << " |";
+      std::printf("%-5.1f %-5.1f %-19s |", condition.v_max, condition.a_max, condition.label.c_str());
+      for (bool quad : {true, false})
+        for (const auto& k : all_controllers()) {
+          const std::string text = cell(runs_of(condition.id, k.id), static_cast<Window>(w), quad);
+          md << " " << text << " |";
+          std::printf(" %-17s", text.c_str());
+        }
+      md << "\n";
+      std::printf("\n");
     }
   }
-  std::vector<std::pair<std::string, const RunResult*>> weight_runs;
-  for (const auto& k : controllers)
-    if (const RunResult* r = find("weight200", k.id); r && r->ok) weight_runs.emplace_back(k.label, r);
-  if (!weight_runs.empty()) plot(options.out + "/weight200.png", weight_runs);
-  std::printf("\nwrote %s/results.csv, results.md%s\n", options.out.c_str(),
-              weight_runs.empty() ? "" : ", weight200.png");
+  // The paper's figures, from the first seed.
+  std::vector<std::string> written{"results.csv", "results.md"};
+  std::vector<std::pair<std::string, const RunResult*>> weight_runs, hook_runs;
+  for (const auto& k : controllers) {
+    const auto weight = runs_of("weight200", k.id), hook = runs_of("hook50", k.id);
+    if (!weight.empty() && weight.front()->ok && (k.id == "nmpc" || k.id == "force_indi"))
+      weight_runs.emplace_back(k.label, weight.front());
+    if (!hook.empty() && hook.front()->ok && k.force) hook_runs.emplace_back(k.label, hook.front());
+  }
+  if (!weight_runs.empty()) {
+    plot_tracking(options.out + "/weight200.png", weight_runs);
+    written.push_back("weight200.png");
+  }
+  if (!hook_runs.empty()) {
+    const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
+    plot_hook(options.out + "/hook50.png", hook_runs, 0.05, vehicle.gravity);
+    written.push_back("hook50.png");
+  }
+  std::printf("\nwrote");
+  for (const auto& file : written) std::printf(" %s/%s", options.out.c_str(), file.c_str());
+  std::printf("\n");
   bool all_ok = true;
-  for (const auto& [key, r] : results) all_ok = all_ok && r.ok;
+  for (const auto& [key, runs] : results)
+    for (const RunResult& r : runs) all_ok = all_ok && r.ok;
   return all_ok ? 0 : 1;
 }
 

@@ -14,7 +14,9 @@ namespace {
 
 constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
 
-  topic list [--contract] [--markdown] [--wait S]   topics seen on the domain (or the contract's)
+  topic list [--contract] [--markdown] [--endpoints] [--wait S]
+                                    topics seen on the domain (or the contract's); --endpoints
+                                    names each topic's writing and reading participants
   topic echo TOPIC [-n N]                           print samples as YAML
   topic hz TOPIC [--window N] [--duration S]        measure a topic's rate
   topic pub TOPIC YAML|@FILE [--rate HZ] [--count N] publish samples given as YAML

@@ -79,7 +79,7 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
   const std::string scenario = fs::absolute(mission.scenario_path).string();
   std::vector<std::string> clock{"--clock", "sim"};
   if (mission.lockstep) clock.push_back("--lockstep");
-  std::vector<std::string> members{"planner", "estimator", "nmpc", "indi", "mission"};
+  std::vector<std::string> members{"planner", "state_estimator", "estimator", "nmpc", "indi", "mission"};
   if (mission.map == MapKnowledge::Unknown) members.insert(members.begin(), "mapper");
   std::string names;
   for (const auto& m : members) names += (names.empty() ? "" : ",") + options.vehicle + "/" + m;
@@ -112,6 +112,7 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
     entries.push_back({"mapper", "autotrans-mapper", with_clock({})});
   }
   entries.push_back({"planner", "autotrans-planner", with_clock(planner)});
+  entries.push_back({"state_estimator", "autotrans-state-estimator", with_clock({})});
   entries.push_back({"estimator", "autotrans-estimator", with_clock({})});
   entries.push_back({"nmpc", "autotrans-nmpc", with_clock({})});
   entries.push_back({"indi", "autotrans-indi", with_clock({"--set", "mode=indi"})});
@@ -336,8 +337,8 @@ int mission_command(std::vector<std::string> args) {
   const std::string config_dir = runtime::config_dir();
   // Nothing starts unless the whole mission is right.
   const Mission mission = read_mission_file(rest[0], config_dir);
-  for (const char* exec : {"autotrans-sim-bridge", "autotrans-planner", "autotrans-estimator", "autotrans-nmpc",
-                           "autotrans-indi", "autotrans-mapper"}) {
+  for (const char* exec : {"autotrans-sim-bridge", "autotrans-planner", "autotrans-state-estimator",
+                           "autotrans-estimator", "autotrans-nmpc", "autotrans-indi", "autotrans-mapper"}) {
     if (std::string(exec) == "autotrans-mapper" && mission.map == MapKnowledge::Known) continue;
     if (access((executable_dir() + "/" + exec).c_str(), X_OK) != 0)
       throw std::runtime_error(std::string(exec) + " is not built in " + executable_dir() +

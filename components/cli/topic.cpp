@@ -97,6 +97,7 @@ class Output {
 int topic_list(std::vector<std::string> args) {
   const bool contract = take_flag(args, "--contract");
   const bool markdown = take_flag(args, "--markdown");
+  const bool endpoints = take_flag(args, "--endpoints");
   const double wait_s = take_number(args, "--wait", 2.0);
   auto options = runtime::node_options_from_args("topic-list", args);
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
@@ -124,6 +125,15 @@ int topic_list(std::vector<std::string> args) {
     const bool in_contract = topic && runtime::topic_name(*topic, vehicle) == name;
     std::printf("%-28s %-32s %7zu %7zu  %s\n", name.c_str(), info.type.c_str(), info.writers.size(),
                 info.readers.size(), in_contract ? "yes" : "-");
+    if (endpoints) {
+      // Who writes and who reads it, by participant name: "  writers: uav0/sim; readers: uav0/nmpc".
+      auto names = [](const std::map<std::string, Endpoint>& list) {
+        std::string out;
+        for (const auto& [guid, e] : list) out += (out.empty() ? "" : ", ") + e.participant;
+        return out.empty() ? std::string("-") : out;
+      };
+      std::printf("  writers: %s; readers: %s\n", names(info.writers).c_str(), names(info.readers).c_str());
+    }
   }
   if (seen.empty()) std::fprintf(stderr, "no topics discovered on domain %d within %.1f s\n", options.domain_id, wait_s);
   return 0;

@@ -10,7 +10,7 @@ target_compile_options(autotrans_estimator PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(estimator_unit_tests
   SOURCES tests/force_window_test.cpp tests/external_force_estimator_test.cpp tests/load_and_fly_test.cpp
-  LIBS autotrans_estimator autotrans_sim autotrans_control_config)
+  LIBS autotrans_estimator autotrans_state_estimator autotrans_sim autotrans_control_config)
 
 # Times one estimator update (not a test).
 add_executable(estimator_bench bench/estimator_bench.cpp)

@@ -1,11 +1,12 @@
 # INDI angular-rate loop (AutoTrans section V.C): Butterworth filters, propeller
 # model G1/G2, exact saturated rotor allocation, the INDI controller and the plain
-# rate controller of the ablation. Eigen only.
+# rate PID of the ablation (the baseline without INDI). Eigen only.
 add_library(autotrans_indi STATIC
   src/butterworth.cpp
   src/propeller_model.cpp
   src/rotor_allocation.cpp
-  src/rate_controller.cpp
+  src/rate_loop.cpp
+  src/rate_pid.cpp
   src/indi_controller.cpp)
 target_include_directories(autotrans_indi PUBLIC include)
 target_link_libraries(autotrans_indi PUBLIC Eigen3::Eigen)
@@ -13,7 +14,7 @@ target_compile_options(autotrans_indi PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(indi_unit_tests
   SOURCES tests/butterworth_test.cpp tests/propeller_model_test.cpp tests/rotor_allocation_test.cpp
-          tests/params_test.cpp tests/closed_loop_test.cpp
+          tests/params_test.cpp tests/closed_loop_test.cpp tests/rate_pid_test.cpp
   LIBS autotrans_indi autotrans_sim autotrans_control_config)
 
 # Times one INDI update (not a test).

@@ -1,5 +1,5 @@
 # The whole stack in simulation, lockstep: the simulator bridge is the clock master;
-# planner, estimator, NMPC and INDI answer every step they are due (the planner every
+# planner, state estimator, force estimator, NMPC and INDI answer every step they are due (the planner every
 # replan_period, the simulation waiting while it plans), so that a run repeats exactly
 # given the step at which the operator's goal entered (docs/lockstep.md).
 #   build/bin/autotrans launch config/launch/fly_warehouse.yaml     (from the repository root:
@@ -12,6 +12,9 @@ participants:
   - name: planner
     exec: autotrans-planner
     args: [--scenario, config/scenarios/warehouse.yaml, --clock, sim, --lockstep]
+  - name: state_estimator
+    exec: autotrans-state-estimator
+    args: [--clock, sim, --lockstep]
   - name: estimator
     exec: autotrans-estimator
     args: [--clock, sim, --lockstep]
@@ -24,4 +27,4 @@ participants:
   - name: sim
     exec: autotrans-sim-bridge
     args: [--scenario, config/scenarios/warehouse.yaml, --duration, "60", --lockstep,
-           --participants, "uav0/planner,uav0/estimator,uav0/nmpc,uav0/indi"]
+           --participants, "uav0/planner,uav0/state_estimator,uav0/estimator,uav0/nmpc,uav0/indi"]

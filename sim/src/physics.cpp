@@ -62,15 +62,21 @@ Physics::Derivative Physics::derivative(const PhysicsState& s, const Eigen::Vect
   d.rotor_acceleration = (command - s.rotor_speeds) / vehicle_.rotor.time_constant;
   const Eigen::Vector4d wrench = rotors_.wrench(s.rotor_speeds, d.rotor_acceleration);
 
-  // Non-cable forces (world) and torque (body).
-  const Eigen::Vector3d body_velocity = rotation.transpose() * s.quad_velocity;
+  // Non-cable forces (world) and torque (body). Rotor drag (blade flapping and
+  // induced drag) is linear in the rotor discs' velocity through the air, body frame.
+  const Eigen::Vector3d body_airspeed = rotation.transpose() * (s.quad_velocity - wind);
   const Eigen::Vector3d force_quad = wrench(0) * rotation.col(2) - m_q * g * kUp +
                                      air_drag(aero_.air_density, aero_.quad_drag_area, s.quad_velocity, wind) -
-                                     rotation * aero_.rotor_drag.cwiseProduct(body_velocity) + external_quad_;
+                                     rotation * aero_.rotor_drag.cwiseProduct(body_airspeed) + external_quad_;
   const Eigen::Vector3d force_payload = -m_l * g * kUp +
                                         air_drag(aero_.air_density, aero_.payload_drag_area, s.payload_velocity, wind) +
                                         external_payload_;
-  const Eigen::Vector3d torque_free = wrench.tail<3>() - w.cross(vehicle_.inertia * w);
+  // Euler's equation of the body with its spinning rotors, whose angular momentum
+  // h = J_p sum_i s_i n_i e_z (s_i = +1 counter-clockwise) turns with the body:
+  //     J w_dot = tau_rotors - w x (J w + h)
+  // (the rotors' own acceleration, -J_p sum_i s_i n_dot_i e_z, is in G2 of the wrench).
+  const Eigen::Vector3d rotor_momentum(0, 0, vehicle_.rotor.rotor_inertia * rotors_.spin().dot(s.rotor_speeds));
+  const Eigen::Vector3d torque_free = wrench.tail<3>() - w.cross(vehicle_.inertia * w + rotor_momentum);
 
   double tension = 0;
   Eigen::Vector3d rho = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::Zero();

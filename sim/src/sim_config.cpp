@@ -42,9 +42,8 @@ runtime::ParamSchema sim_schema() {
       .number("rotor_telemetry.rate_hz", 500, -big, big, "rotor speed telemetry rate, Hz")
       .number("rotor_telemetry.noise_rpm", 30, -big, big, "standard deviation, rpm")
       .number("rotor_telemetry.delay_s", 0.002, -big, big, "s")
-      .number("mocap.rate_hz", 200, -big, big, "state (motion capture) rate, Hz")
+      .number("mocap.rate_hz", 200, -big, big, "motion capture rate, Hz")
       .number("mocap.position_noise", 0.0005, -big, big, "m per axis")
-      .number("mocap.velocity_noise", 0.01, -big, big, "m/s per axis")
       .number("mocap.attitude_noise_deg", 0.2, -big, big, "degrees per axis")
       .number("mocap.latency_s", 0.004, -big, big, "s");
   add_depth_schema(s);
@@ -103,7 +102,6 @@ SimParams sim_from(const runtime::Params& p) {
   s.rotor_telemetry.delay = non_negative("rotor_telemetry.delay_s");
   s.mocap.rate_hz = rate("mocap.rate_hz");
   s.mocap.position_noise = non_negative("mocap.position_noise");
-  s.mocap.velocity_noise = non_negative("mocap.velocity_noise");
   s.mocap.attitude_noise = non_negative("mocap.attitude_noise_deg") * M_PI / 180.0;
   s.mocap.latency = non_negative("mocap.latency_s");
   s.depth = depth_from(p, s.step);

@@ -108,18 +108,17 @@ StepOutput Simulator::step() {
     out.rotor_speeds = measured;
   }
   {
-    StateEstimate noisy = exact;
+    MocapReading frame;
+    frame.stamp = exact.stamp;
     auto noise = [&](double sigma) { return Eigen::Vector3d(sigma * normal_(random_), sigma * normal_(random_), sigma * normal_(random_)); };
     const MocapNoise& m = params_.mocap;
-    noisy.quad_position += noise(m.position_noise);
-    noisy.payload_position += noise(m.position_noise);
-    noisy.quad_velocity += noise(m.velocity_noise);
-    noisy.payload_velocity += noise(m.velocity_noise);
+    frame.quad_position = exact.quad_position + noise(m.position_noise);
+    frame.payload_position = exact.payload_position + noise(m.position_noise);
+    frame.quad_attitude = exact.quad_attitude;
     const Eigen::Vector3d tilt = noise(m.attitude_noise);
-    if (tilt.norm() > 0) noisy.quad_attitude = noisy.quad_attitude * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
-    noisy.cable_direction = (noisy.payload_position - (noisy.quad_position + noisy.quad_attitude * true_vehicle_.cable_mount)).normalized();
-    const StateEstimate delayed = mocap_delay_.push(noisy);
-    if (due(m.rate_hz)) out.state = delayed;
+    if (tilt.norm() > 0) frame.quad_attitude = frame.quad_attitude * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
+    const MocapReading delayed = mocap_delay_.push(frame);
+    if (due(m.rate_hz)) out.mocap = delayed;
   }
   wind_velocity_ = wind_.step(params_.step);
   out.physics = physics_.step(params_.step, command_, wind_velocity_);

@@ -184,3 +184,50 @@ TEST(Physics, SameInputsGiveBitIdenticalStates) {
   EXPECT_EQ(std::memcmp(a.quad_position.data(), b.quad_position.data(), sizeof(double) * 3), 0);
   EXPECT_EQ(std::memcmp(a.payload_velocity.data(), b.payload_velocity.data(), sizeof(double) * 3), 0);
 }
+
+// Rotor drag acts on the velocity through the air: a hovering vehicle in a 9 m/s
+// wind is pushed by c_x 9 m/s (0.72 N at c_x = 0.08 N/(m/s)); one drifting with
+// the wind feels none.
+TEST(Physics, RotorDragActsOnTheAirspeedNotTheGroundSpeed) {
+  const vehicle::Vehicle v = nominal_vehicle();
+  const Aerodynamics rotor_drag_only{1.225, 0.0, 0.0, {0.08, 0.08, 0.0}};
+  const Eigen::Vector3d wind(9, 0, 0);
+  Physics hovering(v, rotor_drag_only);
+  hovering.reset_hanging({0, 0, 1}, 0.0, Eigen::Vector4d::Zero());
+  hovering.step(1e-5, hovering.hover_rotor_speeds(), wind);
+  // The cable is vertical, so it takes none of the horizontal force at the first instant.
+  EXPECT_NEAR(hovering.quad_acceleration().x(), 0.08 * 9 / v.quad_mass, 1e-9);
+  EXPECT_NEAR(hovering.quad_acceleration().y(), 0.0, 1e-9);
+
+  Physics drifting(v, rotor_drag_only);
+  drifting.reset_hanging({0, 0, 1}, 0.0, Eigen::Vector4d::Zero());
+  PhysicsState s = drifting.state();
+  s.quad_velocity = s.payload_velocity = wind;
+  s.rotor_speeds = drifting.hover_rotor_speeds();
+  drifting.set_state(s);
+  drifting.step(1e-5, s.rotor_speeds, wind);
+  EXPECT_NEAR(drifting.quad_acceleration().x(), 0.0, 1e-9);
+}
+
+// The rotors' angular momentum h = J_p sum_i s_i n_i e_z turns with the body:
+// rolling at w_x with h along z gives the pitch acceleration w_x h / J_yy
+// (J w_dot = -w x h; w x J w is zero for a rate along a principal axis).
+TEST(Physics, SpinningRotorsGiveTheGyroscopicMomentOfTheirAngularMomentum) {
+  const vehicle::Vehicle v = nominal_vehicle();
+  Physics physics(v, Aerodynamics{});
+  physics.reset_hanging({0, 0, 1}, 0.0, Eigen::Vector4d::Zero());
+  PhysicsState s = physics.state();
+  // Counter-clockwise rotors (0, 1) faster, clockwise (2, 3) slower by the same
+  // amount: no roll or pitch torque from thrust, a yaw torque only.
+  const double hover = physics.hover_rotor_speeds()(0), delta = 100.0, roll_rate = 2.0;
+  s.rotor_speeds << hover + delta, hover + delta, hover - delta, hover - delta;
+  s.body_rates = Eigen::Vector3d(roll_rate, 0, 0);
+  physics.set_state(s);
+  const double dt = 1e-6;
+  physics.step(dt, s.rotor_speeds, Eigen::Vector3d::Zero());
+  const double momentum = v.rotor.rotor_inertia * 4 * delta;
+  const double expected = roll_rate * momentum / v.inertia(1, 1);
+  EXPECT_NEAR(physics.state().body_rates.y() / dt, expected, 1e-4 * expected);
+  std::printf("gyroscopic pitch acceleration: %.4f rad/s^2 at w_x = %.1f rad/s, h = %.2e N m s\n",
+              physics.state().body_rates.y() / dt, roll_rate, momentum);
+}

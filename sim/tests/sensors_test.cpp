@@ -91,9 +91,9 @@ TEST(Simulator, MocapLatencyAndRotorTelemetryNoise) {
     const double t = sim.time();
     const Eigen::Vector4d true_speeds = sim.physics().state().rotor_speeds;
     const StepOutput out = sim.step();
-    ASSERT_TRUE(out.state);
+    ASSERT_TRUE(out.mocap);
     // What is reported at t describes t - latency.
-    EXPECT_NEAR(out.state->stamp, std::max(0.0, t - 0.004), 1e-12);
+    EXPECT_NEAR(out.mocap->stamp, std::max(0.0, t - 0.004), 1e-12);
     ASSERT_TRUE(out.rotor_speeds);
     if (k > 10) rotor_error.push_back((*out.rotor_speeds)(0) - true_speeds(0));
   }

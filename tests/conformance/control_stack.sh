@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The control stack in lockstep with the simulator bridge: autotrans-estimator,
+# The control stack in lockstep with the simulator bridge: autotrans-state-estimator
+# (the state from motion capture and both IMUs), autotrans-estimator,
 # autotrans-nmpc and autotrans-indi (INDI mode) fly 3 s of hover at the start
 # point, then a slow rest-to-rest segment (0.5 m along x in 4 s, a quintic) read
 # by the NMPC from a trajectory file, and 1 s of hover at the end. Asserts: every
 # lockstep step answered and no crash; the payload stays within 3 cm of the start
 # during the hover (after 1 s of settling), tracks the segment within 5 cm and
 # ends within 5 cm of its end; no participant rejected a sample or skipped a non-finite output; all exit 0
-# on SIGINT; nothing is left in /dev/shm.
+# on SIGINT; nothing is left in /dev/shm; no participant reads ground_truth.
 source "$(dirname "$0")/lib.sh"
 HERE=$(cd "$(dirname "$0")" && pwd)
 SCENARIO="$HERE/scenarios/open_room.yaml"   # start payload (0, 0, 1)
@@ -21,12 +22,25 @@ cat > "$WORK/segment.json" <<'JSON'
 JSON
 
 start_control_stack "$WORK/segment.json" 3
-estimator=$ESTIMATOR_PID nmpc=$NMPC_PID indi=$INDI_PID
+state_estimator=$STATE_ESTIMATOR_PID estimator=$ESTIMATOR_PID nmpc=$NMPC_PID indi=$INDI_PID
 
 sim_status=0
 "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 8 --lockstep \
-  --participants uav0/estimator,uav0/nmpc,uav0/indi --log "$WORK/truth.csv" --ground-truth-rate 100 \
-  --log-level warn > "$WORK/sim.out" 2>&1 || sim_status=$?
+  --participants uav0/state_estimator,uav0/estimator,uav0/nmpc,uav0/indi --log "$WORK/truth.csv" --ground-truth-rate 100 \
+  --log-level warn > "$WORK/sim.out" 2>&1 &
+sim=$!
+# While it flies: who reads what. No controller may read the exact ground truth; they
+# get `state` from the state estimator, which reads the raw sensors.
+"$AUTOTRANS" topic list --endpoints --wait 3 > "$WORK/endpoints.txt" 2>&1 || true
+wait $sim || sim_status=$?
+cat "$WORK/endpoints.txt"
+check "no participant reads uav0/ground_truth" bash -c \
+  "grep -A1 '^uav0/ground_truth ' '$WORK/endpoints.txt' | grep -q 'readers: -\$'"
+check "uav0/state: written by the state estimator alone, read by the NMPC and the force estimator" bash -c \
+  "grep -A1 '^uav0/state ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/state_estimator; readers: uav0/\(estimator, uav0/nmpc\|nmpc, uav0/estimator\)\$'"
+check "uav0/mocap and uav0/cable_imu: written by the bridge, read by the state estimator" bash -c \
+  "grep -A1 '^uav0/mocap ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/sim; readers: uav0/state_estimator\$' &&
+   grep -A1 '^uav0/cable_imu ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/sim; readers: uav0/state_estimator\$'"
 cat "$WORK/sim.out"
 check "sim bridge: 8 s simulated, every lockstep step answered, no crash (exit $sim_status)" \
   bash -c "[ $sim_status -eq 0 ] && grep -q '^sim: 8000 steps.* 0 incomplete lockstep steps, 0 motor commands rejected' '$WORK/sim.out'"
@@ -42,10 +56,12 @@ stop_status() {  # PID NAME: SIGINT, exit status 0 within 10 s
 check "autotrans-nmpc exits cleanly" stop_status $nmpc nmpc
 check "autotrans-indi exits cleanly" stop_status $indi indi
 check "autotrans-estimator exits cleanly" stop_status $estimator estimator
+check "autotrans-state-estimator exits cleanly" stop_status $state_estimator state_estimator
 check "no sample rejected, no non-finite output skipped" bash -c \
   "grep -q '0 non-finite skipped.*, 0 samples rejected' '$WORK/nmpc.out' &&
    grep -q '0 non-finite skipped, 0 samples rejected' '$WORK/indi.out' &&
-   grep -q '0 non-finite skipped, 0 samples rejected' '$WORK/estimator.out'"
+   grep -q '0 non-finite skipped, 0 samples rejected' '$WORK/estimator.out' &&
+   grep -q '0 out of order, 0 samples rejected' '$WORK/state_estimator.out'"
 
 check "hover within 3 cm of the start, segment tracked within 5 cm, its end within 5 cm" python3 - "$WORK/truth.csv" <<'PY'
 import csv, math, sys

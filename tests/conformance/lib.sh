@@ -29,12 +29,16 @@ wait_for_text() {
   done
   return 1
 }
-# Starts the control stack in lockstep: autotrans-estimator, autotrans-nmpc tracking the
-# trajectory FILE from clock time START_S, autotrans-indi in INDI mode; each writes
-# $WORK/<name>.out; their pids are ESTIMATOR_PID, NMPC_PID and INDI_PID.
+# Starts the control stack in lockstep: autotrans-state-estimator, autotrans-estimator,
+# autotrans-nmpc tracking the trajectory FILE from clock time START_S, autotrans-indi in
+# INDI mode; each writes $WORK/<name>.out; their pids are STATE_ESTIMATOR_PID,
+# ESTIMATOR_PID, NMPC_PID and INDI_PID. The bridge's --participants must name
+# uav0/state_estimator,uav0/estimator,uav0/nmpc,uav0/indi.
 start_control_stack() {
   local trajectory=$1 start=$2
   local common=(--clock sim --lockstep --log-level warn)
+  "$BIN/autotrans-state-estimator" "${common[@]}" > "$WORK/state_estimator.out" 2>&1 &
+  STATE_ESTIMATOR_PID=$!
   "$BIN/autotrans-estimator" "${common[@]}" > "$WORK/estimator.out" 2>&1 &
   ESTIMATOR_PID=$!
   "$BIN/autotrans-nmpc" --set trajectory_file="$trajectory" --set trajectory_start_s="$start" "${common[@]}" \

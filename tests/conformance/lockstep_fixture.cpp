@@ -192,14 +192,15 @@ int run_controller(std::vector<std::string> args) {
 }
 
 // motors: every 2 ms, holds the payload's height from the simulator bridge's
-// `state` with a PD on collective thrust (equal rotor speeds, no attitude control:
+// `ground_truth` (a test fixture, not a controller) with a PD on collective thrust
+// (equal rotor speeds, no attitude control:
 // for runs without mount offset), published as `motor_command`.
 int run_motors(std::vector<std::string> args) {
   const double target_z = std::stod(option(args, "--target-z", "1.2"));
   auto options = runtime::node_options_from_args("motors", args);
   const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   Node node(options);
-  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("ground_truth"), QosProfile::Sensor);
   auto motors = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
   const double mass = vehicle.quad_mass + vehicle.payload_mass;
   node.every(std::chrono::milliseconds(2), [&] {

@@ -53,13 +53,13 @@ export AUTOTRANS_CONFIG_DIR="$LONG"
 start_control_stack "$WORK/traj.json" 3
 sim_status=0
 "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration "$DURATION" --lockstep \
-  --participants uav0/estimator,uav0/nmpc,uav0/indi --log "$WORK/truth.csv" --ground-truth-rate 100 \
+  --participants uav0/state_estimator,uav0/estimator,uav0/nmpc,uav0/indi --log "$WORK/truth.csv" --ground-truth-rate 100 \
   --log-level warn > "$WORK/sim.out" 2>&1 || sim_status=$?
 cat "$WORK/sim.out"
 check "sim bridge: $DURATION s with the 1.0 m cable, every lockstep step answered, no crash (exit $sim_status)" \
   bash -c "[ $sim_status -eq 0 ] && grep -q ' 0 incomplete lockstep steps, 0 motor commands rejected' '$WORK/sim.out'"
-for pid in $NMPC_PID $INDI_PID $ESTIMATOR_PID; do kill -INT "$pid" 2>/dev/null || true; done
-for pid in $NMPC_PID $INDI_PID $ESTIMATOR_PID; do timeout 10 tail --pid="$pid" -f /dev/null || true; done
+for pid in $NMPC_PID $INDI_PID $ESTIMATOR_PID $STATE_ESTIMATOR_PID; do kill -INT "$pid" 2>/dev/null || true; done
+for pid in $NMPC_PID $INDI_PID $ESTIMATOR_PID $STATE_ESTIMATOR_PID; do timeout 10 tail --pid="$pid" -f /dev/null || true; done
 
 check "cable 1.0 m in the simulator, payload tracks the plan within 8 cm and ends within 5 cm of the goal" \
   python3 - "$WORK/truth.csv" "$WORK/traj.json" <<'PY'

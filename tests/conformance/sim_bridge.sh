@@ -32,7 +32,7 @@ PY
 # Real time: rates in the sensor topics.
 "$BRIDGE" --scenario "$HERE/scenarios/open_room.yaml" --duration 6 "${OFF[@]}" --log-level warn > "$WORK/rt.out" &
 bridge=$!
-"$AUTOTRANS" topic hz uav0/state --duration 3 > "$WORK/state_hz.txt" &
+"$AUTOTRANS" topic hz uav0/mocap --duration 3 > "$WORK/mocap_hz.txt" &
 "$AUTOTRANS" topic hz uav0/imu --duration 3 > "$WORK/imu_hz.txt" &
 timeout 4 "$AUTOTRANS" topic echo uav0/depth_points -n 1 > "$WORK/depth.yaml" &
 sleep 1
@@ -40,14 +40,14 @@ check "a foreign writer sent 5 NaN motor commands and the bridge acknowledged th
   "$BIN/raw_publisher" uav0/motor_command 5 0
 wait $bridge || true
 rate_of() { grep -oE 'average rate [0-9.]+' "$1" | tail -n 1 | awk '{print $3}'; }
-state_rate=$(rate_of "$WORK/state_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt")
+mocap_rate=$(rate_of "$WORK/mocap_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt")
 if [ -z "${ASAN_OPTIONS:-}" ]; then
-  check "state at ${state_rate:-?} Hz (configured 200)" python3 -c "import sys; sys.exit(0 if abs(float('${state_rate:-0}') - 200) < 20 else 1)"
+  check "mocap at ${mocap_rate:-?} Hz (configured 200)" python3 -c "import sys; sys.exit(0 if abs(float('${mocap_rate:-0}') - 200) < 20 else 1)"
   check "imu at ${imu_rate:-?} Hz (configured 500)" python3 -c "import sys; sys.exit(0 if abs(float('${imu_rate:-0}') - 500) < 50 else 1)"
 else
   # An AddressSanitizer build keeps neither real time nor up with best-effort sensor
   # streams on this machine: rates in wall time say nothing there; the plain build checks them.
-  echo "SKIP: sensor rates not checked under AddressSanitizer (imu ${imu_rate:-?} Hz, state ${state_rate:-?} Hz)"
+  echo "SKIP: sensor rates not checked under AddressSanitizer (imu ${imu_rate:-?} Hz, mocap ${mocap_rate:-?} Hz)"
 fi
 cat "$WORK/rt.out"
 check "a depth frame of the room arrived" python3 - "$WORK/depth.yaml" <<'PY'

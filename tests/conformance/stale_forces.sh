@@ -12,6 +12,8 @@ SCENARIO="$HERE/scenarios/open_room.yaml"   # start payload (0, 0, 1)
 
 fly() {  # fly NAME MAX_AGE: prints the payload's largest distance from the start over 4-6 s
   local name=$1 age=$2 common=(--clock sim --lockstep --log-level info)
+  "$BIN/autotrans-state-estimator" "${common[@]}" > "$WORK/$name.state_estimator.out" 2>&1 &
+  local state_estimator=$!
   "$BIN/autotrans-nmpc" --set external_forces_max_age_s="$age" "${common[@]}" > "$WORK/$name.nmpc.out" 2>&1 &
   local nmpc=$!
   "$BIN/autotrans-indi" --set mode=indi "${common[@]}" > "$WORK/$name.indi.out" 2>&1 &
@@ -20,9 +22,9 @@ fly() {  # fly NAME MAX_AGE: prints the payload's largest distance from the star
     '{header: {stamp_ns: 1}, force_quad: {x: 0.0, y: 5.0, z: 0.0}, force_payload: {x: 0.0, y: 0.0, z: 0.0}}' \
     --count 1 --wait 10 --clock sim --lockstep > "$WORK/$name.pub.out" 2>&1
   local sim_status=0
-  "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 6 --lockstep --participants uav0/nmpc,uav0/indi \
+  "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 6 --lockstep --participants uav0/state_estimator,uav0/nmpc,uav0/indi \
     --log "$WORK/$name.truth.csv" --ground-truth-rate 100 --log-level warn > "$WORK/$name.sim.out" 2>&1 || sim_status=$?
-  stop_within 20 $nmpc $indi
+  stop_within 20 $nmpc $indi $state_estimator
   [ $sim_status -eq 0 ] || { cat "$WORK/$name.sim.out" >&2; echo "sim bridge exit $sim_status" >&2; }
   python3 - "$WORK/$name.truth.csv" <<'PY'
 import csv, math, sys

@@ -1,9 +1,10 @@
 // "Load-and-fly" (AutoTrans section VI.B): 0.05 kg hooked onto the payload in
 // flight. The simulator (config/vehicle.yaml + config/sim.yaml: sensor noise and
 // latency, drag, offset cable mount) hovers under the INDI rate loop with a level
-// attitude loop and an altitude PD in this test; the estimator reads the measured
-// state (motion capture, 4 ms latency) and rotor telemetry at 100 Hz. The combined
-// external force along z must go from about 0 to -0.05 g = -0.49 N.
+// attitude loop and an altitude PD in this test; the force estimator reads the
+// estimated state (the state estimator on motion capture with its 4 ms latency and
+// both IMUs, as in flight: no exact value reaches it) and rotor telemetry at 100 Hz.
+// The combined external force along z must go from about 0 to -0.05 g = -0.49 N.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include "autotrans/estimator/external_force_estimator.hpp"
 #include "autotrans/indi/indi_controller.hpp"
 #include "autotrans/sim/simulator.hpp"
+#include "autotrans/state_estimator/state_estimator.hpp"
 #include "synthetic.hpp"
 
 using namespace autotrans;
@@ -44,15 +46,27 @@ TEST(LoadAndFly, CombinedForceAlongZSettlesAtTheAddedWeight) {
   const double total_mass = vehicle.quad_mass + vehicle.payload_mass, g = vehicle.gravity;
   const double hover_height = simulator.physics().state().quad_position.z();
   Eigen::Vector4d rotor_speeds = simulator.physics().state().rotor_speeds;
-  sim::StateEstimate state = simulator.truth();
+  state_estimator::StateEstimatorParams state_params;
+  state_params.cable_mount = vehicle.cable_mount;
+  state_params.cable_length = vehicle.cable_length;
+  state_params.gravity = vehicle.gravity;
+  state_estimator::StateEstimator state_estimator(state_params);
+  std::optional<state_estimator::VehicleStateEstimate> state;
   const double expected = -added_mass * g;
   double before_sum = 0, after_sum = 0, settle_time = -1;
   int before_count = 0, after_count = 0;
   while (simulator.time() < end) {
+    const double measured_at = simulator.time();
     const sim::StepOutput out = simulator.step();
     if (out.rotor_speeds) rotor_speeds = *out.rotor_speeds;
-    if (out.state) state = *out.state;
+    if (out.imu) state_estimator.add_imu({measured_at, out.imu->angular_velocity, out.imu->linear_acceleration});
+    if (out.cable_imu)
+      state_estimator.add_cable_imu({measured_at, out.cable_imu->angular_velocity, out.cable_imu->linear_acceleration});
+    if (out.mocap)
+      state_estimator.add_mocap({out.mocap->stamp, out.mocap->quad_position, out.mocap->quad_attitude,
+                                 out.mocap->payload_position});
     const double t = simulator.time();
+    if (state_estimator.healthy(t)) state = state_estimator.latest();
     if (out.imu) {
       // level attitude (small-angle quaternion error) and altitude PD on the truth
       const sim::PhysicsState& s = simulator.physics().state();
@@ -64,12 +78,12 @@ TEST(LoadAndFly, CombinedForceAlongZSettlesAtTheAddedWeight) {
       command.collective_thrust = total_mass * (g + vertical) / std::max(0.5, (s.quad_attitude * Eigen::Vector3d::UnitZ()).z());
       simulator.set_rotor_command(rate_loop.update(command, out.imu->angular_velocity, rotor_speeds).allocation.rotor_speeds);
     }
-    if (simulator.steps() % 10 == 0) {  // 100 Hz
+    if (simulator.steps() % 10 == 0 && state) {  // 100 Hz
       estimator::ForceSample sample;
-      sample.quad_acceleration = state.quad_acceleration;
-      sample.payload_acceleration = state.payload_acceleration;
-      sample.cable_direction = state.cable_direction;
-      sample.attitude = state.quad_attitude;
+      sample.quad_acceleration = state->quad_acceleration;
+      sample.payload_acceleration = state->payload_acceleration;
+      sample.cable_direction = state->cable_direction;
+      sample.attitude = state->quad_attitude;
       sample.rotor_speeds = rotor_speeds;
       const estimator::ExternalForces& f = force_estimator.update(sample);
       const double combined = f.quad.z() + f.payload.z();

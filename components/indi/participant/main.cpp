@@ -1,6 +1,6 @@
 // autotrans-indi: the angular-rate loop on the bus (glue only; the controllers are
 // autotrans_indi). mode: indi runs IndiController (INDI, section V.C), mode: plain
-// the nominal-model RateController of the ablation.
+// the baseline RatePid (ArduPilot-form rate PID, rate_pid.hpp) of the ablation.
 //
 // Reads <vehicle>/imu (gyro, body frame), <vehicle>/rotor_speeds and
 // <vehicle>/rate_thrust_command; publishes <vehicle>/motor_command every 1/rate_hz
@@ -16,7 +16,7 @@
 #include "autotrans/runtime/participant_args.hpp"
 #include "autotrans/vehicle/vehicle.hpp"
 #include "autotrans/indi/indi_controller.hpp"
-#include "autotrans/indi/rate_controller.hpp"
+#include "autotrans/indi/rate_pid.hpp"
 #include "autotrans/runtime/node.hpp"
 
 using namespace autotrans;
@@ -28,12 +28,24 @@ namespace {
 runtime::ParamSchema indi_schema() {
   const indi::RateLoopParams loop;
   runtime::ParamSchema s;
-  s.text("mode", "indi", {"indi", "plain"}, "indi: INDI; plain: nominal-model rate controller (ablation)");
+  s.text("mode", "indi", {"indi", "plain"}, "indi: INDI; plain: the baseline rate PID (ablation)");
   s.number("rate_hz", 500, 10, 10000, "update rate, Hz (the IMU rate; also the filters' sample rate)");
   s.number("rate_gain.x", loop.rate_gain.x(), 1e-3, 1e4, "K_omega roll, 1/s");
   s.number("rate_gain.y", loop.rate_gain.y(), 1e-3, 1e4, "K_omega pitch, 1/s");
   s.number("rate_gain.z", loop.rate_gain.z(), 1e-3, 1e4, "K_omega yaw, 1/s");
   s.number("filter.cutoff_hz", 10.0, 0.1, 1000, "Butterworth cut-off of gyro and rotor speeds, Hz (indi)");
+  const indi::RatePidParams pid;
+  for (const auto& [axis, index] : {std::pair<const char*, int>{"roll_pitch", 0}, {"yaw", 2}}) {
+    const std::string k = std::string("pid.") + axis + ".";
+    s.number(k + "p", pid.gains.p(index), 1e-3, 1e4, "K_p, 1/s (plain)");
+    s.number(k + "i", pid.gains.i(index), 0, 1e5, "K_i, 1/s^2 (plain)");
+    s.number(k + "imax", pid.gains.integral_limit(index), 0, 1e4, "integrator limit I_max, rad/s^2 (plain)");
+    s.number(k + "d", pid.gains.d(index), 0, 10, "K_d on the measured angular acceleration (plain)");
+    s.number(k + "ff", pid.gains.feedforward(index), 0, 100, "K_ff on the commanded rate, 1/s (plain)");
+  }
+  s.number("pid.gyro_cutoff_hz", pid.gyro_cutoff_hz, 0.1, 1000, "second-order low-pass on the gyro, Hz (plain)");
+  s.number("pid.derivative_cutoff_hz", pid.derivative_cutoff_hz, 0.1, 1000,
+           "first-order low-pass on the measured angular acceleration, Hz (plain)");
   return s;
 }
 
@@ -55,10 +67,25 @@ int run(std::vector<std::string> args) {
   } catch (const std::invalid_argument& error) {
     throw ConfigError("", 0, "indi parameters", error.what());
   }
+  indi::RatePidParams pid_params;
+  pid_params.loop = p.loop;
+  pid_params.sample_rate_hz = params.number("rate_hz");
+  pid_params.gyro_cutoff_hz = params.number("pid.gyro_cutoff_hz");
+  pid_params.derivative_cutoff_hz = params.number("pid.derivative_cutoff_hz");
+  auto per_axis = [&](const char* term) {
+    const double roll_pitch = params.number(std::string("pid.roll_pitch.") + term);
+    return Eigen::Vector3d(roll_pitch, roll_pitch, params.number(std::string("pid.yaw.") + term));
+  };
+  pid_params.gains = {per_axis("p"), per_axis("i"), per_axis("imax"), per_axis("d"), per_axis("ff")};
+  try {
+    pid_params.validate();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError("", 0, "pid parameters", error.what());
+  }
   const bool use_indi = params.text("mode") == "indi";
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
   indi::IndiController indi_loop(p);
-  const indi::RateController plain_loop(p.loop);
+  indi::RatePid plain_loop(pid_params);
 
   runtime::Node node(node_options);
   auto imu = node.subscribe<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
@@ -80,8 +107,9 @@ int run(std::vector<std::string> args) {
     command.collective_thrust = command_sample->collective_thrust();
     command.body_rates = eigen(command_sample->body_rates());
     command.angular_acceleration = eigen(command_sample->angular_acceleration());
-    if (use_indi && reset_needed) {
-      indi_loop.reset(gyro, speeds);
+    if (reset_needed) {
+      if (use_indi) indi_loop.reset(gyro, speeds);
+      else plain_loop.reset(gyro);
       reset_needed = false;
     }
     const Eigen::Vector4d out = use_indi ? indi_loop.update(command, gyro, speeds).allocation.rotor_speeds

@@ -1,5 +1,5 @@
-// No heap allocation in the per-sample updates: IndiController::update and
-// ExternalForceEstimator::update. This file and the sources of autotrans_indi,
+// No heap allocation in the per-sample updates: IndiController::update,
+// RatePid::update and ExternalForceEstimator::update. This file and the sources of autotrans_indi,
 // autotrans_estimator and autotrans_optim are compiled with EIGEN_RUNTIME_NO_MALLOC
 // and assertions on, so any Eigen allocation while malloc is forbidden aborts.
 #include <gtest/gtest.h>
@@ -8,6 +8,7 @@
 
 #include "autotrans/estimator/external_force_estimator.hpp"
 #include "autotrans/indi/indi_controller.hpp"
+#include "autotrans/indi/rate_pid.hpp"
 
 namespace {
 
@@ -41,6 +42,26 @@ TEST(Allocation, IndiUpdateAllocatesNothing) {
     command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);  // saturates yaw
     sum += controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0), Eigen::Vector4d::Constant(2070.0))
                .allocation.rotor_speeds.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_GT(sum, 1000 * 4 * propeller().min_speed);
+}
+
+TEST(Allocation, RatePidUpdateAllocatesNothing) {
+  autotrans::indi::RatePidParams params;
+  params.loop.inertia = Eigen::Vector3d(2.64e-3, 2.64e-3, 4.96e-3).asDiagonal();
+  params.loop.propeller = propeller();
+  params.gains.i = Eigen::Vector3d(60, 60, 60);
+  params.gains.d = Eigen::Vector3d(0.02, 0.02, 0.0);
+  autotrans::indi::RatePid controller(params);
+  autotrans::indi::RateCommand command;
+  command.collective_thrust = 14.06;
+  double sum = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 1000; ++k) {
+    command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);  // saturates yaw
+    sum += controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0)).allocation.rotor_speeds.sum();
   }
   Eigen::internal::set_is_malloc_allowed(true);
   EXPECT_TRUE(std::isfinite(sum));

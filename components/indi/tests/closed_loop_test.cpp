@@ -8,7 +8,7 @@
 #include <functional>
 
 #include "autotrans/indi/indi_controller.hpp"
-#include "autotrans/indi/rate_controller.hpp"
+#include "autotrans/indi/rate_pid.hpp"
 #include "autotrans/sim/simulator.hpp"
 #include "test_vehicle.hpp"
 
@@ -32,12 +32,12 @@ struct StepResponse {
 };
 
 // Hover, then at 0.3 s a yaw-rate step to 1 rad/s with roll and pitch rates held at
-// zero; the collective is the nominal hover thrust throughout. Runs 1.5 s.
-StepResponse fly_yaw_step(const Loop& loop) {
+// zero; the collective is the nominal hover thrust throughout. Runs `end` s.
+StepResponse fly_yaw_step(const Loop& loop, double end = 1.5) {
   const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
   autotrans::sim::Simulator simulator(vehicle, sim_params());
   simulator.reset(Eigen::Vector3d(0, 0, 2), 0.0);
-  const double step_time = 0.3, end = 1.5, window = 0.5;
+  const double step_time = 0.3, window = 0.5;
   Eigen::Vector4d speeds = simulator.physics().state().rotor_speeds;
   RateCommand command;
   command.collective_thrust = (vehicle.quad_mass + vehicle.payload_mass) * vehicle.gravity;
@@ -65,26 +65,59 @@ StepResponse fly_yaw_step(const Loop& loop) {
 
 }  // namespace
 
-TEST(ClosedLoop, IndiRejectsTheUnknownMountTorqueThePlainControllerCannot) {
+// The PID of the given gains on the nominal vehicle, 500 Hz.
+RatePid rate_pid(const RatePidGains& gains) {
+  RatePidParams params;
+  params.loop = test_support::rate_loop_of(test_support::nominal_vehicle());
+  params.gains = gains;
+  return RatePid(params);
+}
+
+TEST(ClosedLoop, IndiRejectsTheUnknownMountTorqueAProportionalLoopCannot) {
   const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
   IndiController indi(IndiParams{test_support::rate_loop_of(vehicle), ButterworthParams{10.0, 500.0}});
-  const RateController plain(test_support::rate_loop_of(vehicle));
+  RatePid proportional = rate_pid(RatePidGains{});  // K_p 20/s, no I, D or FF
 
   const StepResponse with_indi = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d& n) {
     return indi.update(c, gyro, n).allocation.rotor_speeds;
   });
-  const StepResponse with_plain = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d&) {
-    return plain.update(c, gyro).allocation.rotor_speeds;
+  const StepResponse with_p = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d&) {
+    return proportional.update(c, gyro).allocation.rotor_speeds;
   });
-  std::printf("steady rate error: INDI %.4f rad/s, plain %.4f rad/s; yaw rise time INDI %.3f s, plain %.3f s; "
-              "max tilt INDI %.3f rad, plain %.3f rad\n",
-              with_indi.steady_error, with_plain.steady_error, with_indi.rise_time, with_plain.rise_time,
-              with_indi.max_tilt, with_plain.max_tilt);
-  // The plain loop's error is about J^-1 d / K for the mount torque d.
-  EXPECT_GT(with_plain.steady_error, 0.2);
+  std::printf("steady rate error: INDI %.4f rad/s, P only %.4f rad/s; yaw rise time INDI %.3f s, P only %.3f s; "
+              "max tilt INDI %.3f rad, P only %.3f rad\n",
+              with_indi.steady_error, with_p.steady_error, with_indi.rise_time, with_p.rise_time,
+              with_indi.max_tilt, with_p.max_tilt);
+  // The proportional loop's error is about J^-1 d / K for the mount torque d.
+  EXPECT_GT(with_p.steady_error, 0.2);
   EXPECT_LT(with_indi.steady_error, 0.05);
-  EXPECT_LT(with_indi.steady_error, 0.1 * with_plain.steady_error);
+  EXPECT_LT(with_indi.steady_error, 0.1 * with_p.steady_error);
   EXPECT_GT(with_indi.rise_time, 0.0);
   EXPECT_LT(with_indi.rise_time, 0.4);
   EXPECT_LT(with_indi.max_tilt, 0.05);
+}
+
+// The integrator of the baseline PID cancels the same steady torque: what the
+// AutoTrans vehicle's ArduPilot rate loop does without INDI.
+TEST(ClosedLoop, ThePidsIntegratorCancelsTheUnknownMountTorque) {
+  RatePidGains gains;
+  gains.i = Eigen::Vector3d(60, 60, 60);
+  RatePid pid = rate_pid(gains);
+  RatePid proportional = rate_pid(RatePidGains{});
+  // 3 s: the integrator's zero at K_i / K_p = 3/s settles in about 1 s.
+  const StepResponse with_pid = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d&) {
+    return pid.update(c, gyro).allocation.rotor_speeds;
+  }, 3.0);
+  const StepResponse with_p = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d&) {
+    return proportional.update(c, gyro).allocation.rotor_speeds;
+  }, 3.0);
+  std::printf("steady rate error: PI (K_i 60/s^2) %.4f rad/s, P only %.4f rad/s; max tilt %.3f / %.3f rad; "
+              "integrator (%.2f, %.2f, %.2f) rad/s^2\n",
+              with_pid.steady_error, with_p.steady_error, with_pid.max_tilt, with_p.max_tilt, pid.integrator().x(),
+              pid.integrator().y(), pid.integrator().z());
+  EXPECT_LT(with_pid.steady_error, 0.25 * with_p.steady_error);
+  EXPECT_LT(with_pid.max_tilt, with_p.max_tilt);
+  // The mount torque (0.014, 0.028, 0) N m at hover needs J^-1 d = (5.3, 10.6, 0) rad/s^2
+  // from the integrator, which the roll and pitch integrators approach (with sign).
+  EXPECT_GT(pid.integrator().head<2>().norm(), 5.0);
 }

@@ -6,14 +6,16 @@ namespace autotrans::runtime {
 
 const std::vector<TopicInfo>& contract_topics() {
   static const std::vector<TopicInfo> topics = {
-      {"state", "VehicleState", QosProfile::Sensor, true, "100-400 Hz",
-       "state estimator or motion capture; simulator bridge", "planner, nmpc, estimator"},
+      {"state", "VehicleState", QosProfile::Sensor, true, "100-500 Hz", "state estimator",
+       "planner, nmpc, estimator"},
+      {"mocap", "MotionCapture", QosProfile::Sensor, true, "100-300 Hz", "motion capture; simulator bridge",
+       "state estimator"},
       {"ground_truth", "VehicleState", QosProfile::Sensor, true, "sim step rate",
        "simulator bridge only", "logging, benchmarks (never the control stack)"},
       {"imu", "ImuSample", QosProfile::Sensor, true, ">= 400 Hz", "flight controller; simulator bridge",
-       "indi, estimator"},
+       "indi, state estimator, estimator"},
       {"cable_imu", "ImuSample", QosProfile::Sensor, true, ">= 200 Hz", "cable IMU; simulator bridge",
-       "estimator"},
+       "state estimator"},
       {"rotor_speeds", "RotorSpeeds", QosProfile::Sensor, true, ">= 400 Hz", "ESC telemetry; simulator bridge",
        "indi, estimator"},
       {"depth_points", "PointCloud", QosProfile::Sensor, true, "15-30 Hz", "depth camera; simulator bridge",

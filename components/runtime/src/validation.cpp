@@ -106,6 +106,10 @@ std::optional<std::string> range_error(const msg::VehicleState& sample) {
   return not_unit("cable_direction", norm(sample.cable_direction()));
 }
 
+std::optional<std::string> range_error(const msg::MotionCapture& sample) {
+  return not_unit("quad_attitude", norm(sample.quad_attitude()));
+}
+
 std::optional<std::string> range_error(const msg::RotorSpeeds& sample) {
   return negative_speed("rotor_speeds", sample.rotor_speeds());
 }

@@ -20,7 +20,6 @@ namespace autotrans::sim {
 struct MocapNoise {
   double rate_hz = 200;
   double position_noise = 0;   // m, standard deviation per axis
-  double velocity_noise = 0;   // m/s
   double attitude_noise = 0;   // rad, per axis of a small rotation
   double latency = 0;          // s
 };
@@ -52,7 +51,7 @@ runtime::ParamSchema sim_schema();
 // throws ConfigError naming the key.
 SimParams sim_from(const runtime::Params& params);
 
-// The state as an estimator or motion capture reports it (with noise and latency).
+// The full state of the system (truth(); the state estimator's output has the same fields).
 struct StateEstimate {
   double stamp = 0;  // s, the time it describes
   Eigen::Vector3d quad_position, quad_velocity, quad_acceleration;
@@ -62,13 +61,22 @@ struct StateEstimate {
   Eigen::Vector3d cable_direction, cable_direction_rate;
 };
 
+// One motion-capture frame: the quadrotor's pose and the payload's position, with
+// noise; `stamp` is the time it describes (it becomes available `latency` later).
+struct MocapReading {
+  double stamp = 0;  // s
+  Eigen::Vector3d quad_position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond quad_attitude = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d payload_position = Eigen::Vector3d::Zero();
+};
+
 // What became available during one step.
 struct StepOutput {
   StepInfo physics;
   std::optional<ImuReading> imu;                 // body frame
   std::optional<ImuReading> cable_imu;           // cable frame (docs/simulator.md)
   std::optional<Eigen::Vector4d> rotor_speeds;   // rad/s, measured
-  std::optional<StateEstimate> state;            // measured
+  std::optional<MocapReading> mocap;             // motion capture, delayed by its latency
 };
 
 class Simulator {
@@ -102,7 +110,7 @@ class Simulator {
   ImuModel imu_, cable_imu_;
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  DelayLine<StateEstimate> mocap_delay_;
+  DelayLine<MocapReading> mocap_delay_;
   DelayLine<Eigen::Vector4d> rotor_delay_;
   Eigen::Vector4d command_ = Eigen::Vector4d::Zero();
   Eigen::Vector3d wind_velocity_ = Eigen::Vector3d::Zero();

@@ -1,4 +1,4 @@
-// What the angular-rate loops (IndiController, RateController) take and return.
+// What the angular-rate loops (IndiController, RatePid) take and return.
 // Body frame FLU, SI units.
 #pragma once
 
@@ -24,7 +24,7 @@ struct RotorCommand {
 // Shared by both loops.
 struct RateLoopParams {
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();          // J, kg m^2, body frame, symmetric positive definite
-  Eigen::Vector3d rate_gain = Eigen::Vector3d(20, 20, 20);    // K_omega (diagonal), 1/s, positive
+  Eigen::Vector3d rate_gain = Eigen::Vector3d(20, 20, 20);    // K_omega of INDI (diagonal), 1/s, positive
   PropellerParams propeller;
   // Throws std::invalid_argument naming the field.
   void validate() const;

@@ -78,6 +78,7 @@ std::optional<std::string> range_error(const msg::Goal& sample);
 std::optional<std::string> range_error(const msg::PlannerStatus& sample);
 std::optional<std::string> range_error(const msg::Heartbeat& sample);
 std::optional<std::string> range_error(const msg::VehicleState& sample);
+std::optional<std::string> range_error(const msg::MotionCapture& sample);
 std::optional<std::string> range_error(const msg::RotorSpeeds& sample);
 std::optional<std::string> range_error(const msg::MotorCommand& sample);
 std::optional<std::string> range_error(const msg::RateThrustCommand& sample);
