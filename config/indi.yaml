@@ -3,12 +3,18 @@
 # `--set key=value` overrides any key; an unknown key is an error.
 mode: indi                 # indi (INDI) or plain (nominal-model rate controller, ablation)
 rate_hz: 500               # update rate, Hz: the IMU rate of config/sim.yaml
-rate_gain:                 # K_omega, 1/s
-  x: 20
-  y: 20
-  z: 20
+rate_gain:                 # K_omega, 1/s (mode indi; chosen by the grid of docs/control.md)
+  x: 30
+  y: 30
+  z: 30
 filter:
-  cutoff_hz: 10.0          # Butterworth cut-off of gyro and rotor speeds, Hz
+  cutoff_hz: 20.0          # Butterworth cut-off of gyro and rotor speeds, Hz (mode indi)
+motor:                     # robustness to the true motor time constant (components/indi/README.md)
+  estimate_time_constant: true   # estimate tau_m online from commands and measured speeds
+  compensate_lag: true     # a motor slower than the model is driven harder by tau_hat / tau_m
+  estimator:
+    command_delay_samples: 2     # from a command to the measured speed it moves (2 ms telemetry + hold)
+    forgetting_time: 2.0   # s
 pid:                       # mode plain: the baseline rate PID (rate_pid.hpp, ArduPilot's form);
   roll_pitch:              # gains and the grid that chose them: docs/control.md
     p: 30                  # K_p, 1/s

@@ -432,7 +432,7 @@ void plot_hook(const std::string& path, const std::vector<std::pair<std::string,
     const RunResult& r = *runs[c].second;
     if (r.forces.empty()) continue;
     Curve x{"f_Q x", {200, 0, 0}, {}}, y{"f_Q y", {0, 150, 0}, {}}, z{"f_Q z", {0, 0, 220}, {}};
-    Curve truth{"added weight (truth, z)", {0, 0, 0}, {}};
+    Curve truth{"truth z", {0, 0, 0}, {}};
     const double t0 = r.forces.front().t, t1 = r.forces.back().t;
     for (const ForceSample& f : r.forces) {
       x.points.emplace_back(f.t, f.quad.x());
@@ -441,8 +441,8 @@ void plot_hook(const std::string& path, const std::vector<std::pair<std::string,
     }
     truth.points = {{t0, 0.0}, {r.hook_time, 0.0}, {r.hook_time, -added_mass * gravity}, {t1, -added_mass * gravity}};
     draw_series(image, {0, static_cast<int>(c) * panel, width, panel},
-                runs[c].first + ": estimated external force on the quadrotor, 50 g hooked on in flight, over sim time [s]",
-                "N", {x, y, z, truth}, t0, t1);
+                runs[c].first + ": estimated f_Q, 50 g hooked on in flight; time [s]", "N", {x, y, z, truth}, t0,
+                t1);
   }
   cv::imwrite(path, image);
 }

@@ -34,6 +34,15 @@ runtime::ParamSchema indi_schema() {
   s.number("rate_gain.y", loop.rate_gain.y(), 1e-3, 1e4, "K_omega pitch, 1/s");
   s.number("rate_gain.z", loop.rate_gain.z(), 1e-3, 1e4, "K_omega yaw, 1/s");
   s.number("filter.cutoff_hz", 10.0, 0.1, 1000, "Butterworth cut-off of gyro and rotor speeds, Hz (indi)");
+  const indi::IndiParams indi_defaults;
+  const indi::MotorTimeConstantEstimatorParams& e = indi_defaults.time_constant_estimator;
+  s.boolean("motor.estimate_time_constant", indi_defaults.estimate_time_constant,
+            "estimate the motor time constant online (indi)");
+  s.boolean("motor.compensate_lag", indi_defaults.compensate_motor_lag,
+            "drive motors slower than the model harder, by the estimated ratio (indi)");
+  s.integer("motor.estimator.command_delay_samples", e.command_delay_samples, 0, 8,
+            "samples from a command to the measured speed it moves (indi)");
+  s.number("motor.estimator.forgetting_time", e.forgetting_time, 0.01, 1000, "forgetting time of the fit, s (indi)");
   const indi::RatePidParams pid;
   for (const auto& [axis, index] : {std::pair<const char*, int>{"roll_pitch", 0}, {"yaw", 2}}) {
     const std::string k = std::string("pid.") + axis + ".";
@@ -62,6 +71,10 @@ int run(std::vector<std::string> args) {
   p.loop.rate_gain = Eigen::Vector3d(params.number("rate_gain.x"), params.number("rate_gain.y"),
                                      params.number("rate_gain.z"));
   p.filter = indi::ButterworthParams{params.number("filter.cutoff_hz"), params.number("rate_hz")};
+  p.estimate_time_constant = params.boolean("motor.estimate_time_constant");
+  p.compensate_motor_lag = params.boolean("motor.compensate_lag");
+  p.time_constant_estimator.command_delay_samples = static_cast<int>(params.integer("motor.estimator.command_delay_samples"));
+  p.time_constant_estimator.forgetting_time = params.number("motor.estimator.forgetting_time");
   try {
     p.validate();
   } catch (const std::invalid_argument& error) {

@@ -25,6 +25,11 @@ Allocation RotorAllocator::allocate(const Eigen::Vector4d& wrench, const Eigen::
   return solve(wrench, current_speeds, p.rotor_inertia / p.time_constant);
 }
 
+Allocation RotorAllocator::allocate(const Eigen::Vector4d& wrench, const Eigen::Vector4d& current_speeds,
+                                    double time_constant, double scale) const {
+  return solve(wrench, current_speeds, scale * model_.params().rotor_inertia / time_constant);
+}
+
 Allocation RotorAllocator::allocate_steady(const Eigen::Vector4d& wrench) const {
   return solve(wrench, Eigen::Vector4d::Zero(), 0.0);
 }
@@ -117,7 +122,8 @@ Allocation RotorAllocator::solve(const Eigen::Vector4d& wrench, const Eigen::Vec
   const Eigen::Vector4d squared = (p + lambda * s).cwiseMax(squared_min).cwiseMin(squared_max);
   out.rotor_speeds = squared.cwiseSqrt();
   out.wrench = model_.g1() * squared;
-  if (c != 0) out.wrench += model_.g2() * (out.rotor_speeds - current_speeds) / params.time_constant;
+  // G2 (n - n_f) c / J_p: the reaction torque of the form solved (c = scale J_p / tau_m).
+  if (c != 0) out.wrench += model_.g2() * (out.rotor_speeds - current_speeds) * (c / params.rotor_inertia);
   out.yaw_limited = std::abs(out.wrench(3) - wrench(3)) > 1e-9 * (1.0 + std::abs(wrench(3)));
   return out;
 }

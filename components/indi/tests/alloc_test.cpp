@@ -1,4 +1,5 @@
-// No heap allocation in the per-sample updates: IndiController::update,
+// No heap allocation in the per-sample updates: IndiController::update (with its
+// motor time constant estimator),
 // RatePid::update and ExternalForceEstimator::update. This file and the sources of autotrans_indi,
 // autotrans_estimator and autotrans_optim are compiled with EIGEN_RUNTIME_NO_MALLOC
 // and assertions on, so any Eigen allocation while malloc is forbidden aborts.
@@ -29,10 +30,20 @@ TEST(Allocation, GuardIsLive) {
       "");
 }
 
-TEST(Allocation, IndiUpdateAllocatesNothing) {
+// Defaults (tau estimated, slow motors compensated) and every other option on.
+class IndiUpdate : public ::testing::TestWithParam<bool> {};
+
+TEST_P(IndiUpdate, AllocatesNothing) {
   autotrans::indi::IndiParams params;
   params.loop.inertia = Eigen::Vector3d(2.64e-3, 2.64e-3, 4.96e-3).asDiagonal();
   params.loop.propeller = propeller();
+  if (GetParam()) {
+    params.rate_feedback_cutoff_hz = 40;
+    params.reaction_torque_scale = 0.5;
+    params.compensate_motor_lag = false;
+    params.reaction_from_motor_model = true;
+    params.schedule_rate_gain = true;
+  }
   autotrans::indi::IndiController controller(params);
   autotrans::indi::RateCommand command;
   command.collective_thrust = 14.06;
@@ -47,6 +58,8 @@ TEST(Allocation, IndiUpdateAllocatesNothing) {
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_GT(sum, 1000 * 4 * propeller().min_speed);
 }
+
+INSTANTIATE_TEST_SUITE_P(Allocation, IndiUpdate, ::testing::Bool());
 
 TEST(Allocation, RatePidUpdateAllocatesNothing) {
   autotrans::indi::RatePidParams params;

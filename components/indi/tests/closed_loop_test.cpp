@@ -75,7 +75,7 @@ RatePid rate_pid(const RatePidGains& gains) {
 
 TEST(ClosedLoop, IndiRejectsTheUnknownMountTorqueAProportionalLoopCannot) {
   const autotrans::vehicle::Vehicle vehicle = test_support::nominal_vehicle();
-  IndiController indi(IndiParams{test_support::rate_loop_of(vehicle), ButterworthParams{10.0, 500.0}});
+  IndiController indi(test_support::indi_params_of(vehicle));
   RatePid proportional = rate_pid(RatePidGains{});  // K_p 20/s, no I, D or FF
 
   const StepResponse with_indi = fly_yaw_step([&](const RateCommand& c, const Eigen::Vector3d& gyro, const Eigen::Vector4d& n) {

@@ -107,3 +107,29 @@ TEST(RotorAllocation, CollectiveBeyondTheRotorsIsClamped) {
   const Allocation low = f.allocator.allocate_steady(Eigen::Vector4d(-1.0, 0, 0, 0));
   EXPECT_NEAR((low.rotor_speeds.array() - f.p.min_speed).abs().maxCoeff(), 0.0, 1e-9);
 }
+
+// The per-call form with another time constant (an online estimate) and a scale on
+// G2 solves w = G1 n^2 + scale G2 (n - n_f) / tau exactly; with the model's tau and
+// scale 1 it is the INDI form, with scale 0 the steady form.
+TEST(RotorAllocation, PerCallTimeConstantAndReactionScaleAreSolvedExactly) {
+  Fixture f;
+  std::mt19937_64 random(13);
+  std::uniform_real_distribution<double> speed(f.p.min_speed * 1.01, f.p.max_speed * 0.99), step(-300.0, 300.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Vector4d n(speed(random), speed(random), speed(random), speed(random));
+    const Eigen::Vector4d current = n + Eigen::Vector4d(step(random), step(random), step(random), step(random));
+    for (double tau : {0.5 * f.p.time_constant, 2.5 * f.p.time_constant}) {
+      for (double scale : {0.5, 1.0}) {
+        const Eigen::Vector4d wrench = f.model.g1() * n.cwiseProduct(n) + scale * f.model.g2() * (n - current) / tau;
+        const Allocation a = f.allocator.allocate(wrench, current, tau, scale);
+        ASSERT_NEAR((a.rotor_speeds - n).cwiseAbs().maxCoeff() / n.minCoeff(), 0.0, 1e-9) << trial;
+        EXPECT_NEAR((a.wrench - wrench).norm(), 0.0, 1e-9 * wrench.norm());
+      }
+    }
+    const Eigen::Vector4d wrench = f.model.wrench(n, (n - current) / f.p.time_constant);
+    EXPECT_EQ(f.allocator.allocate(wrench, current, f.p.time_constant, 1.0).rotor_speeds,
+              f.allocator.allocate(wrench, current).rotor_speeds);
+    EXPECT_EQ(f.allocator.allocate(wrench, current, f.p.time_constant, 0.0).rotor_speeds,
+              f.allocator.allocate_steady(wrench).rotor_speeds);
+  }
+}

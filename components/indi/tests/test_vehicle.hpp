@@ -15,4 +15,12 @@ inline vehicle::Vehicle nominal_vehicle() {
 using control_config::propeller_of;
 using control_config::rate_loop_of;
 
+// INDI on the nominal vehicle with the library's defaults, at 500 Hz.
+inline IndiParams indi_params_of(const vehicle::Vehicle& vehicle, const ButterworthParams& filter = {10.0, 500.0}) {
+  IndiParams params;
+  params.loop = rate_loop_of(vehicle);
+  params.filter = filter;
+  return params;
+}
+
 }  // namespace autotrans::indi::test_support

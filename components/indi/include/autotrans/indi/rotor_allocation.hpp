@@ -50,13 +50,19 @@ class RotorAllocator {
 
   // INDI form: wrench = G1 n^2 + G2 (n - current_speeds) / tau_m.
   Allocation allocate(const Eigen::Vector4d& wrench, const Eigen::Vector4d& current_speeds) const;
+  // INDI form with the motor time constant and a scale on G2 given per call (an
+  // online estimate of tau_m, a reduced reaction term):
+  //     wrench = G1 n^2 + scale G2 (n - current_speeds) / time_constant,
+  // time_constant > 0, scale >= 0 (0 is the steady form).
+  Allocation allocate(const Eigen::Vector4d& wrench, const Eigen::Vector4d& current_speeds, double time_constant,
+                      double scale) const;
   // Steady form: wrench = G1 n^2.
   Allocation allocate_steady(const Eigen::Vector4d& wrench) const;
 
   const PropellerModel& model() const { return model_; }
 
  private:
-  // c = J_p / tau_m, or 0 for the steady form (current_speeds then unused).
+  // c = scale J_p / tau_m, or 0 for the steady form (current_speeds then unused).
   Allocation solve(const Eigen::Vector4d& wrench, const Eigen::Vector4d& current_speeds, double c) const;
   double max_roll_pitch_scale(const Eigen::Vector4d& p_thrust, const Eigen::Vector4d& p_roll_pitch) const;
   double solve_yaw(const Eigen::Vector4d& p, const Eigen::Vector4d& current_speeds, double c, double target,
