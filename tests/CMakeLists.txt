@@ -58,6 +58,7 @@ endif()
 # Everything the conformance scripts start (scripts/test-asan builds only these).
 add_custom_target(conformance_binaries)
 add_dependencies(conformance_binaries autotrans autotrans-estimator autotrans-indi autotrans-mapper autotrans-nmpc
+                 autotrans-state-estimator
                  autotrans-planner mapper_map_reader
                  autotrans-sim-bridge large_samples launch_peer lockstep_fixture planner_map_publisher planner_nan_goal raw_publisher)
 if(TARGET interop_fastdds_side)
