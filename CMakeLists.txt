@@ -18,12 +18,14 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(AUTOTRANS_BUILD_TESTS "Build unit and conformance tests" ON)
-# AddressSanitizer (with its leak checker) on everything built here: scripts/test builds
-# a second tree with it and runs the conformance suite there (tests/CMakeLists.txt).
-option(AUTOTRANS_ASAN "Build with AddressSanitizer" OFF)
+# AddressSanitizer (with its leak checker) and UndefinedBehaviorSanitizer on everything
+# built here: scripts/test-asan builds a second tree with both and runs the unit and
+# conformance suites there (tests/CMakeLists.txt). Undefined behaviour stops the process
+# (no recovery), so a unit test fails on it and a participant's report is kept.
+option(AUTOTRANS_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(AUTOTRANS_ASAN)
-  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(fastcdr REQUIRED)
@@ -57,6 +59,7 @@ function(autotrans_unit_test name)
   target_compile_options(${name} PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(${name} PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  set_property(GLOBAL APPEND PROPERTY AUTOTRANS_UNIT_TEST_TARGETS ${name})
 endfunction()
 
 add_subdirectory(idl)

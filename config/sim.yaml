@@ -46,6 +46,13 @@ mocap:                        # the `mocap` topic: quadrotor pose and payload po
   position_noise: 0.0005      # m
   attitude_noise_deg: 0.2
   latency_s: 0.004
+faults:                       # injected into the mocap stream, for tests; all off by default
+  mocap_dropout_start_s: 0.0      # no frame is output (published) from this time, s ...
+  mocap_dropout_duration_s: 0.0   # ... for this long, s (0: no dropout)
+  mocap_outlier_time_s: 0.0       # the first frame output at or after this time, s, ...
+  mocap_outlier_jump_x: 0.0       # ... has this added to its quadrotor position, world frame, m
+  mocap_outlier_jump_y: 0.0       #     (all three 0: no outlier)
+  mocap_outlier_jump_z: 0.0
 depth:                        # depth camera on the quadrotor (about a RealSense D435, reduced resolution)
   rate_hz: 20
   width: 160

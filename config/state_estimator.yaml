@@ -27,5 +27,14 @@ timeout:                      # healthy (state published) only while each stream
   mocap_s: 0.1
   imu_s: 0.02
   cable_imu_s: 0.02
-cable_rate_blend_time_s: 0.05 # cable gyro blend into the cable direction rate, s (0: off)
+cable_rate_blend_time_s: 0    # cable gyro blend into the cable direction rate, s (0: off, the rate from the
+                              # estimated velocities alone: the better with the mount estimated, docs/state_estimator.md)
 payload_process_noise: 0.02   # m/s^2/sqrt(Hz), added to the cable accelerometer's density
+mount_estimation:             # the TRUE cable mount, for the cable IMU's frame (docs/state_estimator.md "Mount estimate")
+  initial_sigma: 0.05         # m per axis: prior of the true mount around config/vehicle.yaml's (0: not estimated,
+                              # the frame of the nominal mount); a lateral 5 cm offset tilts that frame by 4.3 deg
+  cable_length_sigma: 0.001   # m: noise of the pseudo-measurement |mount -> payload| = cable_length (0: not applied)
+  taut_specific_force: 2.0    # m/s^2: that pseudo-measurement only while the cable accelerometer reads more than
+                              # this up the cable (a slack cable reads ~0)
+  settle_sigma: 0.1           # m/s^2: state published only once the payload acceleration's standard deviation
+                              # (bias and mount not yet learnt after a start) is at most this

@@ -15,11 +15,13 @@ target_link_libraries(autotrans_sim PUBLIC autotrans_params autotrans_vehicle au
 target_compile_options(autotrans_sim PRIVATE ${AUTOTRANS_WARNINGS})
 
 if(AUTOTRANS_BUILD_TESTS)
-  add_executable(sim_unit_tests tests/physics_test.cpp tests/rotor_model_test.cpp tests/sensors_test.cpp tests/depth_camera_test.cpp)
+  add_executable(sim_unit_tests tests/physics_test.cpp tests/rotor_model_test.cpp tests/sensors_test.cpp tests/depth_camera_test.cpp
+                                tests/mocap_faults_test.cpp)
   target_link_libraries(sim_unit_tests PRIVATE autotrans_sim GTest::gtest_main)
   target_compile_options(sim_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(sim_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
   gtest_discover_tests(sim_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  set_property(GLOBAL APPEND PROPERTY AUTOTRANS_UNIT_TEST_TARGETS sim_unit_tests)
 endif()
 
 # Benchmark, not a test (docs/benchmarks.md).

@@ -6,7 +6,8 @@ set(AUTOTRANS_ASAN_REPORTS ${CMAKE_BINARY_DIR}/asan-reports)
 # suppression files cannot name this check, so it is off for all code.
 set(AUTOTRANS_ASAN_ENVIRONMENT
     "ASAN_OPTIONS=log_path=${AUTOTRANS_ASAN_REPORTS}/report:detect_leaks=1:new_delete_type_mismatch=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan/suppressions.txt"
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan/leak_suppressions.txt")
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/asan/leak_suppressions.txt"
+    "UBSAN_OPTIONS=log_path=${AUTOTRANS_ASAN_REPORTS}/report:print_stacktrace=1:halt_on_error=1")
 # Conformance tests: real participant processes in an isolated network namespace
 # (tests/isolated.sh), with their own /dev/shm. Skipped (77) without root.
 add_executable(lockstep_fixture conformance/lockstep_fixture.cpp)
@@ -28,7 +29,8 @@ target_compile_options(launch_peer PRIVATE ${AUTOTRANS_WARNINGS})
 # record_replay reads its recordings back with @mcap/core from npm, installed by
 # with_mcap_core.sh before the namespace is entered (the namespace has no network).
 set(conformance_wrapper_record_replay ${CMAKE_CURRENT_SOURCE_DIR}/with_mcap_core.sh)
-foreach(name record_replay lockstep topic_tools validation launch launcher_signals launcher_valgrind shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack long_cable watchdog planner_hostile_map lockstep_member_loss planner_goal_memory qos_mismatch lockstep_bogus_ack lockstep_late_join lockstep_visibility lockstep_rejoin mapper mission mission_unknown launch_together stale_forces)
+foreach(name record_replay lockstep topic_tools validation launch launcher_signals launcher_valgrind shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack long_cable watchdog planner_hostile_map lockstep_member_loss planner_goal_memory qos_mismatch lockstep_bogus_ack lockstep_late_join lockstep_visibility lockstep_rejoin mapper mission mission_unknown launch_together stale_forces
+             state_estimator_streams)
   add_test(NAME conformance_${name}
            COMMAND ${conformance_wrapper_${name}} ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/conformance/${name}.sh $<TARGET_FILE_DIR:autotrans>)
@@ -63,4 +65,10 @@ add_dependencies(conformance_binaries autotrans autotrans-estimator autotrans-in
                  autotrans-sim-bridge large_samples launch_peer lockstep_fixture planner_map_publisher planner_nan_goal raw_publisher)
 if(TARGET interop_fastdds_side)
   add_dependencies(conformance_binaries interop_fastdds_side interop_cyclone_peer)
+endif()
+# Every executable behind a test labelled "unit" (scripts/test-asan builds these too).
+get_property(autotrans_unit_test_targets GLOBAL PROPERTY AUTOTRANS_UNIT_TEST_TARGETS)
+add_custom_target(unit_test_binaries)
+if(autotrans_unit_test_targets)
+  add_dependencies(unit_test_binaries ${autotrans_unit_test_targets})
 endif()

@@ -12,6 +12,8 @@ add_executable(autotrans
   plan_command.cpp
   bench_planning.cpp
   bench_control.cpp
+  bench_envelope.cpp
+  control_run.cpp
   bench_missions.cpp
   planner_io.cpp
   record.cpp

@@ -1062,18 +1062,19 @@ int bench_dds(std::vector<std::string> args) {
 
 int bench_command(std::vector<std::string> args) {
   if (args.empty())
-    throw ConfigError("", 0, "bench", "expected dds, planning, control or missions (autotrans bench dds --help)");
+    throw ConfigError("", 0, "bench", "expected dds, planning, control, envelope or missions (autotrans bench dds --help)");
   const std::string what = args[0];
   args.erase(args.begin());
   if (what == "dds") return bench_dds(args);
   if (what == "planning") return bench_planning(args);
   if (what == "control") return bench_control(args);
+  if (what == "envelope") return bench_envelope(args);
   if (what == "missions") return bench_missions(args);
   if (what == "-h" || what == "--help") {
     std::fputs(kBenchUsage, stdout);
     return 0;
   }
-  throw ConfigError("", 0, what, "unknown benchmark; expected dds, planning, control or missions");
+  throw ConfigError("", 0, what, "unknown benchmark; expected dds, planning, control, envelope or missions");
 }
 
 }  // namespace autotrans::cli

@@ -17,6 +17,7 @@ int check_command(std::vector<std::string> args);
 int plan_command(std::vector<std::string> args);
 int bench_planning(std::vector<std::string> args);
 int bench_control(std::vector<std::string> args);
+int bench_envelope(std::vector<std::string> args);
 int bench_missions(std::vector<std::string> args);
 int record_command(std::vector<std::string> args);
 int replay_command(std::vector<std::string> args);

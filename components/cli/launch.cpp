@@ -536,7 +536,11 @@ int launch_command(std::vector<std::string> args) {
       std::lock_guard<std::mutex> lock(health.mutex);
       Health& h = health.by_pid[heartbeat.pid()];
       const auto now = Clock::now();
-      if (h.last_time.time_since_epoch().count() != 0) {
+      // A participant's change of state is published at once, between its periodic
+      // heartbeats: the rates are taken over at least half a second, not over the few
+      // milliseconds between such a heartbeat and the one before it.
+      if (h.last_time.time_since_epoch().count() != 0 &&
+          (h.previous_time.time_since_epoch().count() == 0 || now - h.last_time >= std::chrono::milliseconds(500))) {
         h.previous = h.last;
         h.previous_time = h.last_time;
       }

@@ -30,6 +30,8 @@ constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
   bench planning [--families ...] [--scenarios DIR] planning success and time (the paper's Table I)
   bench control [--conditions ...] [--controllers ...] [--out DIR]
                                                     tracking errors through the DDS stack (Table II)
+  bench envelope [--axes ...] [--no-pairs] [--out DIR]
+                                                    where the stack flies under model mismatches and wind
   bench missions [--clutter N] [--gap N] [--held-out] [--out DIR]
                                                     the whole stack over generated unknown-map courses
   check --scenario FILE --trajectory FILE [--png out.png]

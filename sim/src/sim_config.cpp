@@ -45,7 +45,13 @@ runtime::ParamSchema sim_schema() {
       .number("mocap.rate_hz", 200, -big, big, "motion capture rate, Hz")
       .number("mocap.position_noise", 0.0005, -big, big, "m per axis")
       .number("mocap.attitude_noise_deg", 0.2, -big, big, "degrees per axis")
-      .number("mocap.latency_s", 0.004, -big, big, "s");
+      .number("mocap.latency_s", 0.004, -big, big, "s")
+      .number("faults.mocap_dropout_start_s", 0.0, -big, big, "no motion capture output from this time, s")
+      .number("faults.mocap_dropout_duration_s", 0.0, -big, big, "for this long, s (0: no dropout)")
+      .number("faults.mocap_outlier_time_s", 0.0, -big, big, "the first frame output from this time jumps, s")
+      .number("faults.mocap_outlier_jump_x", 0.0, -big, big, "added to its quadrotor position, world x, m")
+      .number("faults.mocap_outlier_jump_y", 0.0, -big, big, "world y, m (all three 0: no outlier)")
+      .number("faults.mocap_outlier_jump_z", 0.0, -big, big, "world z, m");
   add_depth_schema(s);
   return s;
 }
@@ -104,6 +110,17 @@ SimParams sim_from(const runtime::Params& p) {
   s.mocap.position_noise = non_negative("mocap.position_noise");
   s.mocap.attitude_noise = non_negative("mocap.attitude_noise_deg") * M_PI / 180.0;
   s.mocap.latency = non_negative("mocap.latency_s");
+  s.mocap_faults.dropout_start = non_negative("faults.mocap_dropout_start_s");
+  s.mocap_faults.dropout_duration = non_negative("faults.mocap_dropout_duration_s");
+  s.mocap_faults.outlier_time = non_negative("faults.mocap_outlier_time_s");
+  // A marker swap or a reflection moves a point by metres, not by kilometres; more is a typo.
+  auto jump = [&](const std::string& key) {
+    const double value = p.number(key);
+    if (std::abs(value) > 100) fail(key, "must be within 100 m");
+    return value;
+  };
+  s.mocap_faults.outlier_jump = {jump("faults.mocap_outlier_jump_x"), jump("faults.mocap_outlier_jump_y"),
+                                 jump("faults.mocap_outlier_jump_z")};
   s.depth = depth_from(p, s.step);
   return s;
 }

@@ -118,7 +118,17 @@ StepOutput Simulator::step() {
     const Eigen::Vector3d tilt = noise(m.attitude_noise);
     if (tilt.norm() > 0) frame.quad_attitude = frame.quad_attitude * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
     const MocapReading delayed = mocap_delay_.push(frame);
-    if (due(m.rate_hz)) out.mocap = delayed;
+    // Half a step of tolerance: the times are given in seconds, the steps are counted.
+    const double t = time() + 0.5 * params_.step;
+    const MocapFaults& f = params_.mocap_faults;
+    const bool dropped = t >= f.dropout_start && t < f.dropout_start + f.dropout_duration;
+    if (due(m.rate_hz) && !dropped) {
+      out.mocap = delayed;
+      if (!outlier_done_ && !f.outlier_jump.isZero(0) && t >= f.outlier_time) {
+        out.mocap->quad_position += f.outlier_jump;
+        outlier_done_ = true;
+      }
+    }
   }
   wind_velocity_ = wind_.step(params_.step);
   out.physics = physics_.step(params_.step, command_, wind_velocity_);

@@ -68,6 +68,7 @@ if(TARGET GTest::gtest_main)
   target_compile_options(interop_pattern_test PRIVATE ${AUTOTRANS_WARNINGS})
   add_test(NAME interop_pattern COMMAND interop_pattern_test)
   set_tests_properties(interop_pattern PROPERTIES LABELS "unit" TIMEOUT 60)
+  set_property(GLOBAL APPEND PROPERTY AUTOTRANS_UNIT_TEST_TARGETS interop_pattern_test)
 endif()
 
 # --- The conformance test -----------------------------------------------------------

@@ -16,21 +16,11 @@ MotorTimeConstantEstimatorParams estimator_params(const IndiParams& params) {
   return p;
 }
 
-ButterworthParams feedback_filter_params(const IndiParams& params) {
-  // Unused when rate_feedback_cutoff_hz is 0; any valid design then.
-  const double cutoff = params.rate_feedback_cutoff_hz > 0 ? params.rate_feedback_cutoff_hz : params.filter.cutoff_hz;
-  return ButterworthParams{cutoff, params.filter.sample_rate_hz};
-}
-
 }  // namespace
 
 void IndiParams::validate() const {
   loop.validate();
   filter.validate();
-  if (!(rate_feedback_cutoff_hz >= 0) || !(rate_feedback_cutoff_hz < 0.5 * filter.sample_rate_hz))
-    throw std::invalid_argument("rate_feedback_cutoff_hz must be 0 (off) or positive and below half the sample rate");
-  if (!(reaction_torque_scale >= 0 && reaction_torque_scale <= 1))
-    throw std::invalid_argument("reaction_torque_scale must be in [0, 1]");
   estimator_params(*this).validate();
 }
 
@@ -48,19 +38,15 @@ IndiController::IndiController(const IndiParams& params)
       allocator_(PropellerModel(params.loop.propeller)),
       gyro_filter_(params.filter),
       rotor_filter_(params.filter),
-      feedback_filter_(feedback_filter_params(params)),
       time_constant_estimator_(estimator_params(params)),
-      rate_gain_(params.loop.rate_gain),
       time_constant_(params.loop.propeller.time_constant) {}
 
 void IndiController::reset(const Eigen::Vector3d& gyro, const Eigen::Vector4d& rotor_speeds) {
   gyro_filter_.reset(gyro);
   rotor_filter_.reset(rotor_speeds);
-  feedback_filter_.reset(gyro);
   time_constant_estimator_.reset(rotor_speeds);
   modelled_speeds_ = rotor_speeds;
   time_constant_ = params_.loop.propeller.time_constant;
-  rate_gain_ = params_.loop.rate_gain;
 }
 
 RotorCommand IndiController::update(const RateCommand& command, const Eigen::Vector3d& gyro,
@@ -68,29 +54,25 @@ RotorCommand IndiController::update(const RateCommand& command, const Eigen::Vec
   if (!gyro_filter_.initialized()) reset(gyro, rotor_speeds);
   gyro_filter_.update(gyro);
   rotor_filter_.update(rotor_speeds);
-  const Eigen::Vector3d& feedback_rates =
-      params_.rate_feedback_cutoff_hz > 0 ? feedback_filter_.update(gyro) : gyro_filter_.value();
   const PropellerModel& model = allocator_.model();
   const PropellerParams& propeller = model.params();
   const Eigen::Vector4d& speeds = rotor_filter_.value();
   // tau_f = [G1 n_f^2 + G2 n_dot_f]_tau
   rotor_torque_ = model.wrench(speeds, rotor_filter_.derivative()).tail<3>();
-  // K_eff = K min(1, tau_m / tau_hat)
-  rate_gain_ = params_.loop.rate_gain;
-  if (params_.schedule_rate_gain) rate_gain_ *= std::min(1.0, propeller.time_constant / time_constant_);
-  // omega_dot_c = K (omega_r - omega_fb) + omega_dot_r
+  // omega_dot_c = K (omega_r - omega_f) + omega_dot_r
   const Eigen::Vector3d commanded_acceleration =
-      rate_gain_.cwiseProduct(command.body_rates - feedback_rates) + command.angular_acceleration;
+      params_.loop.rate_gain.cwiseProduct(command.body_rates - gyro_filter_.value()) + command.angular_acceleration;
   RotorCommand out;
   // tau_c = tau_f + J (omega_dot_c - omega_dot_f)
   out.demanded_wrench << command.collective_thrust,
       rotor_torque_ + params_.loop.inertia * (commanded_acceleration - gyro_filter_.derivative());
   const bool compensate = params_.compensate_motor_lag;
-  const Eigen::Vector4d& now = params_.reaction_from_motor_model || compensate ? modelled_speeds_ : speeds;
+  // The speeds the rotors have now: the motor model's with compensation, else n_f.
+  const Eigen::Vector4d& now = compensate ? modelled_speeds_ : speeds;
   // With compensation a slower motor behaves as one of time constant tau_m towards n_d
   // (ratio tau_hat / tau_m); a faster one is left as it is (ratio 1, tau_hat).
   const double ratio = compensate ? std::max(1.0, time_constant_ / propeller.time_constant) : 1.0;
-  out.allocation = allocator_.allocate(out.demanded_wrench, now, time_constant_ / ratio, params_.reaction_torque_scale);
+  out.allocation = allocator_.allocate(out.demanded_wrench, now, time_constant_ / ratio, 1.0);
   if (compensate) {
     // n_c = n_model + ratio (n_d - n_model), within the limits.
     out.allocation.rotor_speeds = (now + ratio * (out.allocation.rotor_speeds - now))

@@ -18,6 +18,22 @@ autotrans::indi::PropellerParams propeller() {
   return {8.98132e-9 / (rpm * rpm), 1.3e-10 / (rpm * rpm), 0.26, M_PI / 4, 2e-5, 0.0333, 1200 * rpm, 45000 * rpm};
 }
 
+// Sum of the rotor speeds over 1000 updates of `update(command)` with malloc forbidden;
+// the yaw-rate command of +-5 rad/s saturates the allocation.
+template <class Update>
+double sum_of_speeds_without_malloc(Update update) {
+  autotrans::indi::RateCommand command;
+  command.collective_thrust = 14.06;
+  double sum = 0;
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int k = 0; k < 1000; ++k) {
+    command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);
+    sum += update(command).allocation.rotor_speeds.sum();
+  }
+  Eigen::internal::set_is_malloc_allowed(true);
+  return sum;
+}
+
 }  // namespace
 
 TEST(Allocation, GuardIsLive) {
@@ -30,7 +46,7 @@ TEST(Allocation, GuardIsLive) {
       "");
 }
 
-// Defaults (tau estimated, slow motors compensated) and every other option on.
+// Defaults (tau estimated, slow motors compensated) and the paper's form.
 class IndiUpdate : public ::testing::TestWithParam<bool> {};
 
 TEST_P(IndiUpdate, AllocatesNothing) {
@@ -38,23 +54,13 @@ TEST_P(IndiUpdate, AllocatesNothing) {
   params.loop.inertia = Eigen::Vector3d(2.64e-3, 2.64e-3, 4.96e-3).asDiagonal();
   params.loop.propeller = propeller();
   if (GetParam()) {
-    params.rate_feedback_cutoff_hz = 40;
-    params.reaction_torque_scale = 0.5;
     params.compensate_motor_lag = false;
-    params.reaction_from_motor_model = true;
-    params.schedule_rate_gain = true;
+    params.estimate_time_constant = false;
   }
   autotrans::indi::IndiController controller(params);
-  autotrans::indi::RateCommand command;
-  command.collective_thrust = 14.06;
-  double sum = 0;
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int k = 0; k < 1000; ++k) {
-    command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);  // saturates yaw
-    sum += controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0), Eigen::Vector4d::Constant(2070.0))
-               .allocation.rotor_speeds.sum();
-  }
-  Eigen::internal::set_is_malloc_allowed(true);
+  const double sum = sum_of_speeds_without_malloc([&](const autotrans::indi::RateCommand& command) {
+    return controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0), Eigen::Vector4d::Constant(2070.0));
+  });
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_GT(sum, 1000 * 4 * propeller().min_speed);
 }
@@ -68,15 +74,9 @@ TEST(Allocation, RatePidUpdateAllocatesNothing) {
   params.gains.i = Eigen::Vector3d(60, 60, 60);
   params.gains.d = Eigen::Vector3d(0.02, 0.02, 0.0);
   autotrans::indi::RatePid controller(params);
-  autotrans::indi::RateCommand command;
-  command.collective_thrust = 14.06;
-  double sum = 0;
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int k = 0; k < 1000; ++k) {
-    command.body_rates = Eigen::Vector3d(0.3 * std::sin(0.01 * k), 0.1, k % 200 < 100 ? 5.0 : -5.0);  // saturates yaw
-    sum += controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0)).allocation.rotor_speeds.sum();
-  }
-  Eigen::internal::set_is_malloc_allowed(true);
+  const double sum = sum_of_speeds_without_malloc([&](const autotrans::indi::RateCommand& command) {
+    return controller.update(command, Eigen::Vector3d(0.01, -0.02, 0.0));
+  });
   EXPECT_TRUE(std::isfinite(sum));
   EXPECT_GT(sum, 1000 * 4 * propeller().min_speed);
 }

@@ -29,14 +29,8 @@ TEST(MotorMismatchStudy, DISABLED_Table) {
   const auto vehicle = nominal_vehicle();
   const std::vector<Variant> variants = {
       {"baseline", [](IndiParams&) {}},
-      {"fb40", [](IndiParams& p) { p.rate_feedback_cutoff_hz = 40; }},
-      {"g2x0", [](IndiParams& p) { p.reaction_torque_scale = 0; }},
-      {"g2x0.5", [](IndiParams& p) { p.reaction_torque_scale = 0.5; }},
-      {"model", [](IndiParams& p) { p.reaction_from_motor_model = true; }},
-      {"est+model", [](IndiParams& p) { p.estimate_time_constant = true; p.reaction_from_motor_model = true; }},
+      {"est", [](IndiParams& p) { p.estimate_time_constant = true; }},
       {"est+comp", [](IndiParams& p) { p.estimate_time_constant = true; p.compensate_motor_lag = true; }},
-      {"fb40+est+model", [](IndiParams& p) { p.rate_feedback_cutoff_hz = 40; p.estimate_time_constant = true; p.reaction_from_motor_model = true; }},
-      {"fb40+est+comp", [](IndiParams& p) { p.rate_feedback_cutoff_hz = 40; p.estimate_time_constant = true; p.compensate_motor_lag = true; }},
   };
 
   const char* only = std::getenv("VARIANT");
@@ -152,26 +146,28 @@ TEST(MotorMismatch, NoRegressionAtTheNominalMotorAndTheCliffIsGone) {
   EXPECT_LT(slow_now.result.rms_error.head<2>().maxCoeff(), 0.4 * slow_before.result.rms_error.head<2>().maxCoeff());
 }
 
-// With the estimate off (tau_hat = tau_m) the compensation's ratio is 1: the commands
-// equal those of the motor-model form, sample for sample; and both differ from the
-// paper's form (G2 against the filtered measured speeds) once the rotors move.
-TEST(MotorMismatch, CompensationAtTheModelsTimeConstantIsTheMotorModelForm) {
-  IndiParams compensated = indi_params(), model = indi_params();
-  compensated.estimate_time_constant = model.estimate_time_constant = false;
-  model.compensate_motor_lag = false;
-  model.reaction_from_motor_model = true;
-  IndiController a(compensated), b(model), c(paper_form_params());
+// With the estimate off (tau_hat = tau_m) the compensation's ratio is 1 and the G2
+// term runs against the motor model, n_model += (1 - e^{-T/tau_m}) (n_c - n_model)
+// after every command; its commands differ from the paper's form (G2 against the
+// filtered measured speeds) once the rotors move.
+TEST(MotorMismatch, CompensationAtTheModelsTimeConstantRunsTheMotorModel) {
+  IndiParams compensated = indi_params();
+  compensated.estimate_time_constant = false;
+  IndiController a(compensated), c(paper_form_params());
+  const double gain = 1.0 - std::exp(-1.0 / (compensated.filter.sample_rate_hz * nominal_vehicle().rotor.time_constant));
   RateCommand command;
   command.collective_thrust = 14.06;
   double largest_difference = 0;
+  Eigen::Vector4d model = Eigen::Vector4d::Constant(2075.0);
   for (int k = 0; k < 200; ++k) {
     command.body_rates = Eigen::Vector3d(0.5, -0.3, k < 100 ? 1.0 : -1.0);
     const Eigen::Vector3d gyro(0.01 * k, 0.0, 0.002 * k);
     const Eigen::Vector4d speeds = Eigen::Vector4d::Constant(2075.0) + Eigen::Vector4d(1, -1, 1, -1) * 0.1 * k;
     const Eigen::Vector4d na = a.update(command, gyro, speeds).allocation.rotor_speeds;
-    const Eigen::Vector4d nb = b.update(command, gyro, speeds).allocation.rotor_speeds;
     const Eigen::Vector4d nc = c.update(command, gyro, speeds).allocation.rotor_speeds;
-    ASSERT_EQ(na, nb) << k;
+    if (k == 0) model = speeds;  // the first update starts the model at the measured speeds
+    model += gain * (na - model);
+    ASSERT_LT((a.modelled_rotor_speeds() - model).cwiseAbs().maxCoeff(), 1e-9) << k;
     largest_difference = std::max(largest_difference, (na - nc).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(largest_difference, 1.0);  // rad/s

@@ -44,9 +44,6 @@ TEST(IndiParams, ValidateNamesTheField) {
   check("rate_gain", [](IndiParams& p) { p.loop.rate_gain.y() = 0; });
   check("cutoff_hz", [](IndiParams& p) { p.filter.cutoff_hz = 300; });
   check("sample_rate_hz", [](IndiParams& p) { p.filter.sample_rate_hz = 0; });
-  check("rate_feedback_cutoff_hz", [](IndiParams& p) { p.rate_feedback_cutoff_hz = 260; });
-  check("rate_feedback_cutoff_hz", [](IndiParams& p) { p.rate_feedback_cutoff_hz = -1; });
-  check("reaction_torque_scale", [](IndiParams& p) { p.reaction_torque_scale = 1.5; });
   check("time_constant_estimator.forgetting_time", [](IndiParams& p) { p.time_constant_estimator.forgetting_time = 0; });
   check("time_constant_estimator.command_delay_samples",
         [](IndiParams& p) { p.time_constant_estimator.command_delay_samples = -1; });

@@ -319,9 +319,18 @@ void Node::set_time_ns(int64_t time_ns) {
 }
 
 void Node::set_state(msg::ParticipantState state, const std::string& detail) {
-  std::lock_guard<std::mutex> lock(state_mutex_);
-  state_ = state;
-  state_detail_ = detail;
+  {
+    std::lock_guard<std::mutex> lock(state_mutex_);
+    const bool changed = state != state_;
+    state_ = state;
+    state_detail_ = detail;
+    // A new detail alone (a counter, a timing) waits for the periodic heartbeat: a
+    // participant may update it at every frame, and heartbeats must not flood the bus.
+    if (!changed) return;
+    if (state_changes_.size() >= kMaxQueuedStateChanges) state_changes_.pop_front();
+    state_changes_.emplace_back(state, detail);
+  }
+  state_cv_.notify_one();
 }
 
 void Node::every(std::chrono::nanoseconds period, std::function<void()> task) {
@@ -601,24 +610,35 @@ void Node::spin_sim() {
 void Node::heartbeat_loop() {
   const auto period = std::chrono::nanoseconds(static_cast<int64_t>(options_.heartbeat_period_s * 1e9));
   auto next = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(state_mutex_);
   while (!stop_requested_.load()) {
-    publish_heartbeat();
-    next += period;
-    while (!stop_requested_.load() && std::chrono::steady_clock::now() < next)
-      std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(next - std::chrono::steady_clock::now(),
-                                                                     std::chrono::milliseconds(20)));
+    // Every change in the order it was made, then the periodic heartbeat when due.
+    std::optional<std::pair<msg::ParticipantState, std::string>> report;
+    if (!state_changes_.empty()) {
+      report = std::move(state_changes_.front());
+      state_changes_.pop_front();
+    } else if (std::chrono::steady_clock::now() >= next) {
+      report.emplace(state_, state_detail_);
+      next += period;
+    }
+    if (report) {
+      lock.unlock();
+      publish_heartbeat(report->first, report->second);
+      lock.lock();
+      continue;
+    }
+    // At most 20 ms: stop_requested_ is set without notifying.
+    state_cv_.wait_until(lock, std::min(next, std::chrono::steady_clock::now() + std::chrono::milliseconds(20)));
   }
+  lock.unlock();
   set_state(msg::PARTICIPANT_STOPPING, "");
-  publish_heartbeat();
+  publish_heartbeat(msg::PARTICIPANT_STOPPING, "");
 }
 
-void Node::publish_heartbeat() {
+void Node::publish_heartbeat(msg::ParticipantState state, const std::string& detail) {
   msg::Heartbeat heartbeat;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    heartbeat.state(state_);
-    heartbeat.detail(state_detail_);
-  }
+  heartbeat.state(state);
+  heartbeat.detail(detail);
   // The watchdog: this thread's own liveness says nothing about the main loop's.
   if (const int64_t progress = loop_progress_ns_.load(); progress != 0) {
     const double stalled_s =

@@ -7,14 +7,16 @@
 // order and publishes <vehicle>/state at the newest IMU sample. It publishes only
 // while the estimate is healthy (both filters started, every stream fresher than its
 // timeout, a cable direction worth the name): with a stale or missing stream it
-// says so in its heartbeat (PARTICIPANT_DEGRADED, naming the stream) and stops
-// publishing rather than extrapolate. Rejected motion-capture outliers are counted
-// in the heartbeat.
+// says so in its heartbeat (PARTICIPANT_DEGRADED, naming the stream) and in its log,
+// with the node's time, and stops publishing rather than extrapolate. Rejected
+// motion-capture outliers are counted in the heartbeat and printed at exit
+// (tests/conformance/state_estimator_streams.sh).
 //
 //   autotrans-state-estimator [--config FILE] [--set key=value ...] [runtime flags]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "autotrans/runtime/message_helpers.hpp"
 #include "autotrans/runtime/node.hpp"
@@ -55,6 +57,14 @@ runtime::ParamSchema state_estimator_schema() {
   s.number("timeout.cable_imu_s", d.cable_imu_timeout, 0.001, 1, "healthy only while the cable IMU is younger, s");
   s.number("cable_rate_blend_time_s", d.cable_rate_blend_time, 0, 10, "cable gyro blend time constant, s (0: off)");
   s.number("payload_process_noise", d.payload_process_noise, 0, 100, "m/s^2/sqrt(Hz)");
+  s.number("mount_estimation.initial_sigma", d.mount_sigma, 0, 0.3,
+           "prior sigma of the true cable mount around config/vehicle.yaml's, m per axis (0: not estimated)");
+  s.number("mount_estimation.cable_length_sigma", d.cable_length_sigma, 0, 0.1,
+           "noise of the taut-cable length pseudo-measurement, m (0: not applied)");
+  s.number("mount_estimation.taut_specific_force", d.taut_specific_force, 0, 100,
+           "taut while the cable accelerometer's specific force up the cable exceeds this, m/s^2");
+  s.number("mount_estimation.settle_sigma", d.payload_settle_sigma, 1e-3, 100,
+           "published only once the payload acceleration's standard deviation is at most this, m/s^2");
   return s;
 }
 
@@ -79,13 +89,25 @@ state_estimator::StateEstimatorParams estimator_params(const runtime::Params& pa
   p.cable_imu_timeout = params.number("timeout.cable_imu_s");
   p.cable_rate_blend_time = params.number("cable_rate_blend_time_s");
   p.payload_process_noise = params.number("payload_process_noise");
+  p.mount_sigma = params.number("mount_estimation.initial_sigma");
+  p.cable_length_sigma = params.number("mount_estimation.cable_length_sigma");
+  p.taut_specific_force = params.number("mount_estimation.taut_specific_force");
+  p.payload_settle_sigma = params.number("mount_estimation.settle_sigma");
   p.cable_mount = vehicle.cable_mount;
   p.cable_length = vehicle.cable_length;
   p.gravity = vehicle.gravity;
   try {
     p.validate();
   } catch (const std::invalid_argument& error) {
-    throw ConfigError("", 0, "state estimator parameters", error.what());
+    // Name the configuration key of the field (the message names the field).
+    const std::string what = error.what();
+    std::string key = "state estimator parameters";
+    for (const auto& [field, name] : {std::pair<const char*, const char*>{"mount_sigma", "mount_estimation.initial_sigma"},
+                                      {"cable_length_sigma", "mount_estimation.cable_length_sigma"},
+                                      {"taut_specific_force", "mount_estimation.taut_specific_force"},
+                                      {"payload_settle_sigma", "mount_estimation.settle_sigma"}})
+      if (what.find(std::string("StateEstimatorParams.") + field + ":") != std::string::npos) key = name;
+    throw ConfigError("", 0, key, what);
   }
   return p;
 }
@@ -128,6 +150,9 @@ std::string unhealthy_reason(const state_estimator::Health& h) {
   add(h.quad_mocap_fresh, "mocap (quadrotor)");
   add(h.payload_mocap_fresh, "mocap (payload)");
   if (!stale.empty()) return "stale: " + stale + "; state not published";
+  if (!h.payload_settled)
+    return "payload filter settling (its acceleration not yet known to mount_estimation.settle_sigma); "
+           "state not published";
   return "cable shorter than half its length (slack or a bad marker); state not published";
 }
 
@@ -149,6 +174,7 @@ int run(std::vector<std::string> args) {
 
   uint64_t published = 0, withheld = 0, out_of_order = 0;
   std::string last_reason;
+  std::optional<double> withheld_since;  // node clock, s: since when no state is published
   node.every(period, [&] {
     // Both IMUs in stamp order (ties: the quadrotor's first), then motion capture,
     // which the estimator places in its history by stamp.
@@ -174,19 +200,25 @@ int run(std::vector<std::string> args) {
       estimator.add_mocap({seconds(m.header().stamp_ns()), eigen(m.quad_position()),
                            Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized(), eigen(m.payload_position())});
     }
-    const state_estimator::Health health = estimator.health(seconds(node.now_ns()));
+    const double now = seconds(node.now_ns());
+    const state_estimator::Health health = estimator.health(now);
     const auto estimate = estimator.latest();
     const state_estimator::Counters& c = estimator.counters();
     if (!health.ok() || !estimate) {
+      if (!withheld_since) withheld_since = now;
       ++withheld;
       const std::string reason = unhealthy_reason(health);
       if (reason != last_reason) {
         node.set_state(published ? msg::PARTICIPANT_DEGRADED : msg::PARTICIPANT_STARTING, reason);
-        if (published) spdlog::warn("{}", reason);
+        // With the node's time: in simulation that is what places it in a flight's log.
+        if (published) spdlog::warn("t = {:.3f} s: {}", now, reason);
         last_reason = reason;
       }
       return;
     }
+    if (published && withheld_since)
+      spdlog::info("t = {:.3f} s: healthy again, state published (withheld for {:.3f} s)", now, now - *withheld_since);
+    withheld_since.reset();
     msg::VehicleState out = to_msg(*estimate);
     if (state_pub->publish(out)) ++published;
     const std::string running = fmt::format(
@@ -200,12 +232,22 @@ int run(std::vector<std::string> args) {
   node.set_state(msg::PARTICIPANT_STARTING, "waiting for motion capture and both IMUs");
   node.spin();
   const state_estimator::Counters& c = estimator.counters();
+  if (const auto e = estimator.latest()) {
+    const Eigen::Vector3d offset = e->cable_mount - vehicle.cable_mount;
+    std::printf("state estimator: cable mount estimated at (%.1f, %.1f, %.1f) mm from the nominal one (body frame), "
+                "%llu taut-cable length updates\n",
+                1e3 * offset.x(), 1e3 * offset.y(), 1e3 * offset.z(),
+                static_cast<unsigned long long>(c.cable_length_updates));
+  }
   std::printf("state estimator: %llu states published, %llu withheld (unhealthy), %llu imu, %llu cable imu, "
-              "%llu mocap, %llu outliers rejected, %llu out of order, %llu samples rejected\n",
+              "%llu mocap, %llu outliers rejected (quadrotor %llu, payload %llu), %llu re-initialisations, "
+              "%llu out of order, %llu samples rejected\n",
               static_cast<unsigned long long>(published), static_cast<unsigned long long>(withheld),
               static_cast<unsigned long long>(c.imu), static_cast<unsigned long long>(c.cable_imu),
               static_cast<unsigned long long>(c.mocap),
               static_cast<unsigned long long>(c.quad_rejected + c.payload_rejected),
+              static_cast<unsigned long long>(c.quad_rejected), static_cast<unsigned long long>(c.payload_rejected),
+              static_cast<unsigned long long>(c.reinitialisations),
               static_cast<unsigned long long>(out_of_order),
               static_cast<unsigned long long>(node.counters().rejected.load()));
   return 0;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "autotrans/state_estimator/cable_frame.hpp"
+
 namespace autotrans::state_estimator {
 
 namespace {
@@ -162,41 +164,101 @@ Vector6d quad_mocap_residual(const QuadMocapModel& model, const Eigen::Vector3d&
   return r;
 }
 
-PayloadNominal propagate_payload(const PayloadNominal& x, const Eigen::Matrix3d& frame0,
-                                 const Eigen::Vector3d& specific_force0, const Eigen::Matrix3d& frame1,
-                                 const Eigen::Vector3d& specific_force1, double dt, double gravity,
-                                 Matrix9d* jacobian) {
-  const Eigen::Vector3d a0 = payload_acceleration(frame0, specific_force0, x.accel_bias, gravity);
-  const Eigen::Vector3d a1 = payload_acceleration(frame1, specific_force1, x.accel_bias, gravity);
+namespace {
+
+// The cable frame C of d and, if wanted, J = d(C f')/d d (zero for a cable without direction).
+Eigen::Matrix3d frame_and_jacobian(const Eigen::Vector3d& d, const Eigen::Vector3d& f, Eigen::Matrix3d* jacobian) {
+  if (d.norm() < kShortestCable) {
+    if (jacobian) jacobian->setZero();
+    return cable_frame(-kUp);
+  }
+  if (jacobian) *jacobian = cable_frame_jacobian(d, f);
+  return cable_frame(d);
+}
+
+}  // namespace
+
+Eigen::Matrix3d payload_cable_frame(const PayloadNominal& x, const QuadPose& quad) {
+  return frame_and_jacobian(cable_vector(x.position, quad, x.mount), Eigen::Vector3d::Zero(), nullptr);
+}
+
+PayloadNominal propagate_payload(const PayloadNominal& x, const QuadPose& quad0, const Eigen::Vector3d& specific_force0,
+                                 const QuadPose& quad1, const Eigen::Vector3d& specific_force1, double dt,
+                                 double gravity, Matrix12d* jacobian) {
+  const Eigen::Vector3d f0 = specific_force0 - x.accel_bias, f1 = specific_force1 - x.accel_bias;
+  Eigen::Matrix3d j0, j1;
+  const Eigen::Matrix3d c0 = frame_and_jacobian(cable_vector(x.position, quad0, x.mount), f0, jacobian ? &j0 : nullptr);
+  const Eigen::Vector3d a0 = c0 * f0 - gravity * kUp;
+  const Eigen::Vector3d predicted = x.position + x.velocity * dt + 0.5 * dt * dt * a0;
+  const Eigen::Matrix3d c1 = frame_and_jacobian(cable_vector(predicted, quad1, x.mount), f1, jacobian ? &j1 : nullptr);
+  const Eigen::Vector3d a1 = c1 * f1 - gravity * kUp;
   PayloadNominal y;
   y.velocity = x.velocity + 0.5 * dt * (a0 + a1);
   y.position = x.position + x.velocity * dt + dt * dt * (a0 / 3.0 + a1 / 6.0);
   y.accel_bias = x.accel_bias;
+  y.mount = x.mount;
   if (jacobian) {
-    Matrix9d& f = *jacobian;
+    // Rows of a0, the predicted position and a1 with respect to (dp, dv, db_c, dr).
+    using Rows = Eigen::Matrix<double, 3, 12>;
+    Rows da0 = Rows::Zero();
+    da0.block<3, 3>(0, kPayloadPos) = j0;
+    da0.block<3, 3>(0, kCableBias) = -c0;
+    da0.block<3, 3>(0, kCableMount) = -j0 * quad0.rotation;
+    Rows dpredicted = 0.5 * dt * dt * da0;
+    dpredicted.block<3, 3>(0, kPayloadPos).diagonal().array() += 1.0;
+    dpredicted.block<3, 3>(0, kPayloadVel).diagonal().array() += dt;
+    Rows da1 = j1 * dpredicted;
+    da1.block<3, 3>(0, kCableBias) -= c1;
+    da1.block<3, 3>(0, kCableMount) -= j1 * quad1.rotation;
+    Matrix12d& f = *jacobian;
     f.setIdentity();
-    f.block<3, 3>(kPayloadPos, kPayloadVel) = dt * Eigen::Matrix3d::Identity();
-    f.block<3, 3>(kPayloadPos, kCableBias) = -dt * dt * (frame0 / 3.0 + frame1 / 6.0);
-    f.block<3, 3>(kPayloadVel, kCableBias) = -0.5 * dt * (frame0 + frame1);
+    f.block<3, 12>(kPayloadVel, 0) += 0.5 * dt * (da0 + da1);
+    f.block<3, 12>(kPayloadPos, 0) += dt * dt * (da0 / 3.0 + da1 / 6.0);
+    f.block<3, 3>(kPayloadPos, kPayloadVel).diagonal().array() += dt;
   }
   return y;
 }
 
-void add_payload_process_noise(Matrix9d& covariance, double dt, double accel_noise_density,
+void add_payload_process_noise(Matrix12d& covariance, double dt, double accel_noise_density,
                                double accel_bias_walk) {
   add_white_acceleration(covariance, kPayloadPos, kPayloadVel, dt, accel_noise_density);
   covariance.block<3, 3>(kCableBias, kCableBias).diagonal().array() += accel_bias_walk * accel_bias_walk * dt;
 }
 
-PayloadMocapModel payload_mocap_model(const PayloadNominal& x, const Eigen::Matrix3d& frame,
+PayloadMocapModel payload_mocap_model(const PayloadNominal& x, const QuadPose& quad,
                                       const Eigen::Vector3d& specific_force, double tau, double gravity) {
+  const Eigen::Vector3d f = specific_force - x.accel_bias;
+  Eigen::Matrix3d j;
+  const Eigen::Matrix3d c = frame_and_jacobian(cable_vector(x.position, quad, x.mount), f, &j);
   PayloadMocapModel m;
-  const Eigen::Vector3d a = payload_acceleration(frame, specific_force, x.accel_bias, gravity);
-  m.position = x.position + x.velocity * tau + 0.5 * tau * tau * a;
+  m.position = x.position + x.velocity * tau + 0.5 * tau * tau * (c * f - gravity * kUp);
+  const double h = 0.5 * tau * tau;
   m.jacobian.setZero();
-  m.jacobian.block<3, 3>(0, kPayloadPos).setIdentity();
+  m.jacobian.block<3, 3>(0, kPayloadPos) = Eigen::Matrix3d::Identity() + h * j;
   m.jacobian.block<3, 3>(0, kPayloadVel) = tau * Eigen::Matrix3d::Identity();
-  m.jacobian.block<3, 3>(0, kCableBias) = -0.5 * tau * tau * frame;
+  m.jacobian.block<3, 3>(0, kCableBias) = -h * c;
+  m.jacobian.block<3, 3>(0, kCableMount) = -h * j * quad.rotation;
+  return m;
+}
+
+Eigen::Vector3d nominal_cable_rate_from_gyro(const Eigen::Vector3d& cable_rate_world, const Eigen::Vector3d& true_cable,
+                                             const Eigen::Vector3d& nominal_cable, const Eigen::Matrix3d& rotation,
+                                             const Eigen::Vector3d& body_rates, const Eigen::Vector3d& mount_offset) {
+  const double length = nominal_cable.norm();
+  const Eigen::Vector3d rho = nominal_cable / length;
+  const Eigen::Vector3d d_dot = cable_rate_world.cross(true_cable) + rotation * body_rates.cross(mount_offset);
+  return (d_dot - rho * rho.dot(d_dot)) / length;
+}
+
+CableLengthModel cable_length_model(const PayloadNominal& x, const QuadPose& quad) {
+  const Eigen::Vector3d d = cable_vector(x.position, quad, x.mount);
+  CableLengthModel m;
+  m.length = d.norm();
+  m.jacobian.setZero();
+  if (m.length < kShortestCable) return m;
+  const Eigen::Vector3d rho = d / m.length;
+  m.jacobian.block<1, 3>(0, kPayloadPos) = rho.transpose();
+  m.jacobian.block<1, 3>(0, kCableMount) = -rho.transpose() * quad.rotation;
   return m;
 }
 

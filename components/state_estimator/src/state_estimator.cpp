@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +41,26 @@ void symmetrise(Matrix& p) {
   p = 0.5 * (p + p.transpose()).eval();
 }
 
+// The Kalman correction of the payload filter with measurement noise `noise` I (Joseph
+// form, P = (I - K H) P (I - K H)^T + noise K K^T, kept symmetric) and the state
+// moved by dx = K r.
+template <int Rows>
+void correct_payload(PayloadNominal& x, Matrix12d& covariance, const Eigen::Matrix<double, 12, Rows>& gain,
+                     const Eigen::Matrix<double, Rows, 12>& h, double noise,
+                     const Eigen::Matrix<double, Rows, 1>& residual) {
+  Matrix12d a = Matrix12d::Identity();
+  a.noalias() -= gain * h;
+  Matrix12d p = a * covariance * a.transpose();
+  p.noalias() += noise * gain * gain.transpose();
+  covariance = p;
+  symmetrise(covariance);
+  const Vector12d dx = gain * residual;
+  x.position += dx.segment<3>(kPayloadPos);
+  x.velocity += dx.segment<3>(kPayloadVel);
+  x.accel_bias += dx.segment<3>(kCableBias);
+  x.mount += dx.segment<3>(kCableMount);
+}
+
 }  // namespace
 
 void StateEstimatorParams::validate() const {
@@ -65,6 +86,13 @@ void StateEstimatorParams::validate() const {
           "must be finite and >= 0");
   require(std::isfinite(payload_process_noise) && payload_process_noise >= 0, "payload_process_noise",
           "must be finite and >= 0");
+  require(std::isfinite(mount_sigma) && mount_sigma >= 0 && mount_sigma < 0.5 * cable_length, "mount_sigma",
+          "must be finite, >= 0 and below half the cable length");
+  require(std::isfinite(cable_length_sigma) && cable_length_sigma >= 0, "cable_length_sigma",
+          "must be finite and >= 0");
+  require(std::isfinite(taut_specific_force) && taut_specific_force >= 0, "taut_specific_force",
+          "must be finite and >= 0");
+  require(positive(payload_settle_sigma), "payload_settle_sigma", pos);
   require(positive(initial_velocity_sigma), "initial_velocity_sigma", pos);
   require(positive(initial_gyro_bias_sigma), "initial_gyro_bias_sigma", pos);
   require(positive(initial_accel_bias_sigma), "initial_accel_bias_sigma", pos);
@@ -122,7 +150,10 @@ StateEstimator::Mount StateEstimator::mount_at(double t) const {
   const Eigen::Vector3d acceleration = r * (node.imu.linear_acceleration - node.x.accel_bias) - params_.gravity * kUp;
   const Eigen::Vector3d rate = node.imu.angular_velocity - node.x.gyro_bias;
   Mount m;
-  m.position = node.x.position + node.x.velocity * tau + 0.5 * tau * tau * acceleration + r * params_.cable_mount;
+  m.quad.position = node.x.position + node.x.velocity * tau + 0.5 * tau * tau * acceleration;
+  m.quad.rotation = tau == 0 ? r : (node.x.attitude * so3_exp(rate * tau)).toRotationMatrix();
+  m.position = m.quad.position + r * params_.cable_mount;
+  m.rates = rate;
   m.velocity = node.x.velocity + acceleration * tau + r * rate.cross(params_.cable_mount);
   return m;
 }
@@ -142,19 +173,14 @@ void StateEstimator::propagate_payload_node(std::size_t k) {
   const PayloadNode& previous = payload_[k - 1];
   PayloadNode& node = payload_[k];
   const double dt = node.imu.stamp - previous.imu.stamp;
-  const Mount mount = mount_at(node.imu.stamp);
-  // The cable frame at the new sample, from a predicted payload position.
-  const Eigen::Vector3d a0 =
-      payload_acceleration(previous.frame, previous.imu.linear_acceleration, previous.x.accel_bias, params_.gravity);
-  const Eigen::Vector3d predicted_cable =
-      previous.x.position + previous.x.velocity * dt + 0.5 * dt * dt * a0 - mount.position;
-  const Eigen::Matrix3d frame = predicted_cable.norm() > 1e-6 ? cable_frame(predicted_cable) : previous.frame;
-  Matrix9d f;
-  node.x = propagate_payload(previous.x, previous.frame, previous.imu.linear_acceleration, frame,
+  const Mount mount0 = mount_at(previous.imu.stamp), mount = mount_at(node.imu.stamp);
+  Matrix12d f;
+  node.x = propagate_payload(previous.x, mount0.quad, previous.imu.linear_acceleration, mount.quad,
                              node.imu.linear_acceleration, dt, params_.gravity, &f);
   node.covariance.noalias() = f * previous.covariance * f.transpose();
   add_payload_process_noise(node.covariance, dt, payload_noise_density_, params_.cable_imu.accel_bias_walk);
   symmetrise(node.covariance);
+  const Eigen::Matrix3d frame = payload_cable_frame(node.x, mount.quad);
   node.frame = frame;
   node.rate_offset.setZero();
   const Eigen::Vector3d d = node.x.position - mount.position;
@@ -162,7 +188,9 @@ void StateEstimator::propagate_payload_node(std::size_t k) {
   if (params_.cable_rate_blend_time > 0 && length > 1e-6) {
     const Eigen::Vector3d rho = d / length, d_dot = node.x.velocity - mount.velocity;
     const Eigen::Vector3d from_velocity = (d_dot - rho * rho.dot(d_dot)) / length;
-    const Eigen::Vector3d from_gyro = (frame * node.imu.angular_velocity).cross(rho);
+    const Eigen::Vector3d from_gyro = nominal_cable_rate_from_gyro(
+        frame * node.imu.angular_velocity, cable_vector(node.x.position, mount.quad, node.x.mount), d,
+        mount.quad.rotation, mount.rates, node.x.mount - params_.cable_mount);
     const double alpha = dt / (params_.cable_rate_blend_time + dt);
     node.rate_offset = previous.rate_offset + alpha * (from_velocity - from_gyro - previous.rate_offset);
   }
@@ -234,10 +262,16 @@ void StateEstimator::initialise_quad(std::size_t i, const MocapSample& sample, b
 
 void StateEstimator::initialise_payload(std::size_t j, const MocapSample& sample) {
   PayloadNode& node = payload_[j];
+  // A restart keeps the mount estimate and its variance (the mount does not move with
+  // the motion capture); the first start takes the nominal mount with mount_sigma.
+  Eigen::Matrix3d mount_covariance = Eigen::Matrix3d::Identity() * (params_.mount_sigma * params_.mount_sigma);
   if (!node.valid) {
     node.x = PayloadNominal{};
+    node.x.mount = params_.cable_mount;
     node.rate_offset.setZero();
     node.frame = cable_frame(-kUp);
+  } else {
+    mount_covariance = node.covariance.block<3, 3>(kCableMount, kCableMount);
   }
   const double tau = sample.stamp - node.imu.stamp;
   node.x.position = sample.payload_position - node.x.velocity * tau;
@@ -246,14 +280,33 @@ void StateEstimator::initialise_payload(std::size_t j, const MocapSample& sample
                        params_.initial_velocity_sigma, tau);
   const double sb = params_.initial_cable_accel_bias_sigma;
   node.covariance.block<3, 3>(kCableBias, kCableBias).diagonal().setConstant(sb * sb);
+  node.covariance.block<3, 3>(kCableMount, kCableMount) = mount_covariance;
   node.valid = true;
   payload_started_ = true;
 }
 
 void StateEstimator::refresh_payload_frame(std::size_t j) {
   PayloadNode& node = payload_[j];
-  const Eigen::Vector3d d = node.x.position - mount_at(node.imu.stamp).position;
-  if (d.norm() > 1e-6) node.frame = cable_frame(d);
+  node.frame = payload_cable_frame(node.x, mount_at(node.imu.stamp).quad);
+}
+
+// The taut cable has the known length: l = |p_L - (p_Q + R r)| + n, n ~ N(0, s_l^2),
+// at node j (the constraint holds at any time; the node's state was just corrected).
+void StateEstimator::update_cable_length(std::size_t j) {
+  PayloadNode& node = payload_[j];
+  const double up_the_cable = node.imu.linear_acceleration.z() - node.x.accel_bias.z();
+  if (params_.mount_sigma <= 0 || params_.cable_length_sigma <= 0 || !(up_the_cable > params_.taut_specific_force))
+    return;
+  const CableLengthModel model = cable_length_model(node.x, mount_at(node.imu.stamp).quad);
+  if (model.length < kShortestCable) return;
+  const Eigen::Matrix<double, 1, 12>& h = model.jacobian;
+  const double noise = params_.cable_length_sigma * params_.cable_length_sigma;
+  const Eigen::Matrix<double, 12, 1> ph = node.covariance * h.transpose();
+  const double s = h.dot(ph.transpose()) + noise;
+  const Eigen::Matrix<double, 12, 1> gain = ph / s;
+  correct_payload<1>(node.x, node.covariance, gain, h, noise,
+                     Eigen::Matrix<double, 1, 1>(params_.cable_length - model.length));
+  ++counters_.cable_length_updates;
 }
 
 MocapVerdict StateEstimator::update_quad(const MocapSample& sample, double& distance2, long& node_index) {
@@ -316,11 +369,11 @@ MocapVerdict StateEstimator::update_payload(const MocapSample& sample, double& d
   PayloadNode& node = payload_[j];
   const double tau = sample.stamp - node.imu.stamp;
   const PayloadMocapModel model =
-      payload_mocap_model(node.x, node.frame, node.imu.linear_acceleration, tau, params_.gravity);
+      payload_mocap_model(node.x, mount_at(node.imu.stamp).quad, node.imu.linear_acceleration, tau, params_.gravity);
   const Eigen::Vector3d residual = sample.payload_position - model.position;
-  const Eigen::Matrix<double, 3, 9>& h = model.jacobian;
+  const Eigen::Matrix<double, 3, 12>& h = model.jacobian;
   const double noise = params_.mocap_position_sigma * params_.mocap_position_sigma;
-  const Eigen::Matrix<double, 9, 3> ph = node.covariance * h.transpose();
+  const Eigen::Matrix<double, 12, 3> ph = node.covariance * h.transpose();
   Eigen::Matrix3d s = h * ph;
   s.diagonal().array() += noise;
   const Eigen::LLT<Eigen::Matrix3d> llt(s);
@@ -335,19 +388,11 @@ MocapVerdict StateEstimator::update_payload(const MocapSample& sample, double& d
     ++counters_.payload_rejected;
     return MocapVerdict::kRejected;
   }
-  const Eigen::Matrix<double, 9, 3> gain = llt.solve(ph.transpose()).transpose();
-  Matrix9d a = Matrix9d::Identity();
-  a.noalias() -= gain * h;
-  Matrix9d p = a * node.covariance * a.transpose();
-  p.noalias() += noise * gain * gain.transpose();
-  node.covariance = p;
-  symmetrise(node.covariance);
-  const Vector9d dx = gain * residual;
-  node.x.position += dx.segment<3>(kPayloadPos);
-  node.x.velocity += dx.segment<3>(kPayloadVel);
-  node.x.accel_bias += dx.segment<3>(kCableBias);
+  const Eigen::Matrix<double, 12, 3> gain = llt.solve(ph.transpose()).transpose();
+  correct_payload<3>(node.x, node.covariance, gain, h, noise, residual);
   last_payload_mocap_ = std::max(last_payload_mocap_, sample.stamp);
   ++counters_.payload_accepted;
+  update_cable_length(j);
   return MocapVerdict::kAccepted;
 }
 
@@ -433,7 +478,10 @@ std::optional<VehicleStateEstimate> StateEstimator::latest() const {
   const Eigen::Vector3d& rho = e.cable_direction;
   const Eigen::Vector3d d_dot = e.payload_velocity - mount_velocity;
   if (params_.cable_rate_blend_time > 0) {
-    e.cable_direction_rate = (l.frame * l.imu.angular_velocity).cross(rho) + l.rate_offset;
+    const Eigen::Vector3d true_cable = e.payload_position - (e.quad_position + r * l.x.mount);
+    e.cable_direction_rate = nominal_cable_rate_from_gyro(l.frame * l.imu.angular_velocity, true_cable, d, r,
+                                                    e.quad_body_rates, l.x.mount - params_.cable_mount) +
+                             l.rate_offset;
     e.cable_direction_rate -= rho * rho.dot(e.cable_direction_rate);
   } else {
     e.cable_direction_rate = (d_dot - rho * rho.dot(d_dot)) / length;
@@ -441,6 +489,7 @@ std::optional<VehicleStateEstimate> StateEstimator::latest() const {
   e.gyro_bias = q.x.gyro_bias;
   e.accel_bias = q.x.accel_bias;
   e.cable_accel_bias = l.x.accel_bias;
+  e.cable_mount = l.x.mount;
   return e;
 }
 
@@ -454,8 +503,28 @@ Health StateEstimator::health(double now) const {
   if (const std::optional<VehicleStateEstimate> e = latest()) {
     const Eigen::Vector3d d = e->payload_position - (e->quad_position + e->quad_attitude * params_.cable_mount);
     h.cable_geometry = d.norm() > 0.5 * params_.cable_length;
+    h.payload_settled = payload_acceleration_sigma() <= params_.payload_settle_sigma;
   }
   return h;
+}
+
+// a_L = C(d) (f_c - b_c) - g e_z with d = p_L - (p_Q + R r): its error
+// da = J dp_L - C db_c - J R dr (J = d(C f')/d d), so Sigma_a = A P A^T with
+// A = [J  0  -C  -J R], at the newest payload node.
+double StateEstimator::payload_acceleration_sigma() const {
+  if (payload_.empty() || !payload_.back().valid || !quad_started_) return std::numeric_limits<double>::infinity();
+  const PayloadNode& node = payload_.back();
+  const QuadPose quad = mount_at(node.imu.stamp).quad;
+  const Eigen::Vector3d d = cable_vector(node.x.position, quad, node.x.mount);
+  Eigen::Matrix<double, 3, 12> a = Eigen::Matrix<double, 3, 12>::Zero();
+  a.block<3, 3>(0, kCableBias) = -node.frame;
+  if (d.norm() >= kShortestCable) {
+    const Eigen::Matrix3d j = cable_frame_jacobian(d, node.imu.linear_acceleration - node.x.accel_bias);
+    a.block<3, 3>(0, kPayloadPos) = j;
+    a.block<3, 3>(0, kCableMount) = -j * quad.rotation;
+  }
+  const Eigen::Matrix<double, 3, 12> ap = a * node.covariance;
+  return std::sqrt(std::max(0.0, (ap * a.transpose()).trace()));
 }
 
 const Matrix15d& StateEstimator::quad_covariance() const {
@@ -463,8 +532,8 @@ const Matrix15d& StateEstimator::quad_covariance() const {
   return quad_.empty() || !quad_.back().valid ? zero : quad_.back().covariance;
 }
 
-const Matrix9d& StateEstimator::payload_covariance() const {
-  static const Matrix9d zero = Matrix9d::Zero();
+const Matrix12d& StateEstimator::payload_covariance() const {
+  static const Matrix12d zero = Matrix12d::Zero();
   return payload_.empty() || !payload_.back().valid ? zero : payload_.back().covariance;
 }
 

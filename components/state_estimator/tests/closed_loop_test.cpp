@@ -219,10 +219,10 @@ TEST(ClosedLoop, EstimateAgainstTheSimulatorsTruth) {
   print("estimator:", run.estimator);
   print("motion capture alone:", run.naive);
   print_counters(run);
-  StateEstimatorParams velocity_only = params;
-  velocity_only.cable_rate_blend_time = 0;
-  const FlightErrors without_gyro = evaluate(steps, velocity_only);
-  print("no cable gyro blend:", without_gyro.estimator);
+  StateEstimatorParams blended = params;
+  blended.cable_rate_blend_time = 0.05;
+  const FlightErrors with_gyro = evaluate(steps, blended);
+  print("cable gyro blend 0.05 s:", with_gyro.estimator);
 
   // The flight is what it should be: the payload swings.
   EXPECT_GT(run.largest_swing_deg, 20.0);
@@ -240,8 +240,11 @@ TEST(ClosedLoop, EstimateAgainstTheSimulatorsTruth) {
   EXPECT_LT(100 * e.payload_acceleration.value(), n.payload_acceleration.value());
   EXPECT_LT(10 * e.cable_rate_nominal.value(), n.cable_rate_nominal.value());
   EXPECT_LT(5 * e.cable_nominal_deg.value(), n.cable_nominal_deg.value());
-  // The cable gyro improves the rate of the nominal-mount cable.
-  EXPECT_LT(e.cable_rate_nominal.value(), 0.9 * without_gyro.estimator.cable_rate_nominal.value());
+  // With the mount estimated the relative velocity alone (the default, T = 0) gives the
+  // nominal-mount cable's rate at least as well as the cable gyro blend (measured 0.0055
+  // and 0.0057 1/s; before the mount estimate the blend was the better, 0.0060 and 0.0075).
+  EXPECT_EQ(params.cable_rate_blend_time, 0.0);
+  EXPECT_LT(e.cable_rate_nominal.value(), 1.05 * with_gyro.estimator.cable_rate_nominal.value());
 }
 
 TEST(ClosedLoop, OtherSeedsAndAFasterCircle) {
@@ -281,5 +284,100 @@ TEST(ClosedLoop, DISABLED_Sweep) {
     const std::string name = "payload q " + std::to_string(q);
     print(name.c_str(), run.estimator);
     std::printf("   rejected %lu\n", static_cast<unsigned long>(run.counters.payload_rejected));
+  }
+}
+
+// The true cable mount up to 5 cm off the model's in any direction (the simulator's
+// mismatch.mount_offset; the estimator knows only config/vehicle.yaml's): the payload
+// filter estimates it (docs/state_estimator.md, "Mount estimate") and uses it for the
+// cable IMU's frame. Without the estimate (mount_sigma = 0, the frame of the nominal
+// mount) a lateral 5 cm turns ~0.7 m/s^2 of the specific force into a horizontal
+// acceleration error and the 2 m/s circle loses 24 payload frames to the gate.
+TEST(ClosedLoop, UnknownMountOffsetsUpTo5cm) {
+  struct Case {
+    const char* name;
+    Eigen::Vector3d offset;  // true - nominal, body frame, m
+  };
+  const Case cases[] = {{"5 cm forward", {0.05, 0, 0}},       {"5 cm back", {-0.05, 0, 0}},
+                        {"5 cm left", {0, 0.05, 0}},          {"5 cm down", {0, 0, -0.05}},
+                        {"5 cm diagonal", {0.0289, -0.0289, -0.0289}}, {"config/sim.yaml", {0.01, -0.005, -0.03}}};
+  constexpr double kMountTolerance = 3e-3;  // m, |estimated - true| from kSettle on (measured at most 1.2 mm)
+  const StateEstimatorParams params = test_support::estimator_params(test_support::nominal_vehicle());
+  for (const Case& c : cases) {
+    for (double rate : {1.5, 2.0}) {
+      test_support::FlightSpec spec;
+      spec.mount_offset = c.offset;
+      spec.rate = rate;
+      const std::vector<test_support::FlightStep> steps = test_support::fly(spec);
+      const std::string name = std::string(c.name) + ", " + std::to_string(rate).substr(0, 3) + " m/s";
+      // The mount estimate along the flight.
+      StateEstimator estimator(params);
+      const Eigen::Vector3d truth = params.cable_mount + c.offset;
+      double worst_after_settle = 0, within_from = -1;
+      for (const test_support::FlightStep& step : steps) {
+        test_support::feed(estimator, step);
+        const std::optional<VehicleStateEstimate> e = estimator.latest();
+        if (!step.imu || !e) continue;
+        const double error = (e->cable_mount - truth).norm();
+        if (step.time >= kSettle) worst_after_settle = std::max(worst_after_settle, error);
+        if (error > kMountTolerance) within_from = -1;
+        else if (within_from < 0) within_from = step.time;
+      }
+      const Eigen::Vector3d final_error = estimator.latest()->cable_mount - truth;
+      const FlightErrors run = evaluate(steps, params);
+      print(name.c_str(), run.estimator);
+      print_counters(run);
+      std::printf("   mount estimate within %.0f mm of the truth from %.2f s on; largest error from %.0f s %.2f mm, "
+                  "final (%.2f, %.2f, %.2f) mm\n", 1e3 * kMountTolerance, within_from, kSettle,
+                  1e3 * worst_after_settle, 1e3 * final_error.x(), 1e3 * final_error.y(), 1e3 * final_error.z());
+      EXPECT_LT(worst_after_settle, kMountTolerance) << name;
+      EXPECT_GE(within_from, 0.0) << name;
+      EXPECT_LT(within_from, kSettle) << name;
+      // No frame lost to the mount. Seed 1 has one quadrotor frame (11.351 s, squared
+      // distance 33 > 27.86) and, on the 2 m/s circle, one payload frame (5.176 s, 21.2 >
+      // 21.11) beyond the gate at every mount, the nominal one included: the gate's 1e-4
+      // false alarms, not the offset.
+      const Counters& n = run.counters;
+      EXPECT_LE(n.quad_rejected, 1u) << name;
+      EXPECT_LE(n.payload_rejected, rate < 1.75 ? 0u : 1u) << name;
+      EXPECT_EQ(run.unhealthy, 0) << name;
+      expect_consistent(run, name);
+      // The accuracy of the nominal mount's flights (the cable against the true cable
+      // includes the offset itself, up to 4.3 deg: not bounded here).
+      Bounds bounds = rate < 1.75 ? kCircle15 : kCircle20;
+      bounds.cable_deg = 90;
+      bounds.cable_rate = rate < 1.75 ? 0.08 : 0.2;  // the true cable's rate, dominated by the offset
+      expect_within(run.estimator, bounds, name);
+    }
+  }
+  // Without the estimate: the 2 m/s circle with the mount 5 cm forward.
+  test_support::FlightSpec spec;
+  spec.mount_offset = Eigen::Vector3d(0.05, 0, 0);
+  spec.rate = 2.0;
+  StateEstimatorParams nominal_frame = params;
+  nominal_frame.mount_sigma = 0;
+  const FlightErrors without = evaluate(test_support::fly(spec), nominal_frame);
+  print("nominal mount's frame:", without.estimator);
+  print_counters(without);
+  EXPECT_GT(without.counters.payload_rejected, 10u);
+}
+
+// Seeds 2 to 4 with the mount 5 cm forward, both circles: not one frame rejected.
+TEST(ClosedLoop, MountForwardOtherSeedsRejectNothing) {
+  const StateEstimatorParams params = test_support::estimator_params(test_support::nominal_vehicle());
+  for (uint64_t seed : {2u, 3u, 4u}) {
+    for (double rate : {1.5, 2.0}) {
+      test_support::FlightSpec spec;
+      spec.seed = seed;
+      spec.rate = rate;
+      spec.mount_offset = Eigen::Vector3d(0.05, 0, 0);
+      const FlightErrors run = evaluate(test_support::fly(spec), params);
+      const std::string name = "mount 5 cm forward, seed " + std::to_string(seed) + ", " +
+                               std::to_string(rate).substr(0, 3) + " m/s";
+      std::printf("%s: ", name.c_str());
+      print_counters(run);
+      EXPECT_EQ(run.counters.quad_rejected + run.counters.payload_rejected, 0u) << name;
+      EXPECT_EQ(run.unhealthy, 0) << name;
+    }
   }
 }

@@ -240,38 +240,124 @@ TEST(QuadMocapModel, JacobianMatchesFiniteDifferences) {
   std::printf("quadrotor motion capture Jacobian: worst block relative error %.2e\n", worst);
 }
 
-TEST(PayloadModels, JacobiansMatchFiniteDifferences) {
+namespace {
+
+// A swinging cable (up to 40 deg from the vertical, far from the switching cone of
+// cable_frame.hpp) from a random quadrotor pose and mount.
+struct PayloadCase {
+  PayloadNominal x;
+  QuadPose quad0, quad1;
+  Eigen::Vector3d f0, f1;
+};
+
+PayloadCase random_payload_case(double dt) {
+  PayloadCase c;
+  c.quad0.position = random_vector(0.5);
+  c.quad0.rotation = random_attitude().toRotationMatrix();
+  c.quad1.position = c.quad0.position + dt * random_vector(2.0);
+  c.quad1.rotation = c.quad0.rotation * so3_exp(dt * random_vector(3.0)).toRotationMatrix();
+  c.x.mount = random_vector(0.03);
+  std::uniform_real_distribution<double> uniform(-0.6, 0.6);
+  const Eigen::Vector3d down(uniform(random_engine()), uniform(random_engine()), -1.0);
+  c.x.position = c.quad0.position + c.quad0.rotation * c.x.mount + 0.668 * down.normalized();
+  c.x.velocity = random_vector(1.0);
+  c.x.accel_bias = random_vector(0.2);
+  c.f0 = Eigen::Vector3d(0, 0, 9.81) + random_vector(2.0);
+  c.f1 = c.f0 + random_vector(0.5);
+  return c;
+}
+
+PayloadNominal perturbed(const PayloadNominal& x, const Vector12d& d) {
+  PayloadNominal s = x;
+  s.position += d.segment<3>(kPayloadPos);
+  s.velocity += d.segment<3>(kPayloadVel);
+  s.accel_bias += d.segment<3>(kCableBias);
+  s.mount += d.segment<3>(kCableMount);
+  return s;
+}
+
+}  // namespace
+
+TEST(CableFrame, JacobianMatchesFiniteDifferences) {
   double worst = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    PayloadNominal x;
-    x.velocity = random_vector(1.0);
-    x.accel_bias = random_vector(0.2);
-    const Eigen::Matrix3d frame0 = cable_frame(random_vector(1.0)), frame1 = cable_frame(random_vector(1.0));
-    const Eigen::Vector3d f0 = random_vector(3.0), f1 = random_vector(3.0);
-    const double dt = 0.004, tau = 0.003;
-    Matrix9d analytic;
-    const PayloadNominal y = propagate_payload(x, frame0, f0, frame1, f1, dt, 9.81, &analytic);
-    const PayloadMocapModel model = payload_mocap_model(x, frame0, f0, tau, 9.81);
-    auto perturbed = [&](const Vector9d& d) {
-      PayloadNominal s = x;
-      s.position += d.segment<3>(kPayloadPos);
-      s.velocity += d.segment<3>(kPayloadVel);
-      s.accel_bias += d.segment<3>(kCableBias);
-      return s;
-    };
-    const Eigen::MatrixXd numeric = five_point<9>([&](const Vector9d& d) -> Eigen::VectorXd {
-      const PayloadNominal s = propagate_payload(perturbed(d), frame0, f0, frame1, f1, dt, 9.81, nullptr);
-      Vector9d e;
-      e << s.position - y.position, s.velocity - y.velocity, s.accel_bias - y.accel_bias;
-      return e;
-    });
-    const Eigen::MatrixXd numeric_h = five_point<9>([&](const Vector9d& d) -> Eigen::VectorXd {
-      return payload_mocap_model(perturbed(d), frame0, f0, tau, 9.81).position - model.position;
-    });
-    worst = std::max(worst, check_blocks(analytic, numeric, "propagation"));
-    worst = std::max(worst, check_blocks(model.jacobian, numeric_h, "motion capture"));
+  for (int trial = 0; trial < 400; ++trial) {
+    // Any direction but within 1e-2 of the switching cone (the frame jumps there).
+    Eigen::Vector3d d = random_vector(1.0);
+    if (std::abs(std::abs(d.normalized().x()) - kCableFrameSwitch) < 1e-2) continue;
+    const Eigen::Vector3d v = random_vector(5.0);
+    const Eigen::Matrix3d analytic = cable_frame_jacobian(d, v);
+    const Eigen::MatrixXd numeric = five_point<3>(
+        [&](const Eigen::Vector3d& e) -> Eigen::VectorXd { return cable_frame(d + e) * v - cable_frame(d) * v; });
+    const double e = block_error(analytic, numeric);
+    worst = std::max(worst, e);
+    EXPECT_LT(e, kJacobianTolerance) << "trial " << trial;
   }
-  std::printf("payload propagation and motion capture Jacobians: worst block relative error %.2e\n", worst);
+  std::printf("cable frame Jacobian d(C v)/d d vs five-point differences: worst relative error %.2e\n", worst);
+}
+
+TEST(PayloadModels, JacobiansMatchFiniteDifferences) {
+  double worst = 0, worst_mount = 0;
+  for (double dt : {0.004, 0.02, 0.05}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const PayloadCase c = random_payload_case(dt);
+      const double tau = 0.003;
+      Matrix12d analytic;
+      const PayloadNominal y = propagate_payload(c.x, c.quad0, c.f0, c.quad1, c.f1, dt, 9.81, &analytic);
+      const PayloadMocapModel model = payload_mocap_model(c.x, c.quad0, c.f0, tau, 9.81);
+      const CableLengthModel length = cable_length_model(c.x, c.quad0);
+      const Eigen::MatrixXd numeric = five_point<12>([&](const Vector12d& d) -> Eigen::VectorXd {
+        const PayloadNominal s = propagate_payload(perturbed(c.x, d), c.quad0, c.f0, c.quad1, c.f1, dt, 9.81, nullptr);
+        Vector12d e;
+        e << s.position - y.position, s.velocity - y.velocity, s.accel_bias - y.accel_bias, s.mount - y.mount;
+        return e;
+      });
+      const Eigen::MatrixXd numeric_h = five_point<12>([&](const Vector12d& d) -> Eigen::VectorXd {
+        return payload_mocap_model(perturbed(c.x, d), c.quad0, c.f0, tau, 9.81).position - model.position;
+      });
+      const std::string what = "dt " + std::to_string(dt);
+      worst = std::max(worst, check_blocks(analytic, numeric, "propagation, " + what));
+      worst = std::max(worst, check_blocks(model.jacobian, numeric_h, "motion capture, " + what));
+      worst_mount = std::max(worst_mount, block_error(analytic.block<6, 3>(0, kCableMount), numeric.block(0, kCableMount, 6, 3)));
+      // The length: a 1 x 12 row, compared per 1 x 3 block.
+      const Eigen::MatrixXd numeric_l = five_point<12>([&](const Vector12d& d) -> Eigen::VectorXd {
+        return Eigen::VectorXd::Constant(1, cable_length_model(perturbed(c.x, d), c.quad0).length - length.length);
+      });
+      for (int b = 0; b < 12; b += 3) {
+        const Eigen::MatrixXd a = length.jacobian.block<1, 3>(0, b), n = numeric_l.block(0, b, 1, 3);
+        const double e = n.cwiseAbs().maxCoeff() < 1e-12 ? (a - n).cwiseAbs().maxCoeff() : block_error(a, n);
+        worst = std::max(worst, e);
+        EXPECT_LT(e, kJacobianTolerance) << "cable length, block " << b;
+      }
+      // The frame of the model is the frame of the estimated (not the nominal) mount.
+      EXPECT_LT((payload_cable_frame(c.x, c.quad0).col(2) +
+                 cable_vector(c.x.position, c.quad0, c.x.mount).normalized()).norm(), 1e-14);
+    }
+  }
+  std::printf("payload propagation, motion capture and cable length Jacobians (12 states): worst block relative "
+              "error %.2e (mount columns of F: %.2e)\n", worst, worst_mount);
+}
+
+// With the bias, mount and pose of a hanging payload at rest, propagation keeps it at
+// rest: the estimated mount's frame turns the cable accelerometer's g back to world z.
+TEST(PayloadModels, RestUnderAnOffsetMountNeedsTheTrueMount) {
+  QuadPose quad;
+  quad.position = Eigen::Vector3d(0, 0, 2.168);
+  const Eigen::Vector3d true_mount(0.05, 0, 0);
+  PayloadNominal x;
+  x.position = quad.position + true_mount - 0.668 * Eigen::Vector3d::UnitZ();
+  x.mount = true_mount;
+  const Eigen::Vector3d f(0, 0, 9.81);  // the true cable is vertical: its frame is the world's
+  const PayloadNominal y = propagate_payload(x, quad, f, quad, f, 0.004, 9.81, nullptr);
+  EXPECT_LT((y.velocity - x.velocity).norm(), 1e-15);
+  // The nominal mount (centre of mass) tilts the frame by atan(0.05 / 0.668) = 4.28 deg:
+  // 9.81 sin(4.28 deg) = 0.73 m/s^2 of horizontal acceleration.
+  PayloadNominal nominal = x;
+  nominal.mount.setZero();
+  const PayloadNominal z = propagate_payload(nominal, quad, f, quad, f, 0.004, 9.81, nullptr);
+  const Eigen::Vector3d acceleration = (z.velocity - x.velocity) / 0.004;
+  std::printf("hanging payload, mount 5 cm forward: with the nominal mount's frame the acceleration is "
+              "(%.3f, %.3f, %.3f) m/s^2\n", acceleration.x(), acceleration.y(), acceleration.z());
+  EXPECT_NEAR(std::hypot(acceleration.x(), acceleration.y()), 9.81 * std::sin(std::atan(0.05 / 0.668)), 1e-3);
 }
 
 TEST(ProcessNoise, IsTheExactWhiteAccelerationDiscretisation) {

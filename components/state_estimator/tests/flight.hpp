@@ -3,7 +3,8 @@
 // what a state estimator would receive (quadrotor IMU, cable IMU, the motion capture
 // part of the measured state) together with the exact state the sensors sampled.
 //
-// The flight: hover, then a horizontal circle of radius 1 m at 1.5 rad/s (1.5 m/s)
+// The flight: hover (the true cable mount offset by config/sim.yaml's mismatch, or by
+// FlightSpec::mount_offset), then a horizontal circle of radius 1 m at 1.5 rad/s (1.5 m/s)
 // entered with a velocity step, which sets the payload swinging. Control (on the
 // truth, so the estimate under test cannot disturb the flight): position PD on the
 // total mass, thrust direction and zero yaw to an attitude, attitude error to body
@@ -56,12 +57,14 @@ struct FlightSpec {
   double radius = 1.0;          // m
   double rate = 1.5;            // rad/s
   std::optional<uint64_t> seed; // default: config/sim.yaml's
+  std::optional<Eigen::Vector3d> mount_offset;  // true cable mount - nominal, body, m; default: config/sim.yaml's
 };
 
 inline std::vector<FlightStep> fly(const FlightSpec& spec) {
   const vehicle::Vehicle vehicle = nominal_vehicle();
   sim::SimParams params = sim_params();
   if (spec.seed) params.seed = *spec.seed;
+  if (spec.mount_offset) params.mount_offset = *spec.mount_offset;
   sim::Simulator simulator(vehicle, params);
   simulator.reset(Eigen::Vector3d(0, 0, 1.5), 0.0);
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <vector>
@@ -114,6 +115,11 @@ TEST(StateEstimatorParams, ValidateNamesTheField) {
   EXPECT_NE(message([](auto& p) { p.history_length = 0; }).find("history_length"), std::string::npos);
   EXPECT_NE(message([](auto& p) { p.cable_mount.x() = INFINITY; }).find("cable_mount"), std::string::npos);
   EXPECT_NE(message([](auto& p) { p.cable_rate_blend_time = -0.1; }).find("cable_rate_blend_time"), std::string::npos);
+  EXPECT_NE(message([](auto& p) { p.mount_sigma = -0.01; }).find("mount_sigma"), std::string::npos);
+  EXPECT_NE(message([](auto& p) { p.mount_sigma = 0.4; }).find("mount_sigma"), std::string::npos);  // >= l/2
+  EXPECT_NE(message([](auto& p) { p.cable_length_sigma = NAN; }).find("cable_length_sigma"), std::string::npos);
+  EXPECT_NE(message([](auto& p) { p.taut_specific_force = -1; }).find("taut_specific_force"), std::string::npos);
+  EXPECT_NE(message([](auto& p) { p.payload_settle_sigma = 0; }).find("payload_settle_sigma"), std::string::npos);
   EXPECT_THROW(StateEstimator{[] {
                  StateEstimatorParams p;
                  p.gravity = 0;
@@ -140,11 +146,41 @@ TEST(StateEstimator, StartsFromTheFirstMocapSample) {
   EXPECT_EQ(e->quad_position, steps[0].mocap->quad_position);
   EXPECT_EQ(e->payload_position, steps[0].mocap->payload_position);
   EXPECT_EQ(e->quad_velocity, Eigen::Vector3d::Zero());
-  EXPECT_TRUE(estimator.healthy(0.0));
+  EXPECT_EQ(e->cable_mount, estimator.params().cable_mount);  // the nominal mount, to be estimated
+  // Every stream fresh, but the payload's acceleration not yet known (cable accelerometer
+  // bias and mount at their priors): not healthy until the payload has settled.
+  const Health started = estimator.health(0.0);
+  EXPECT_TRUE(started.initialised && started.imu_fresh && started.cable_imu_fresh && started.quad_mocap_fresh &&
+              started.payload_mocap_fresh && started.cable_geometry);
+  EXPECT_FALSE(started.payload_settled);
+  EXPECT_GT(estimator.payload_acceleration_sigma(), 10 * estimator.params().payload_settle_sigma);
+  EXPECT_FALSE(estimator.healthy(0.0));
   // A mocap sample before any IMU sample waits.
   StateEstimator waiting(default_params());
   EXPECT_EQ(waiting.add_mocap(*steps[0].mocap).quad, MocapVerdict::kWaiting);
   EXPECT_FALSE(waiting.latest());
+  EXPECT_EQ(waiting.payload_acceleration_sigma(), std::numeric_limits<double>::infinity());
+}
+
+// The payload filter settles in hover within 0.3 s (config/sim.yaml's mount offset, the
+// model's at the centre of mass), and from then on the estimate stays healthy.
+TEST(StateEstimator, HealthyOnceThePayloadHasSettled) {
+  StateEstimator estimator(default_params());
+  const auto& steps = flight();
+  double settled_at = -1;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    test_support::feed(estimator, steps[k]);
+    if (!steps[k].imu) continue;
+    const bool healthy = estimator.healthy(steps[k].time);
+    if (healthy && settled_at < 0) settled_at = steps[k].time;
+    if (settled_at >= 0) {
+      EXPECT_TRUE(healthy) << steps[k].time;
+    }
+  }
+  std::printf("healthy from %.3f s on (payload acceleration sigma below %.2f m/s^2)\n", settled_at,
+              estimator.params().payload_settle_sigma);
+  EXPECT_GT(settled_at, 0.1);
+  EXPECT_LT(settled_at, 0.3);
 }
 
 // The same samples, motion capture fed (a) at its stamp, in order, and (b) late by
@@ -373,7 +409,7 @@ TEST(StateEstimator, UpdatesAllocateNothing) {
   for (; steps[k].time < 2.0; ++k) {
     test_support::feed(estimator, steps[k]);
     const std::optional<VehicleStateEstimate> e = estimator.latest();
-    calls += e ? 1 : 0;
+    calls += e && estimator.healthy(steps[k].time) ? 1 : 0;
   }
   EXPECT_GT(calls, 900);
   EXPECT_EQ(allocations.load() - before, 0);

@@ -24,6 +24,20 @@ struct MocapNoise {
   double latency = 0;          // s
 };
 
+// Faults injected into the motion-capture stream (config/sim.yaml `faults.*`), to test
+// what reads it. Both act on the frames by the time a frame is output (becomes
+// available; it describes `latency` earlier), and neither changes the noise drawn for
+// any frame, so a faulted run differs from a clean one of the same seed in exactly these
+// frames. Off by default.
+struct MocapFaults {
+  double dropout_start = 0;     // s
+  double dropout_duration = 0;  // s; no frame is output in [start, start + duration); 0: none
+  double outlier_time = 0;      // s
+  // m, world: added to the quadrotor position of the first frame output at or after
+  // outlier_time (after a dropout that covers that time, the first frame after it); zero: none.
+  Eigen::Vector3d outlier_jump = Eigen::Vector3d::Zero();
+};
+
 struct RotorTelemetryNoise {
   double rate_hz = 500;
   double noise = 0;            // rad/s, standard deviation
@@ -43,6 +57,7 @@ struct SimParams {
   ImuNoise imu, cable_imu;
   RotorTelemetryNoise rotor_telemetry;
   MocapNoise mocap;
+  MocapFaults mocap_faults;
   DepthCameraParams depth;
 };
 
@@ -116,6 +131,7 @@ class Simulator {
   Eigen::Vector3d wind_velocity_ = Eigen::Vector3d::Zero();
   uint64_t steps_ = 0;
   bool mass_added_ = false;
+  bool outlier_done_ = false;
 };
 
 // The cable frame of the cable IMU: z from the payload up the cable (-rho), x the

@@ -22,8 +22,9 @@
 //   [f_tc; tau_c] = G1 n_d^2 + G2 (n_d - n_model) / tau_m,   r = max(1, tau_hat / tau_m),
 //   n_c = n_model + r (n_d - n_model)                          (a faster motor: r = 1,
 //                                                               G2 with tau_hat).
-// Options compared in the README: a separate rate-feedback filter, a scale on G2,
-// the motor model without compensation, a rate gain scheduled on tau_hat.
+// The README's "Motor time constant" compares this with the other forms tried (a
+// separate rate-feedback filter, a scale on G2, the motor model without compensation,
+// a rate gain scheduled on tau_hat), which were not taken.
 //
 // No integrator: the implicit integration acts through the measured rotor speeds,
 // which saturate physically, so the loop cannot wind up.
@@ -40,16 +41,6 @@ struct IndiParams {
   RateLoopParams loop;        // J, K_omega, propeller model
   ButterworthParams filter;   // shared by gyro and rotor speeds; sample_rate_hz = update rate
   // Robustness to the true motor time constant (README, "Motor time constant").
-  // The rate feedback K (omega_r - omega_fb) takes the gyro through its own Butterworth
-  // at this cut-off, Hz (0: omega_fb = omega_f of the INDI filter). Only omega_dot_f
-  // and tau_f must share a delay; the feedback need not carry the 10 Hz filter's 22.5 ms.
-  double rate_feedback_cutoff_hz = 0;
-  // Scale on the G2 term of the allocation, in [0, 1] (1: the paper's form).
-  double reaction_torque_scale = 1.0;
-  // The allocation's G2 (n - n_now) / tau_m takes n_now from a first-order model of
-  // the motors driven by the commands (time constant tau_hat) instead of the filtered
-  // measured speeds n_f, which lag the rotors by the filter and the telemetry delay.
-  bool reaction_from_motor_model = false;
   // Estimate tau_m online (motor_time_constant_estimator.hpp) and use the estimate
   // tau_hat in the allocation's G2 term and the motor model (otherwise tau_hat is the
   // model's tau_m). Its nominal_time_constant and filter are taken from loop.propeller
@@ -62,11 +53,8 @@ struct IndiParams {
   //     n_c = n_model + r (n_d - n_model),   r = max(1, tau_hat / tau_m),
   // clamped to the speed limits, so the slow motor starts towards n_d at the rate
   // (n_d - n) / tau_m, the one the gains were tuned for. A faster motor is not slowed
-  // (r = 1, G2 with tau_hat). Implies the motor model; useful with the estimate.
+  // (r = 1, G2 with tau_hat). Off: the paper's form, G2 (n - n_f) / tau_hat.
   bool compensate_motor_lag = true;
-  // K_eff = K min(1, tau_m / tau_hat): a slower motor lowers the rate gain so that
-  // K tau stays at most its nominal value (the actuator's phase lag at crossover).
-  bool schedule_rate_gain = false;
   // Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -91,9 +79,7 @@ class IndiController {
   const Eigen::Vector3d& rotor_torque() const { return rotor_torque_; }
   // tau_hat: the estimate, or the model's tau_m when not estimating, s.
   double time_constant() const { return time_constant_; }
-  // K_eff of the last update, 1/s.
-  const Eigen::Vector3d& rate_gain() const { return rate_gain_; }
-  // The motor model's speeds after the last command (reaction_from_motor_model), rad/s.
+  // The motor model's speeds after the last command (compensate_motor_lag), rad/s.
   const Eigen::Vector4d& modelled_rotor_speeds() const { return modelled_speeds_; }
   const IndiParams& params() const { return params_; }
 
@@ -102,10 +88,8 @@ class IndiController {
   RotorAllocator allocator_;
   ButterworthFilter<3> gyro_filter_;
   ButterworthFilter<4> rotor_filter_;
-  ButterworthFilter<3> feedback_filter_;  // used when rate_feedback_cutoff_hz > 0
   MotorTimeConstantEstimator time_constant_estimator_;
   Eigen::Vector3d rotor_torque_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rate_gain_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d modelled_speeds_ = Eigen::Vector4d::Zero();
   double time_constant_ = 0;
   double model_time_constant_ = 0, model_gain_ = 0;  // 1 - e^{-T / tau} cached for this tau

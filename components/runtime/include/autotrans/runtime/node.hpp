@@ -315,6 +315,11 @@ class Node {
   void set_time_ns(int64_t time_ns);  // Master only
 
   NodeCounters& counters() { return counters_; }
+  // What the heartbeat reports. A change of state is published at once (by the heartbeat
+  // thread, with its detail), not only at the next period: a state shorter than the period
+  // (a 0.5 s sensor dropout under the 1 s heartbeat, or nearly any state of a lockstep run
+  // faster than real time) would otherwise never be seen. A new detail in the same state
+  // goes out with the next periodic heartbeat.
   void set_state(msg::ParticipantState state, const std::string& detail);
 
   eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
@@ -364,7 +369,7 @@ class Node {
   void spin_wall();
   void spin_sim();
   void heartbeat_loop();
-  void publish_heartbeat();
+  void publish_heartbeat(msg::ParticipantState state, const std::string& detail);
 
   struct Task {
     std::chrono::nanoseconds period;
@@ -410,8 +415,13 @@ class Node {
 
   // Health.
   std::mutex state_mutex_;
+  std::condition_variable state_cv_;
   msg::ParticipantState state_ = msg::PARTICIPANT_STARTING;
   std::string state_detail_;
+  // Changes not yet published. Bounded: a participant that changes state faster than
+  // heartbeats go out loses the oldest of them, never the current state.
+  static constexpr size_t kMaxQueuedStateChanges = 16;
+  std::deque<std::pair<msg::ParticipantState, std::string>> state_changes_;
   std::shared_ptr<Publisher<msg::Heartbeat>> heartbeat_publisher_;
   std::thread heartbeat_thread_;
 };

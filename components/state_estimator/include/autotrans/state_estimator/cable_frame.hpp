@@ -28,4 +28,14 @@ inline constexpr double kCableFrameSwitch = 0.9;
 // cable_direction need not be unit (it is normalised), must be non-zero.
 Eigen::Matrix3d cable_frame(const Eigen::Vector3d& cable_direction);
 
+// d (C(d) v) / d d: how a vector v given in the cable frame moves in world when the
+// (not necessarily unit, non-zero) cable vector d changes, v held fixed. With
+// n = |d|, z = -d/n, e the reference axis (index k) of the rule above,
+// u = e - z_k z, s = |u|, x = u/s, y = z x x:
+//   dz/dd = -(I - z z^T)/n,   dx/dz = -(I - x x^T)(z e^T + z_k I)/s,
+//   dy/dz = -[x]x + [z]x dx/dz,
+//   d(C v)/dd = (v_x dx/dz + v_y dy/dz + v_z I) dz/dd.
+// The derivative of the branch in use (the frame jumps on the switching cone).
+Eigen::Matrix3d cable_frame_jacobian(const Eigen::Vector3d& cable_direction, const Eigen::Vector3d& v);
+
 }  // namespace autotrans::state_estimator

@@ -27,12 +27,21 @@
 //     Q_pp = s_a^2 dt^3/3 I, Q_pv = s_a^2 dt^2/2 I, Q_vv = s_a^2 dt I,
 //     Q_thth = s_g^2 dt I, Q_bg = s_bg^2 dt I, Q_ba = s_ba^2 dt I.
 //
-// Payload (EKF, 9 states: p_L, v_L, b_c = cable accelerometer bias in the cable frame)
-//   a = C (f_c - b_c) - g e_z with C the cable frame of the estimated cable direction
-//   at the sample (an input of the step, not differentiated: see the doc); the same
-//   trapezoid as above with C0, C1 in place of R0, R1 and no rotation state:
-//     v1 = v0 + dt/2 (a0 + a1),  p1 = p0 + v0 dt + dt^2 (a0/3 + a1/6),
-//     d v1 / d b_c = -dt/2 (C0 + C1),  d p1 / d b_c = -dt^2 (C0/3 + C1/6).
+// Payload (EKF, 12 states: p_L, v_L, b_c = cable accelerometer bias in the cable
+// frame, r = the TRUE cable mount in the body frame, estimated)
+//   a = C(d) (f_c - b_c) - g e_z,  d = p_L - (p_Q + R r),  C the cable frame of d
+//   (cable_frame.hpp) and (p_Q, R) the quadrotor at the sample (QuadPose, an input).
+//   The same trapezoid as above; C1 at the second sample is the frame of the
+//   predicted position p_L + v_L dt + a0 dt^2/2:
+//     v1 = v0 + dt/2 (a0 + a1),  p1 = p0 + v0 dt + dt^2 (a0/3 + a1/6),  b_c, r constant.
+//   Jacobian, with J_k = d(C(d) f')/d d at (d_k, f'_k = f_k - b_c) (cable_frame_jacobian):
+//     da0 = J0 (dp - R0 dr) - C0 db_c,
+//     dp_pred = dp + dt dv + dt^2/2 da0,
+//     da1 = J1 (dp_pred - R1 dr) - C1 db_c,
+//     dv1 = dv + dt/2 (da0 + da1),  dp1 = dp + dt dv + dt^2 (da0/3 + da1/6).
+//   (The p_L columns are the pendulum: a lateral error e tilts the frame by e/|d|.)
+//   Taut cable of known length l: the pseudo-measurement l = |d| at a node,
+//     H = [rho^T  0  0  -rho^T R],  rho = d/|d|.
 //
 // Motion capture, a sample stamped t_m applied at the last history node t_i <= t_m,
 // tau = t_m - t_i (less than one IMU period unless the IMU lags):
@@ -42,7 +51,7 @@
 //              H = [ I  tau I  -tau^2/2 R [a_b]x     0              -tau^2/2 R ]
 //                  [ 0  0      Exp(w tau)^T          -tau J_r(w tau)  0         ];
 //   payload    p_L(t_m) = p_L + v_L tau + (C (f_c - b_c) - g e_z) tau^2/2,
-//              H = [ I  tau I  -tau^2/2 C ].
+//              H = [ I + tau^2/2 J   tau I   -tau^2/2 C   -tau^2/2 J R ].
 #pragma once
 
 #include <Eigen/Core>
@@ -68,14 +77,16 @@ struct ImuNoiseDensities {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Vector9d = Eigen::Matrix<double, 9, 1>;
+using Vector12d = Eigen::Matrix<double, 12, 1>;
 using Vector15d = Eigen::Matrix<double, 15, 1>;
 using Matrix9d = Eigen::Matrix<double, 9, 9>;
+using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Matrix15d = Eigen::Matrix<double, 15, 15>;
 
 // Offsets of the blocks in the quadrotor error state.
 inline constexpr int kPos = 0, kVel = 3, kAtt = 6, kGyroBias = 9, kAccelBias = 12;
 // ... and in the payload state.
-inline constexpr int kPayloadPos = 0, kPayloadVel = 3, kCableBias = 6;
+inline constexpr int kPayloadPos = 0, kPayloadVel = 3, kCableBias = 6, kCableMount = 9;
 
 // --- SO(3) -----------------------------------------------------------------
 Eigen::Matrix3d skew(const Eigen::Vector3d& v);
@@ -120,7 +131,25 @@ struct PayloadNominal {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();     // p_L, m, world
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();     // v_L, m/s, world
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();   // b_c, m/s^2, cable frame
+  Eigen::Vector3d mount = Eigen::Vector3d::Zero();        // r, m, body: the true cable mount (estimated)
 };
+
+// The quadrotor at a payload sample (from the quadrotor filter; an input of the payload's).
+struct QuadPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();     // p_Q, m, world
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); // R, body -> world
+};
+
+// Cables shorter than this have no direction: the hanging frame is used, not differentiated.
+inline constexpr double kShortestCable = 1e-6;  // m
+
+// d = p - (p_Q + R r): from the (estimated) mount to the payload position p, world.
+inline Eigen::Vector3d cable_vector(const Eigen::Vector3d& payload_position, const QuadPose& quad,
+                                    const Eigen::Vector3d& mount) {
+  return payload_position - (quad.position + quad.rotation * mount);
+}
+// The cable frame of x's cable (cable_frame.hpp).
+Eigen::Matrix3d payload_cable_frame(const PayloadNominal& x, const QuadPose& quad);
 
 // World acceleration (gravity removed) of the payload from a cable accelerometer reading.
 inline Eigen::Vector3d payload_acceleration(const Eigen::Matrix3d& frame, const Eigen::Vector3d& specific_force,
@@ -128,19 +157,37 @@ inline Eigen::Vector3d payload_acceleration(const Eigen::Matrix3d& frame, const 
   return frame * (specific_force - bias) - gravity * Eigen::Vector3d::UnitZ();
 }
 
-// The step from f0 (cable frame C0) to f1 (C1) over dt; F (if given) receives its Jacobian.
-PayloadNominal propagate_payload(const PayloadNominal& x, const Eigen::Matrix3d& frame0,
-                                 const Eigen::Vector3d& specific_force0, const Eigen::Matrix3d& frame1,
-                                 const Eigen::Vector3d& specific_force1, double dt, double gravity,
-                                 Matrix9d* jacobian);
-void add_payload_process_noise(Matrix9d& covariance, double dt, double accel_noise_density,
+// The step from f0 (quadrotor quad0) to f1 (quad1) over dt; F (if given) receives its Jacobian.
+PayloadNominal propagate_payload(const PayloadNominal& x, const QuadPose& quad0, const Eigen::Vector3d& specific_force0,
+                                 const QuadPose& quad1, const Eigen::Vector3d& specific_force1, double dt,
+                                 double gravity, Matrix12d* jacobian);
+// Adds the white acceleration (density accel_noise_density) and the bias walk; r is constant.
+void add_payload_process_noise(Matrix12d& covariance, double dt, double accel_noise_density,
                                double accel_bias_walk);
 
 struct PayloadMocapModel {
   Eigen::Vector3d position;          // predicted p_L(t_m)
-  Eigen::Matrix<double, 3, 9> jacobian;
+  Eigen::Matrix<double, 3, 12> jacobian;
 };
-PayloadMocapModel payload_mocap_model(const PayloadNominal& x, const Eigen::Matrix3d& frame,
+// x at the node of cable sample f with the quadrotor at quad, extrapolated by tau >= 0.
+PayloadMocapModel payload_mocap_model(const PayloadNominal& x, const QuadPose& quad,
                                       const Eigen::Vector3d& specific_force, double tau, double gravity);
+
+// The rate of the NOMINAL-mount cable direction from the cable gyro. The gyro gives the
+// angular velocity of the true cable, w = C w_c (world; no spin about the cable), so the
+// taut true cable d_t = p_L - (p_Q + R r) turns as d_t' = w x d_t. The nominal cable
+// d_n = d_t + R (r - r_mount) moves as d_n' = w x d_t + R (w_Q x (r - r_mount)), w_Q the
+// body rates, and its direction rho = d_n / |d_n| turns at (d_n' - rho (rho . d_n')) / |d_n|.
+// With r = r_mount this is w x rho; without the second term a mount offset would pass
+// the body rates into the nominal cable's rate (w_Q |r - r_mount| / l).
+Eigen::Vector3d nominal_cable_rate_from_gyro(const Eigen::Vector3d& cable_rate_world, const Eigen::Vector3d& true_cable,
+                                             const Eigen::Vector3d& nominal_cable, const Eigen::Matrix3d& rotation,
+                                             const Eigen::Vector3d& body_rates, const Eigen::Vector3d& mount_offset);
+
+struct CableLengthModel {
+  double length;                     // |d|, m
+  Eigen::Matrix<double, 1, 12> jacobian;
+};
+CableLengthModel cable_length_model(const PayloadNominal& x, const QuadPose& quad);
 
 }  // namespace autotrans::state_estimator

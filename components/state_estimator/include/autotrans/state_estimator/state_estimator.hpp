@@ -12,9 +12,11 @@
 // Two filters (models and Jacobians: error_state.hpp):
 //  * quadrotor: error-state EKF, nominal (p, v, q, b_g, b_a), 15 error states,
 //    propagated by every quadrotor IMU sample, corrected by the motion capture pose;
-//  * payload: EKF on (p_L, v_L, b_c), propagated by every cable IMU sample with the
-//    specific force rotated to world by the cable frame of the estimated cable
-//    direction, corrected by the motion capture payload position.
+//  * payload: EKF on (p_L, v_L, b_c, r), propagated by every cable IMU sample with the
+//    specific force rotated to world by the cable frame of the estimated TRUE cable,
+//    from the estimated true mount r (body frame; the nominal one plus an unknown
+//    offset) to the payload; corrected by the motion capture payload position and,
+//    while the cable is taut, by its known length (|d| = l, a pseudo-measurement).
 // Latency: each filter keeps a history (ring buffers allocated once, in the
 // constructor) of its IMU samples with the state and covariance after each. A motion
 // capture sample stamped t_m is applied at the newest history node t_i <= t_m (its
@@ -31,24 +33,31 @@
 // node to t, at most a cable IMU period):
 //   body rates     w = w_m - b_g                        (body)
 //   quad accel     a_Q = R (f_m - b_a) - g e_z          (world, gravity removed)
-//   payload accel  a_L = C (f_c - b_c) - g e_z          (world, gravity removed)
+//   payload accel  a_L = C (f_c - b_c) - g e_z          (world, gravity removed; C of the estimated mount)
 //   cable          d = p_L - (p_Q + R r_mount), rho = d / |d|,
 //                  rho_dot_v = (d_dot - rho (rho . d_dot)) / |d|,
 //                  d_dot = v_L - (v_Q + R (w x r_mount));
 //                  with cable_rate_blend_time T > 0 the cable gyro w_c supplies the
-//                  fast part: rho_dot = (C w_c) x rho + e, e the first-order low-pass
-//                  (time constant T, at the cable IMU rate) of rho_dot_v - (C w_c) x rho,
-//                  projected orthogonal to rho.
+//                  fast part: rho_dot = rho_dot_g + e, rho_dot_g the nominal cable's rate
+//                  from the gyro (nominal_cable_rate_from_gyro, error_state.hpp: the true
+//                  cable turns at C w_c, the nominal one also with the body rates through
+//                  the mount offset r - r_mount), e the first-order low-pass (time
+//                  constant T, at the cable IMU rate) of rho_dot_v - rho_dot_g,
+//                  projected orthogonal to rho. Default T = 0: rho_dot_v alone.
 // r_mount is the NOMINAL cable mount (config/vehicle.yaml). The true mount differs
 // (by 1-3 cm in config/sim.yaml's mismatch); the cable direction and its rate are
 // those of the nominal mount, which is the controllers' model. That difference is a
 // model error of the controllers, not an estimation error (in the simulator it makes
 // the cable direction ~0.94 deg off the true cable while the estimate is 0.03 deg off
-// the nominal-mount cable; docs/state_estimator.md).
+// the nominal-mount cable; docs/state_estimator.md). The payload filter, though, needs
+// the TRUE cable: the cable IMU reports in its frame, and the frame of a mount 5 cm
+// off laterally is 4.3 deg off, which turns ~0.7 m/s^2 of the specific force into a
+// horizontal acceleration error. So it estimates the true mount r (reported as
+// VehicleStateEstimate::cable_mount) and uses it for that frame and for a_L only.
 //
-// Cost: ~2.5 us per quadrotor IMU sample, ~15 us per motion capture sample 4 ms late
-// (docs/state_estimator.md, bench/state_estimator_bench.cpp); no allocation after the
-// constructor. Not thread-safe: one thread makes every call.
+// Cost: ~2.5 us per quadrotor IMU sample, ~2 us per cable IMU sample, ~20 us per motion
+// capture sample 4 ms late (docs/state_estimator.md, bench/state_estimator_bench.cpp);
+// no allocation after the constructor. Not thread-safe: one thread makes every call.
 #pragma once
 
 #include <Eigen/Core>
@@ -80,10 +89,20 @@ struct StateEstimatorParams {
   Eigen::Vector3d cable_mount = Eigen::Vector3d::Zero();  // r_mount, nominal, body frame, m
   double cable_length = 0.668;            // l, m; healthy only while |d| > l / 2
   double gravity = 9.81;                  // g, m/s^2
-  double cable_rate_blend_time = 0.05;    // T, s; 0: rate from the relative velocity alone (tuned on the sim)
+  double cable_rate_blend_time = 0.0;     // T, s, of the cable gyro blend; 0: rate from the relative velocity
+                                          // alone (the better since the mount is estimated; tuned on the sim)
   double payload_process_noise = 0.02;    // m/s^2/sqrt(Hz), added (in quadrature) to the cable accelerometer's
-                                          // density: the cable frame of the estimate (nominal mount) is not
-                                          // the sensor's (true cable); tuned on the sim
+                                          // density: what the payload model leaves out (the quadrotor's
+                                          // uncertainty, the integration between samples); tuned on the sim
+  double mount_sigma = 0.05;              // m, per axis: prior of the true cable mount r around cable_mount,
+                                          // estimated for the cable frame; 0: not estimated (the frame of the
+                                          // nominal mount)
+  double cable_length_sigma = 1e-3;       // m: noise of the pseudo-measurement |d| = cable_length applied with
+                                          // each accepted payload sample while the cable is taut; 0: not applied
+  double taut_specific_force = 2.0;       // m/s^2: taut (for that pseudo-measurement) while the cable
+                                          // accelerometer's specific force up the cable, f_c,z - b_c,z, exceeds it
+  double payload_settle_sigma = 0.1;      // m/s^2: healthy only once the payload acceleration's standard
+                                          // deviation (payload_acceleration_sigma()) is at most this
   double initial_velocity_sigma = 1.0;    // m/s, both velocities at initialisation (taken as 0)
   double initial_gyro_bias_sigma = 0.02;  // rad/s
   double initial_accel_bias_sigma = 0.3;  // m/s^2, quadrotor accelerometer
@@ -127,6 +146,7 @@ struct VehicleStateEstimate {
   Eigen::Vector3d cable_direction;                             // unit, nominal mount -> payload
   Eigen::Vector3d cable_direction_rate;                        // 1/s
   Eigen::Vector3d gyro_bias, accel_bias, cable_accel_bias;     // body, body, cable frame
+  Eigen::Vector3d cable_mount;                                 // m, body: the estimated true mount r
 };
 
 struct Health {
@@ -136,8 +156,11 @@ struct Health {
   bool quad_mocap_fresh = false;     // now - newest accepted quadrotor pose stamp <= mocap_timeout
   bool payload_mocap_fresh = false;  // the same for the payload position
   bool cable_geometry = false;       // |d| > cable_length / 2 (a direction worth publishing)
+  bool payload_settled = false;      // payload_acceleration_sigma() <= payload_settle_sigma (the filter has
+                                     // learnt its cable accelerometer's bias and the mount after a start)
   bool ok() const {
-    return initialised && imu_fresh && cable_imu_fresh && quad_mocap_fresh && payload_mocap_fresh && cable_geometry;
+    return initialised && imu_fresh && cable_imu_fresh && quad_mocap_fresh && payload_mocap_fresh && cable_geometry &&
+           payload_settled;
   }
 };
 
@@ -148,6 +171,7 @@ struct Counters {
   std::uint64_t payload_accepted = 0, payload_rejected = 0;
   std::uint64_t out_of_window = 0;       // motion capture parts outside the history (dropped)
   std::uint64_t reinitialisations = 0;   // quadrotor or payload restarts after mocap_timeout
+  std::uint64_t cable_length_updates = 0;  // taut-cable pseudo-measurements applied
 };
 
 class StateEstimator {
@@ -168,9 +192,12 @@ class StateEstimator {
   bool healthy(double now) const { return health(now).ok(); }
   const Counters& counters() const { return counters_; }
   const StateEstimatorParams& params() const { return params_; }
-  // Covariances at the newest nodes (15 x 15 error state, 9 x 9 payload), for logs.
+  // Covariances at the newest nodes (15 x 15 error state, 12 x 12 payload), for logs.
   const Matrix15d& quad_covariance() const;
-  const Matrix9d& payload_covariance() const;
+  const Matrix12d& payload_covariance() const;
+  // Standard deviation (RMS of the error norm) of the payload acceleration a_L at the
+  // newest payload node, from the covariance of p_L, b_c and r; infinite before the start.
+  double payload_acceleration_sigma() const;
   // Forgets everything (the history keeps its storage).
   void reset();
 
@@ -185,12 +212,14 @@ class StateEstimator {
     ImuSample imu;
     bool valid = false;
     PayloadNominal x;
-    Matrix9d covariance;
-    Eigen::Matrix3d frame;         // cable frame used for this sample
+    Matrix12d covariance;
+    Eigen::Matrix3d frame;         // cable frame of this node's estimated true cable
     Eigen::Vector3d rate_offset;   // e of the cable-rate blend, 1/s, world
   };
   struct Mount {
     Eigen::Vector3d position, velocity;  // nominal mount point, world
+    QuadPose quad;                       // the quadrotor (for the estimated mount)
+    Eigen::Vector3d rates;               // its body rates w_m - b_g
   };
 
   // Index of the newest valid node with stamp <= t, or -1.
@@ -202,6 +231,7 @@ class StateEstimator {
   void initialise_quad(std::size_t i, const MocapSample& sample, bool keep_velocity_and_biases);
   void initialise_payload(std::size_t j, const MocapSample& sample);
   void refresh_payload_frame(std::size_t j);
+  void update_cable_length(std::size_t j);
   MocapVerdict update_quad(const MocapSample& sample, double& distance2, long& node);
   MocapVerdict update_payload(const MocapSample& sample, double& distance2, long& node);
 
