@@ -169,6 +169,7 @@ class PlannerParticipant {
       remember(*goal);
     }
     if (!why && resume_goal_ && goal_) why = "the goal accepted before a restart";
+    if (!why && goal_waiting_for_state_ && goal_) why = "new goal";
     if (!goal_) return;
     ensure_field(needed_points(state, t_now, std::nullopt));
     bool current_clear = true;  // the current trajectory may seed the new one (plan_from_state)
@@ -185,7 +186,13 @@ class PlannerParticipant {
     }
     if (!why && braking_ && now >= retry_ns_) why = "retrying after a failed plan";
     if (!why) return;
-    if (!state && !current_) return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
+    if (!state && !current_) {
+      // A goal that arrives before the first state (the state estimator publishes only
+      // once its filters have settled) is planned when the state comes, not dropped.
+      goal_waiting_for_state_ = true;
+      return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
+    }
+    goal_waiting_for_state_ = false;
     resume_goal_ = false;
     replan(*why, now, from_measurement, current_clear, state);
   }
@@ -406,6 +413,7 @@ class PlannerParticipant {
   std::optional<msg::Goal> goal_;                            // the accepted goal
   std::string goal_file_;                                    // where it is remembered
   bool resume_goal_ = false;                                 // taken up from goal_file_, not planned yet
+  bool goal_waiting_for_state_ = false;                      // goal_ accepted, no state to plan from yet
   std::optional<planner::PayloadTrajectory> current_;        // what was published last
   int64_t current_start_ns_ = 0;
   // What the NMPC flies: a trajectory takes over at its start, not when published.
