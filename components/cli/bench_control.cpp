@@ -208,7 +208,7 @@ int bench_control(std::vector<std::string> args) {
   };
   std::ofstream csv(options.out + "/results.csv"), md(options.out + "/results.md");
   csv << "condition,v_max,a_max,controller,seed,window,ok,quad_rmse_cm,quad_max_cm,payload_rmse_cm,payload_max_cm,"
-         "failure\n";
+         "offset_floor_cm,failure\n";
   for (const auto& condition : conditions)
     for (const auto& k : controllers) {
       const std::vector<const RunResult*> runs = runs_of(condition.id, k.id);
@@ -217,7 +217,7 @@ int bench_control(std::vector<std::string> args) {
           const Errors& e = runs[i]->errors[w];
           csv << condition.id << "," << condition.v_max << "," << condition.a_max << "," << k.id << ","
               << options.seeds[i] << "," << kWindowNames[w] << "," << (runs[i]->ok ? 1 : 0) << "," << e.quad_rmse << ","
-              << e.quad_max << "," << e.payload_rmse << "," << e.payload_max << ",\"" << runs[i]->failure << "\"\n";
+              << e.quad_max << "," << e.payload_rmse << "," << e.payload_max << "," << e.offset_floor << ",\"" << runs[i]->failure << "\"\n";
         }
     }
   char seeds_text[128] = "";
@@ -255,6 +255,31 @@ int bench_control(std::vector<std::string> args) {
       md << "\n";
       std::printf("\n");
     }
+  }
+  // The floor under both errors (control_run.hpp, Errors::offset_floor), full speed.
+  md << "\n**The floor under both errors** (full speed, cm, mean over seeds " << seeds_text
+     << "): quadrotor RMSE + payload RMSE against offset_floor, the RMS distance of the true "
+        "quadrotor-to-payload vector from the reference's; the sum cannot be below it.\n\n"
+        "| condition |";
+  for (const auto& k : all_controllers()) md << " " << k.label << " sum / floor |";
+  md << "\n|---|";
+  for (size_t i = 0; i < all_controllers().size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& condition : conditions) {
+    md << "| " << condition.label << " |";
+    for (const auto& k : all_controllers()) {
+      double sum = 0, floor = 0;
+      int n = 0;
+      for (const RunResult* r : runs_of(condition.id, k.id))
+        if (r->ok) {
+          const Errors& e = r->errors[kFullSpeed];
+          sum += e.quad_rmse + e.payload_rmse, floor += e.offset_floor, ++n;
+        }
+      char text[64] = " - |";
+      if (n > 0) std::snprintf(text, sizeof text, " %.1f / %.1f |", sum / n, floor / n);
+      md << text;
+    }
+    md << "\n";
   }
   // The paper's figures, from the first seed.
   std::vector<std::string> written{"results.csv", "results.md"};

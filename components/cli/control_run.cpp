@@ -219,7 +219,7 @@ RunResult run_one(const Condition& condition, const Controller& controller, int 
   // [T_r, T - T_r] (full speed, ramps left out).
   const control_reference::ReferenceSampler sampler(
       control_config::model_of(vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml")));
-  double quad_sum[2] = {0, 0}, payload_sum[2] = {0, 0};
+  double quad_sum[2] = {0, 0}, payload_sum[2] = {0, 0}, offset_sum[2] = {0, 0};
   int count[2] = {0, 0};
   for (Sample s : read_truth(dir + "/truth.csv")) {
     const double tau = s.t - options.hover;
@@ -228,11 +228,13 @@ RunResult run_one(const Condition& condition, const Controller& controller, int 
     s.quad_ref = ref.state.segment<3>(nmpc::index::kQuadPosition);
     s.payload_ref = ref.state.segment<3>(nmpc::index::kPayloadPosition);
     const double eq = 100 * (s.quad - s.quad_ref).norm(), el = 100 * (s.payload - s.payload_ref).norm();
+    const double offset = 100 * ((s.quad - s.payload) - (s.quad_ref - s.payload_ref)).norm();
     const bool full_speed = tau >= eight.ramp_time() && tau <= eight.duration() - eight.ramp_time();
     for (int w : {kWithRamps, kFullSpeed}) {
       if (w == kFullSpeed && !full_speed) continue;
       quad_sum[w] += eq * eq;
       payload_sum[w] += el * el;
+      offset_sum[w] += offset * offset;
       ++count[w];
       result.errors[w].quad_max = std::max(result.errors[w].quad_max, eq);
       result.errors[w].payload_max = std::max(result.errors[w].payload_max, el);
@@ -246,6 +248,7 @@ RunResult run_one(const Condition& condition, const Controller& controller, int 
   for (int w : {kWithRamps, kFullSpeed}) {
     result.errors[w].quad_rmse = std::sqrt(quad_sum[w] / count[w]);
     result.errors[w].payload_rmse = std::sqrt(payload_sum[w] / count[w]);
+    result.errors[w].offset_floor = std::sqrt(offset_sum[w] / count[w]);
   }
   for (const std::string& set : sim_sets)
     if (set.rfind("added_mass_time=", 0) == 0) result.hook_time = std::stod(set.substr(16));

@@ -65,9 +65,16 @@ struct ForceSample {
   Eigen::Vector3d quad = Eigen::Vector3d::Zero(), payload = Eigen::Vector3d::Zero();
 };
 
-// RMSE and MAX of the position errors over one window, cm.
+// RMSE and MAX of the position errors over one window, cm. offset_floor is the RMS of
+// |(x_Q - x_L) - (x_Q,ref - x_L,ref)|, how far the true quadrotor-to-payload vector is
+// from the reference's: since that vector is e_Q - e_L, |e_Q| + |e_L| >= it at every
+// instant, and by Minkowski's inequality quad_rmse + payload_rmse >= offset_floor. The
+// reference puts the cable at the centre of mass and leaves out the external forces, so
+// an unmodelled mount or a wind's lean of the cable shows here: no controller can bring
+// both errors below it together.
 struct Errors {
   double quad_rmse = 0, quad_max = 0, payload_rmse = 0, payload_max = 0;
+  double offset_floor = 0;
 };
 
 // The two error windows: the whole figure-eight (ramps in) and its full-speed part.
