@@ -4,8 +4,8 @@
 mode: indi                 # indi (INDI) or plain (nominal-model rate controller, ablation)
 rate_hz: 500               # update rate, Hz: the IMU rate of config/sim.yaml
 rate_gain:                 # K_omega, 1/s (mode indi; chosen by the grid of docs/control.md)
-  x: 30
-  y: 30
+  x: 20
+  y: 20
   z: 30
 filter:
   cutoff_hz: 20.0          # Butterworth cut-off of gyro and rotor speeds, Hz (mode indi)
@@ -15,6 +15,17 @@ motor:                     # robustness to the true motor time constant (compone
   estimator:
     command_delay_samples: 2     # from a command to the measured speed it moves (2 ms telemetry + hold)
     forgetting_time: 2.0   # s
+failsafe:                  # NMPC gone / state gone (level_hold.hpp, docs/reliability.md)
+  command_max_age_s: 0.05  # a rate_thrust_command older than this is not flown (5 NMPC periods), s
+  state_max_age_s: 0.05    # the failsafe holds the height on a state no older than this, else descends, s
+  level_gain: 4.0          # k_level, 1/s
+  max_rate: 2.0            # levelling rate limit per body axis, rad/s
+  position_gain: 4.0       # height hold k_p, 1/s^2
+  velocity_gain: 4.0       # vertical velocity k_d, 1/s (critically damped with k_p 4)
+  integral_gain: 1.0       # height hold k_i, 1/s^3 (takes up an unknown weight)
+  integral_limit: 3.0      # bound on the integral's acceleration, m/s^2
+  descent_speed: 0.5       # descent without state, m/s
+  descent_delay: 1.0       # without state, v_z is held at 0 this long first (a short dropout costs no height), s
 pid:                       # mode plain: the baseline rate PID (rate_pid.hpp, ArduPilot's form);
   roll_pitch:              # gains and the grid that chose them: docs/control.md
     p: 30                  # K_p, 1/s

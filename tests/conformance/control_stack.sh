@@ -36,8 +36,15 @@ wait $sim || sim_status=$?
 cat "$WORK/endpoints.txt"
 check "no participant reads uav0/ground_truth" bash -c \
   "grep -A1 '^uav0/ground_truth ' '$WORK/endpoints.txt' | grep -q 'readers: -\$'"
-check "uav0/state: written by the state estimator alone, read by the NMPC and the force estimator" bash -c \
-  "grep -A1 '^uav0/state ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/state_estimator; readers: uav0/\(estimator, uav0/nmpc\|nmpc, uav0/estimator\)\$'"
+check "uav0/state: written by the state estimator alone, read by the NMPC, the force estimator and INDI (its failsafe)" \
+  python3 - "$WORK/endpoints.txt" <<'PY'
+import re, sys
+lines = open(sys.argv[1]).read().splitlines()
+i = next(k for k, l in enumerate(lines) if l.startswith("uav0/state "))
+m = re.fullmatch(r"\s*writers: (.*); readers: (.*)", lines[i + 1])
+sys.exit(0 if m and m.group(1) == "uav0/state_estimator" and
+         set(m.group(2).split(", ")) == {"uav0/estimator", "uav0/nmpc", "uav0/indi"} else 1)
+PY
 check "uav0/mocap and uav0/cable_imu: written by the bridge, read by the state estimator" bash -c \
   "grep -A1 '^uav0/mocap ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/sim; readers: uav0/state_estimator\$' &&
    grep -A1 '^uav0/cable_imu ' '$WORK/endpoints.txt' | grep -q 'writers: uav0/sim; readers: uav0/state_estimator\$'"

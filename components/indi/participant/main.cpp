@@ -2,11 +2,18 @@
 // autotrans_indi). mode: indi runs IndiController (INDI, section V.C), mode: plain
 // the baseline RatePid (ArduPilot-form rate PID, rate_pid.hpp) of the ablation.
 //
-// Reads <vehicle>/imu (gyro, body frame), <vehicle>/rotor_speeds and
-// <vehicle>/rate_thrust_command; publishes <vehicle>/motor_command every 1/rate_hz
-// seconds of the node's clock (the IMU rate) once a command has arrived. A
-// non-finite rotor command is counted and not published (the INDI filters are
-// reset on the next measurements).
+// Reads <vehicle>/imu (gyro and accelerometer, body frame), <vehicle>/rotor_speeds,
+// <vehicle>/rate_thrust_command and <vehicle>/state; publishes <vehicle>/motor_command
+// every 1/rate_hz seconds of the node's clock (the IMU rate) once a command has arrived.
+// A non-finite rotor command is counted and not published (the INDI filters are reset
+// on the next measurements).
+//
+// NMPC gone (docs/reliability.md): a rate_thrust_command older than
+// failsafe.command_max_age_s by the clock in use is not flown; the loop flies
+// LevelHold (level_hold.hpp) instead: level, and hold the height of that moment on the
+// state, or, when the state is older than failsafe.state_max_age_s too, descend at
+// failsafe.descent_speed on the gyro and accelerometer. The heartbeat says which
+// (DEGRADED) until a fresh command arrives.
 //
 //   autotrans-indi [--config FILE] [--set key=value ...] [runtime flags]
 #include <cmath>
@@ -16,6 +23,7 @@
 #include "autotrans/runtime/participant_args.hpp"
 #include "autotrans/vehicle/vehicle.hpp"
 #include "autotrans/indi/indi_controller.hpp"
+#include "autotrans/indi/level_hold.hpp"
 #include "autotrans/indi/rate_pid.hpp"
 #include "autotrans/runtime/node.hpp"
 
@@ -55,8 +63,22 @@ runtime::ParamSchema indi_schema() {
   s.number("pid.gyro_cutoff_hz", pid.gyro_cutoff_hz, 0.1, 1000, "second-order low-pass on the gyro, Hz (plain)");
   s.number("pid.derivative_cutoff_hz", pid.derivative_cutoff_hz, 0.1, 1000,
            "first-order low-pass on the measured angular acceleration, Hz (plain)");
+  const indi::LevelHoldParams f;
+  s.number("failsafe.command_max_age_s", 0.05, 1e-3, 10, "a rate_thrust_command older than this is not flown, s");
+  s.number("failsafe.state_max_age_s", 0.05, 1e-3, 10, "the failsafe holds on a state no older than this, s");
+  s.number("failsafe.level_gain", f.level_gain, 1e-3, 100, "k_level, 1/s");
+  s.number("failsafe.max_rate", f.max_rate, 1e-3, 100, "levelling rate limit per body axis, rad/s");
+  s.number("failsafe.position_gain", f.position_gain, 0, 100, "height hold k_p, 1/s^2");
+  s.number("failsafe.velocity_gain", f.velocity_gain, 1e-3, 100, "vertical velocity k_d, 1/s");
+  s.number("failsafe.integral_gain", f.integral_gain, 0, 100, "height hold k_i, 1/s^3");
+  s.number("failsafe.integral_limit", f.integral_limit, 0, 100, "bound on the integral's acceleration, m/s^2");
+  s.number("failsafe.descent_speed", f.descent_speed, 1e-3, 10, "descent without state, m/s");
+  s.number("failsafe.descent_delay", f.descent_delay, 0, 60, "without state, v_z is held at 0 this long before the descent, s");
   return s;
 }
+
+// Which command the rate loop flies (docs/reliability.md).
+enum class Source { kNmpc, kHold, kDescend };
 
 Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -95,6 +117,28 @@ int run(std::vector<std::string> args) {
   } catch (const std::invalid_argument& error) {
     throw ConfigError("", 0, "pid parameters", error.what());
   }
+  indi::LevelHoldParams failsafe_params;
+  failsafe_params.mass = vehicle.quad_mass + vehicle.payload_mass;
+  failsafe_params.gravity = vehicle.gravity;
+  failsafe_params.thrust_min = vehicle.thrust_min;
+  failsafe_params.thrust_max = vehicle.thrust_max;
+  for (auto [key, field] : {std::pair<const char*, double*>{"level_gain", &failsafe_params.level_gain},
+                            {"max_rate", &failsafe_params.max_rate},
+                            {"position_gain", &failsafe_params.position_gain},
+                            {"velocity_gain", &failsafe_params.velocity_gain},
+                            {"integral_gain", &failsafe_params.integral_gain},
+                            {"integral_limit", &failsafe_params.integral_limit},
+                            {"descent_speed", &failsafe_params.descent_speed},
+                            {"descent_delay", &failsafe_params.descent_delay}})
+    *field = params.number(std::string("failsafe.") + key);
+  try {
+    failsafe_params.validate();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError("", 0, "failsafe parameters", error.what());
+  }
+  const double command_max_age_s = params.number("failsafe.command_max_age_s");
+  const double state_max_age_s = params.number("failsafe.state_max_age_s");
+  indi::LevelHold failsafe(failsafe_params);
   const bool use_indi = params.text("mode") == "indi";
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
   indi::IndiController indi_loop(p);
@@ -104,10 +148,16 @@ int run(std::vector<std::string> args) {
   auto imu = node.subscribe<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
   auto rotors = node.subscribe<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
   auto commands = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto motor_pub = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
 
-  uint64_t skipped = 0, published = 0;
+  uint64_t skipped = 0, published = 0, failsafe_cycles = 0;
   bool reset_needed = true;
+  Source source = Source::kNmpc;
+  const double period_s = 1e-9 * static_cast<double>(period.count());
+  auto age_s = [&](const msg::MessageHeader& header) {
+    return 1e-9 * static_cast<double>(node.now_ns() - static_cast<int64_t>(header.stamp_ns()));
+  };
   node.every(period, [&] {
     const auto gyro_sample = imu->latest();
     const auto speeds_sample = rotors->latest();
@@ -116,10 +166,45 @@ int run(std::vector<std::string> args) {
     const Eigen::Vector3d gyro = eigen(gyro_sample->angular_velocity());
     const auto& n = speeds_sample->rotor_speeds();
     const Eigen::Vector4d speeds(n[0], n[1], n[2], n[3]);
+    const double command_age = age_s(command_sample->header());
+    const auto state_sample = state->latest();
+    const bool state_fresh = state_sample && age_s(state_sample->header()) <= state_max_age_s;
+    const Source now_source =
+        command_age <= command_max_age_s ? Source::kNmpc : (state_fresh ? Source::kHold : Source::kDescend);
+    if (now_source != source) {
+      failsafe.reset();
+      source = now_source;
+      if (source == Source::kNmpc) {
+        spdlog::info("at t = {:.3f} s: rate_thrust_command fresh again: flying it", 1e-9 * static_cast<double>(node.now_ns()));
+        node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
+      } else if (source == Source::kHold) {
+        const double z = state_sample->quad_position().z();
+        spdlog::warn("at t = {:.3f} s: rate_thrust_command {:.3f} s old (limit {:.3f} s): levelling, holding the "
+                     "height {:.2f} m", 1e-9 * static_cast<double>(node.now_ns()), command_age, command_max_age_s, z);
+        node.set_state(msg::PARTICIPANT_DEGRADED, fmt::format("rate_thrust_command stale: levelling, holding {:.2f} m", z));
+      } else {
+        spdlog::warn("at t = {:.3f} s: rate_thrust_command {:.3f} s old and no state younger than {:.3f} s: levelling "
+                     "on the gyro, descending at {:.2f} m/s after {:.1f} s", 1e-9 * static_cast<double>(node.now_ns()),
+                     command_age, state_max_age_s, failsafe_params.descent_speed, failsafe_params.descent_delay);
+        node.set_state(msg::PARTICIPANT_DEGRADED,
+                       fmt::format("rate_thrust_command and state stale: levelling, descending at {:.2f} m/s after {:.1f} s",
+                                   failsafe_params.descent_speed, failsafe_params.descent_delay));
+      }
+    }
     indi::RateCommand command;
-    command.collective_thrust = command_sample->collective_thrust();
-    command.body_rates = eigen(command_sample->body_rates());
-    command.angular_acceleration = eigen(command_sample->angular_acceleration());
+    if (source == Source::kNmpc) {
+      command.collective_thrust = command_sample->collective_thrust();
+      command.body_rates = eigen(command_sample->body_rates());
+      command.angular_acceleration = eigen(command_sample->angular_acceleration());
+    } else if (source == Source::kHold) {
+      const auto& q = state_sample->quad_attitude();
+      command = failsafe.hold(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()), state_sample->quad_position().z(),
+                              state_sample->quad_velocity().z(), period_s);
+      ++failsafe_cycles;
+    } else {
+      command = failsafe.descend(gyro, eigen(gyro_sample->linear_acceleration()), period_s);
+      ++failsafe_cycles;
+    }
     if (reset_needed) {
       if (use_indi) indi_loop.reset(gyro, speeds);
       else plain_loop.reset(gyro);
@@ -141,9 +226,11 @@ int run(std::vector<std::string> args) {
   });
   node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
   node.spin();
-  std::printf("indi (%s): %llu motor commands published, %llu non-finite skipped, %llu samples rejected\n",
+  std::printf("indi (%s): %llu motor commands published, %llu non-finite skipped, %llu samples rejected, %llu failsafe "
+              "cycles\n",
               use_indi ? "indi" : "plain", static_cast<unsigned long long>(published),
-              static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(node.counters().rejected.load()));
+              static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(node.counters().rejected.load()),
+              static_cast<unsigned long long>(failsafe_cycles));
   return 0;
 }
 

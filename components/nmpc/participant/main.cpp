@@ -9,7 +9,10 @@
 // publish u_0 (thrust, body rates, and the feed-forward angular acceleration
 // (u_1 - u_0) / step of the predicted rates), shift the iterate by one period,
 // reference for the next period, prepare. A non-finite command is counted and not
-// published.
+// published. State gone (docs/reliability.md): a state older than state_max_age_s by
+// the clock in use is not flown on; the NMPC publishes nothing (autotrans-indi's
+// failsafe takes over when the commands stop), says so in its heartbeat, and starts
+// its iterate afresh from the first fresh state.
 //
 //   autotrans-nmpc [--config FILE] [--set key=value ...] [runtime flags]
 #include <cmath>
@@ -62,6 +65,8 @@ runtime::ParamSchema nmpc_schema() {
   s.boolean("use_external_forces", true, "feed external_forces to the model (false: the ablation without force)");
   s.number("external_forces_max_age_s", 0.5, 1e-3, 1e3,
            "an external_forces sample older than this (clock in use) is dropped: the model flies without, s");
+  s.number("state_max_age_s", 0.05, 1e-3, 10,
+           "a state older than this (clock in use) is not flown on: no command is published, s");
   return s;
 }
 
@@ -117,6 +122,8 @@ int run(std::vector<std::string> args) {
   const bool use_forces = params.boolean("use_external_forces");
   const double forces_max_age_s = params.number("external_forces_max_age_s");
   bool forces_stale = false;
+  const double state_max_age_s = params.number("state_max_age_s");
+  bool state_stale = false;
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
   const double period_s = static_cast<double>(period.count()) * 1e-9;
   if (period_s > controller_params.step) throw ConfigError("", 0, "rate_hz", "the period must not exceed step_s");
@@ -168,10 +175,31 @@ int run(std::vector<std::string> args) {
     controller.set_reference(nodes);
   };
 
+  // The heartbeat from the two freshness flags; the state's comes first.
+  auto report = [&] {
+    if (state_stale) node.set_state(msg::PARTICIPANT_DEGRADED, "state stale: not commanding");
+    else if (forces_stale) node.set_state(msg::PARTICIPANT_DEGRADED, "external forces stale: flying without them");
+    else node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
+  };
   node.every(period, [&] {
     const auto measured = state->latest();
     if (!measured) return;
     const nmpc::State x = state_of(*measured);
+    const double state_age_s = 1e-9 * static_cast<double>(node.now_ns() - static_cast<int64_t>(measured->header().stamp_ns()));
+    if ((state_age_s > state_max_age_s) != state_stale) {
+      state_stale = !state_stale;
+      if (state_stale) {
+        spdlog::warn("state {:.3f} s old (limit {:.3f} s): not commanding", state_age_s, state_max_age_s);
+      } else {
+        spdlog::info("state fresh again: commanding from it");
+        if (started) {
+          controller.initialize(x);
+          controller.prepare();
+        }
+      }
+      report();
+    }
+    if (state_stale) return;
     if (auto t = trajectory_sub->latest(); t && t->header().seq() != trajectory_seq) {
       trajectory_seq = t->header().seq();
       try {
@@ -193,7 +221,7 @@ int run(std::vector<std::string> args) {
       controller.initialize(x);
       controller.prepare();
       started = true;
-      node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
+      report();
     }
     // Estimator gone (docs/reliability.md): a force older than its age limit is dropped,
     // and the heartbeat says so until a fresh one arrives.
@@ -208,13 +236,9 @@ int run(std::vector<std::string> args) {
         }
         if (fresh == forces_stale) {
           forces_stale = !fresh;
-          if (forces_stale) {
-            spdlog::warn("external forces {:.2f} s old (limit {:.2f} s): flying without them", age_s, forces_max_age_s);
-            node.set_state(msg::PARTICIPANT_DEGRADED, "external forces stale: flying without them");
-          } else {
-            spdlog::info("external forces fresh again");
-            node.set_state(msg::PARTICIPANT_RUNNING, "controlling");
-          }
+          if (forces_stale) spdlog::warn("external forces {:.2f} s old (limit {:.2f} s): flying without them", age_s, forces_max_age_s);
+          else spdlog::info("external forces fresh again");
+          report();
         }
       }
     }
