@@ -53,6 +53,15 @@ faults:                       # injected into the mocap stream, for tests; all o
   mocap_outlier_jump_x: 0.0       # ... has this added to its quadrotor position, world frame, m
   mocap_outlier_jump_y: 0.0       #     (all three 0: no outlier)
   mocap_outlier_jump_z: 0.0
+bridge_failsafe:               # autotrans-sim-bridge's own failsafe, as a flight controller's (docs/reliability.md)
+  motor_command_max_age_s: 0.1  # an older motor_command is not applied (INDI gone), s
+  descent_speed: 0.5            # the bridge then levels and descends at this speed, m/s
+  level_gain: 4.0               # k_level, 1/s (components/indi/include/autotrans/indi/level_hold.hpp)
+  velocity_gain: 4.0            # vertical velocity k_d, 1/s
+  rate_p: 30                    # its rate PID (rate_pid.hpp), roll and pitch: K_p, 1/s
+  rate_i: 150                   # K_i, 1/s^2
+  yaw_p: 5                      # yaw: K_p, 1/s
+  yaw_i: 10                     # K_i, 1/s^2
 depth:                        # depth camera on the quadrotor (about a RealSense D435, reduced resolution)
   rate_hz: 20
   width: 160

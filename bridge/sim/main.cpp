@@ -2,7 +2,9 @@
 // It is the clock master: in lockstep every step waits for the participants due at
 // it (docs/lockstep.md); in real time it steps on the wall clock and waits for
 // nobody. It reads `motor_command` (the last valid one is kept: a sample with
-// non-finite values is dropped and counted by the runtime) and publishes
+// non-finite values is dropped and counted by the runtime; one older than
+// bridge_failsafe.motor_command_max_age_s is not applied: the bridge then flies its own
+// failsafe, bridge/failsafe, levelling and descending, as a flight controller would) and publishes
 // raw sensors only: `mocap`, `imu`, `cable_imu`, `rotor_speeds` and `depth_points`
 // (the state estimator turns them into `state`), the exact `ground_truth` (for logs
 // and benchmarks, never the control stack) and `clock`.
@@ -15,6 +17,8 @@
 #include <sstream>
 #include <thread>
 
+#include "autotrans/bridge/failsafe.hpp"
+#include "autotrans/control_config/vehicle_models.hpp"
 #include "autotrans/runtime/lockstep.hpp"
 #include "autotrans/runtime/node.hpp"
 #include "autotrans/scenario/scenario.hpp"
@@ -101,6 +105,34 @@ int run(std::vector<std::string> args) {
   }
   sim::Simulator simulator(vehicle::vehicle_from(vehicle_params), sim::sim_from(sim_params));
   const sim::CrashDetector crashes(world, simulator.true_vehicle());
+  // INDI gone: the bridge's own failsafe, on the nominal vehicle (what a flight controller
+  // is configured with) and the simulator's state (its estimate).
+  bridge::FailsafeParams failsafe_params;
+  {
+    const vehicle::Vehicle nominal = vehicle::vehicle_from(vehicle_params);
+    failsafe_params.motor_command_max_age_s = sim_params.number("bridge_failsafe.motor_command_max_age_s");
+    failsafe_params.level.mass = nominal.quad_mass + nominal.payload_mass;
+    failsafe_params.level.gravity = nominal.gravity;
+    failsafe_params.level.thrust_min = nominal.thrust_min;
+    failsafe_params.level.thrust_max = nominal.thrust_max;
+    failsafe_params.level.descent_delay = 0;
+    failsafe_params.level.descent_speed = sim_params.number("bridge_failsafe.descent_speed");
+    failsafe_params.level.level_gain = sim_params.number("bridge_failsafe.level_gain");
+    failsafe_params.level.velocity_gain = sim_params.number("bridge_failsafe.velocity_gain");
+    failsafe_params.rate_pid.loop = control_config::rate_loop_of(nominal);
+    failsafe_params.rate_pid.sample_rate_hz = 1.0 / simulator.params().step;
+    const double p = sim_params.number("bridge_failsafe.rate_p"), i = sim_params.number("bridge_failsafe.rate_i");
+    failsafe_params.rate_pid.gains.p = Eigen::Vector3d(p, p, sim_params.number("bridge_failsafe.yaw_p"));
+    failsafe_params.rate_pid.gains.i = Eigen::Vector3d(i, i, sim_params.number("bridge_failsafe.yaw_i"));
+    try {
+      failsafe_params.validate();
+    } catch (const std::invalid_argument& error) {
+      throw ConfigError(runtime::config_dir() + "/sim.yaml", 0, "bridge_failsafe", error.what());
+    }
+  }
+  bridge::Failsafe failsafe(failsafe_params);
+  bool failsafe_active = false;
+  uint64_t failsafe_steps = 0;
   simulator.reset(world.start.payload, world.start.yaw);
   const double step = simulator.params().step;
   const auto truth_every = static_cast<uint64_t>(std::max(1.0, std::round(1.0 / (bridge.ground_truth_rate_hz * step))));
@@ -159,8 +191,29 @@ int run(std::vector<std::string> args) {
       break;
     }
     if (auto command = motor_commands->latest()) {
-      const auto& n = command->rotor_speeds();
-      simulator.set_rotor_command(Eigen::Vector4d(n[0], n[1], n[2], n[3]));
+      const double age_s = t - 1e-9 * static_cast<double>(command->header().stamp_ns());
+      const bool fresh = age_s <= failsafe_params.motor_command_max_age_s;
+      if (fresh == failsafe_active) {
+        failsafe_active = !fresh;
+        if (failsafe_active) {
+          failsafe.reset();
+          spdlog::warn("at t = {:.3f} s: motor_command {:.3f} s old (limit {:.3f} s): the bridge's failsafe levels and "
+                       "descends at {:.2f} m/s", t, age_s, failsafe_params.motor_command_max_age_s,
+                       failsafe_params.level.descent_speed);
+          node.set_state(msg::PARTICIPANT_DEGRADED, "motor_command stale: the bridge's failsafe levels and descends");
+        } else {
+          spdlog::info("at t = {:.3f} s: motor_command fresh again: applying it", t);
+          node.set_state(msg::PARTICIPANT_RUNNING, "simulating " + world.name);
+        }
+      }
+      if (fresh) {
+        const auto& n = command->rotor_speeds();
+        simulator.set_rotor_command(Eigen::Vector4d(n[0], n[1], n[2], n[3]));
+      } else {
+        const sim::PhysicsState& s = simulator.physics().state();
+        simulator.set_rotor_command(failsafe.update(s.quad_attitude, s.body_rates, s.quad_velocity.z()));
+        ++failsafe_steps;
+      }
     }
     const sim::StepOutput out = simulator.step();
     node.set_time_ns(bridge::to_ns(simulator.time()));
@@ -207,9 +260,11 @@ int run(std::vector<std::string> args) {
   }
   std::string lost;
   for (const auto& name : master.lost()) lost += (lost.empty() ? "" : ", ") + name;
-  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected%s; %s\n",
+  std::printf("sim: %llu steps, %.3f s simulated, %llu incomplete lockstep steps, %llu motor commands rejected, "
+              "%llu failsafe steps%s; %s\n",
               static_cast<unsigned long long>(simulator.steps()), simulator.time(),
               static_cast<unsigned long long>(incomplete), static_cast<unsigned long long>(motor_commands->rejected()),
+              static_cast<unsigned long long>(failsafe_steps),
               lost.empty() ? "" : (", participants lost: " + lost).c_str(),
               bridge.lockstep ? master.reproducibility().c_str() : "real time");
   if (!required_lost.empty()) {

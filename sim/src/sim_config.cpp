@@ -51,7 +51,17 @@ runtime::ParamSchema sim_schema() {
       .number("faults.mocap_outlier_time_s", 0.0, -big, big, "the first frame output from this time jumps, s")
       .number("faults.mocap_outlier_jump_x", 0.0, -big, big, "added to its quadrotor position, world x, m")
       .number("faults.mocap_outlier_jump_y", 0.0, -big, big, "world y, m (all three 0: no outlier)")
-      .number("faults.mocap_outlier_jump_z", 0.0, -big, big, "world z, m");
+      .number("faults.mocap_outlier_jump_z", 0.0, -big, big, "world z, m")
+      // Read by autotrans-sim-bridge only: its own failsafe (bridge/failsafe), as a flight
+      // controller's, when motor_command stops (docs/reliability.md, "INDI gone").
+      .number("bridge_failsafe.motor_command_max_age_s", 0.1, 1e-3, 10, "an older motor_command is not applied, s")
+      .number("bridge_failsafe.descent_speed", 0.5, 1e-3, 10, "the failsafe levels and descends at this speed, m/s")
+      .number("bridge_failsafe.level_gain", 4.0, 1e-3, 100, "k_level, 1/s (level_hold.hpp)")
+      .number("bridge_failsafe.velocity_gain", 4.0, 1e-3, 100, "vertical velocity k_d, 1/s")
+      .number("bridge_failsafe.rate_p", 30, 1e-3, 1e4, "its rate PID's K_p, roll and pitch, 1/s (rate_pid.hpp)")
+      .number("bridge_failsafe.rate_i", 150, 0, 1e5, "K_i, roll and pitch, 1/s^2")
+      .number("bridge_failsafe.yaw_p", 5, 1e-3, 1e4, "K_p, yaw, 1/s")
+      .number("bridge_failsafe.yaw_i", 10, 0, 1e5, "K_i, yaw, 1/s^2");
   add_depth_schema(s);
   return s;
 }

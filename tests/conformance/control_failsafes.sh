@@ -14,6 +14,10 @@
 #   quadrotor sinks at 0.3 to 0.7 m/s over 1.5-2.5 s after the kill with a tilt under 5
 #   degrees from 1 s after it, and the payload meets the floor (the
 #   simulator's crash on contact ends the run) sinking no faster than 0.7 m/s.
+# - INDI: the simulator bridge finds motor_command older than 0.1 s and flies its own
+#   failsafe, as a flight controller would (bridge/failsafe): level and descend at 0.5 m/s
+#   on its rate PID. Asserted: it sinks at 0.3 to 0.7 m/s over 1-2 s after its failsafe
+#   began, tilt under 5 degrees from 1 s on, the payload meets the floor no faster than 0.7 m/s.
 # SIGKILL leaves the victims' shared-memory files behind: `autotrans doctor --fix`
 # removes them (asserted: it found some, and none is left).
 # The kill lands when the bridge's ground-truth log reaches t = 3.5 s (it is written in
@@ -44,8 +48,12 @@ fly() {
   local nmpc=$!
   "$BIN/autotrans-indi" --set mode=indi "$@" "${common[@]}" > "$WORK/$name.indi.out" 2>&1 &
   local indi=$!
-  local pid
-  case $victim in nmpc) pid=$nmpc ;; state_estimator) pid=$state_estimator ;; esac
+  local pid required=uav0/indi
+  case $victim in
+    nmpc) pid=$nmpc ;;
+    state_estimator) pid=$state_estimator ;;
+    indi) pid=$indi required=uav0/state_estimator ;;
+  esac
   ( while ! python3 - "$WORK/$name.truth.csv" <<'PY' 2>/dev/null; do sleep 0.05; done; kill -KILL $pid
 import sys
 lines = [l for l in open(sys.argv[1]) if l[:1].isdigit()]
@@ -56,7 +64,7 @@ PY
   local status=0
   # Neither victim is a required member: the run goes on without it (reported incomplete).
   timeout 200 "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 9 --lockstep \
-    --participants uav0/indi --log "$WORK/$name.truth.csv" --ground-truth-rate 100 --log-level warn \
+    --participants $required --log "$WORK/$name.truth.csv" --ground-truth-rate 100 --log-level warn \
     > "$WORK/$name.sim.out" 2>&1 || status=$?
   echo $status > "$WORK/$name.status"
   kill $killer 2>/dev/null || true
@@ -65,9 +73,9 @@ PY
   cat "$WORK/$name.sim.out"
 }
 
-# The simulated time at which INDI's failsafe began (its log), or "none".
-failsafe_time() {
-  grep -o 'at t = [0-9.]* s: rate_thrust_command [0-9.]* s old' "$1" | head -1 | awk '{print $4}' | grep . || echo none
+# The simulated time at which the failsafe on TOPIC began (the log of INDI or the bridge), or "none".
+failsafe_time() {  # failsafe_time LOG [TOPIC]
+  grep -o "at t = [0-9.]* s: ${2:-rate_thrust_command} [0-9.]* s old" "$1" | head -1 | awk '{print $4}' | grep . || echo none
 }
 
 # figures TRUTH T0: tilt (deg, from T0 + 1 s), height band (m, |z - z(T0)| from T0 + 1 s),
@@ -125,6 +133,19 @@ check "INDI levels on the gyro and descends" grep -q "no state younger than .*: 
 check "it sinks at 0.3 to 0.7 m/s ($sink m/s)" in_range "$sink" -0.7 -0.3
 check "the payload meets the floor sinking no faster than 0.7 m/s ($speed m/s at t = $end s, exit $(cat "$WORK/state_gone.status"))" \
   bash -c "[ \$(cat '$WORK/state_gone.status') -eq 3 ] && grep -q 'crash at' '$WORK/state_gone.sim.out' && python3 -c \"import sys; sys.exit(0 if $speed <= 0.7 else 1)\""
+# INDI gone.
+fly indi_gone indi
+t2=$(failsafe_time "$WORK/indi_gone.sim.out" motor_command)
+read -r tilt band sink speed end <<< "$(figures "$WORK/indi_gone.truth.csv" "${t2/none/3.5}")"
+echo "INDI gone: the bridge's failsafe at t = $t2 s; sinking at $sink m/s, tilt <= $tilt deg after 1 s; payload sinking at $speed m/s at t = $end s"
+check "the bridge's failsafe began after INDI was killed (t = $t2 s)" in_range "$t2" 3.5 4.5
+check "it said so" grep -q "motor_command .* s old (limit 0.100 s): the bridge's failsafe levels and descends at 0.50 m/s" \
+  "$WORK/indi_gone.sim.out"
+check "levelled: tilt under 5 degrees from 1 s after it ($tilt deg)" in_range "$tilt" 0 5
+check "it sinks at 0.3 to 0.7 m/s ($sink m/s)" in_range "$sink" -0.7 -0.3
+check "the payload meets the floor sinking no faster than 0.7 m/s ($speed m/s at t = $end s, exit $(cat "$WORK/indi_gone.status"))" \
+  bash -c "[ \$(cat '$WORK/indi_gone.status') -eq 3 ] && grep -q 'crash at' '$WORK/indi_gone.sim.out' && python3 -c \"import sys; sys.exit(0 if $speed <= 0.7 else 1)\""
+
 sleep 0.5
 left=$(dds_shm_files | wc -l)
 "$AUTOTRANS" doctor --fix > "$WORK/doctor.out" 2>&1 || true

@@ -66,7 +66,7 @@ for name in A B; do
   cat "$WORK/$name.sim.out"
   check "flight $name: $DURATION s simulated, every lockstep step answered, reproducible" bash -c \
     "[ \$(cat '$WORK/$name.sim.status') -eq 0 ] &&
-     grep -q '^sim: 7000 steps.* 0 incomplete lockstep steps, 0 motor commands rejected; reproducible' '$WORK/$name.sim.out'"
+     grep -q '^sim: 7000 steps.* 0 incomplete lockstep steps, 0 motor commands rejected, 0 failsafe steps; reproducible' '$WORK/$name.sim.out'"
   grep -E "t = |state estimator:" "$WORK/$name.state_estimator.out" | sed "s/^/$name: /" || true
 done
 

@@ -36,6 +36,7 @@ LevelHold::LevelHold(const LevelHoldParams& params) : params_(params) { params_.
 void LevelHold::reset() {
   has_hold_height_ = false;
   integral_ = 0;
+  descent_time_ = 0;
 }
 
 RateCommand LevelHold::command(double vertical_acceleration) const {
@@ -54,7 +55,7 @@ RateCommand LevelHold::command(double vertical_acceleration) const {
 RateCommand LevelHold::hold(const Eigen::Quaterniond& attitude, double height, double vertical_velocity, double dt) {
   attitude_ = attitude.normalized();
   vertical_velocity_ = vertical_velocity;
-  time_without_state_ = 0;
+  descent_time_ = 0;
   if (!has_hold_height_) {
     hold_height_ = height;
     integral_ = 0;
@@ -78,8 +79,20 @@ RateCommand LevelHold::descend(const Eigen::Vector3d& gyro, const Eigen::Vector3
   if (angle > 0) attitude_ = attitude_ * Eigen::Quaterniond(Eigen::AngleAxisd(angle, gyro / gyro.norm()));
   attitude_.normalize();
   vertical_velocity_ += ((attitude_ * specific_force).z() - params_.gravity) * dt;
-  time_without_state_ += dt;
-  const double reference = time_without_state_ <= params_.descent_delay ? 0.0 : -params_.descent_speed;
+  return descent_command(dt);
+}
+
+RateCommand LevelHold::descend(const Eigen::Quaterniond& attitude, double vertical_velocity, double dt) {
+  has_hold_height_ = false;
+  integral_ = 0;
+  attitude_ = attitude.normalized();
+  vertical_velocity_ = vertical_velocity;
+  return descent_command(dt);
+}
+
+RateCommand LevelHold::descent_command(double dt) {
+  descent_time_ += dt;
+  const double reference = descent_time_ <= params_.descent_delay ? 0.0 : -params_.descent_speed;
   return command(params_.velocity_gain * (reference - vertical_velocity_));
 }
 

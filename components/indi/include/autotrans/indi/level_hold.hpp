@@ -55,7 +55,8 @@ class LevelHold {
  public:
   explicit LevelHold(const LevelHoldParams& params);  // validates
 
-  // Forgets the held height and the integral: the next hold() holds where it is then.
+  // Forgets the held height, the integral and the descent's clock: the next hold() holds
+  // where it is then, the next descend() starts its descent_delay again.
   void reset();
 
   // With a fresh state (quadrotor attitude, height z and vertical velocity v_z): level
@@ -66,6 +67,9 @@ class LevelHold {
   // specific_force: the accelerometer, m/s^2, body frame. Before any hold() it starts
   // from level and at rest (the participant never flies before a state arrives).
   RateCommand descend(const Eigen::Vector3d& gyro, const Eigen::Vector3d& specific_force, double dt);
+  // The same descent on an attitude and v_z known otherwise (a flight controller's own
+  // estimate: the simulator bridge's failsafe), nothing propagated.
+  RateCommand descend(const Eigen::Quaterniond& attitude, double vertical_velocity, double dt);
 
   bool holding() const { return has_hold_height_; }
   double hold_height() const { return hold_height_; }                 // m, valid while holding()
@@ -76,11 +80,13 @@ class LevelHold {
  private:
   // The levelling rates and the thrust for a_z at attitude_.
   RateCommand command(double vertical_acceleration) const;
+  // The descent's reference speed after dt more seconds without state, and its command.
+  RateCommand descent_command(double dt);
 
   LevelHoldParams params_;
   bool has_hold_height_ = false;
   double hold_height_ = 0, integral_ = 0;
-  double time_without_state_ = 0;  // s since the last hold()
+  double descent_time_ = 0;  // s in the descent (since the last hold())
   Eigen::Quaterniond attitude_ = Eigen::Quaterniond::Identity();
   double vertical_velocity_ = 0;
 };
