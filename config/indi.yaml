@@ -4,8 +4,8 @@
 mode: indi                 # indi (INDI) or plain (nominal-model rate controller, ablation)
 rate_hz: 500               # update rate, Hz: the IMU rate of config/sim.yaml
 rate_gain:                 # K_omega, 1/s (mode indi; chosen by the grid of docs/control.md)
-  x: 20
-  y: 20
+  x: 30
+  y: 30
   z: 30
 filter:
   cutoff_hz: 20.0          # Butterworth cut-off of gyro and rotor speeds, Hz (mode indi)
