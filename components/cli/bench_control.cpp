@@ -260,13 +260,15 @@ int bench_control(std::vector<std::string> args) {
   md << "\n**The floor under both errors** (full speed, cm, mean over seeds " << seeds_text
      << "): quadrotor RMSE + payload RMSE against offset_floor, the RMS distance of the true "
         "quadrotor-to-payload vector from the reference's; the sum cannot be below it.\n\n"
-        "| condition |";
+        "| v_max [m/s] | a_max [m/s^2] | condition |";
   for (const auto& k : all_controllers()) md << " " << k.label << " sum / floor |";
-  md << "\n|---|";
+  md << "\n|---|---|---|";
   for (size_t i = 0; i < all_controllers().size(); ++i) md << "---|";
   md << "\n";
   for (const auto& condition : conditions) {
-    md << "| " << condition.label << " |";
+    char speeds[64];
+    std::snprintf(speeds, sizeof speeds, "| %.1f | %.1f | ", condition.v_max, condition.a_max);
+    md << speeds << condition.label << " |";
     for (const auto& k : all_controllers()) {
       double sum = 0, floor = 0;
       int n = 0;
