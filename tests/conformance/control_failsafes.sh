@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
-# NMPC gone and state gone (docs/reliability.md), the whole control stack in lockstep.
+# NMPC, state, INDI gone (docs/reliability.md), the whole control stack in lockstep.
 # The NMPC flies a rest-to-rest segment (1 m along x in 4 s from t = 2 s, a quintic)
-# read from a trajectory file; 1.5 s into it (the vehicle tilted, at 0.4 m/s) one
-# participant is killed with SIGKILL:
+# read from a trajectory file; 1.5 to 2.1 s into it (the vehicle near its top speed,
+# 0.47 m/s, its pitch rate near the largest) one participant is killed with SIGKILL:
 # - the NMPC: autotrans-indi finds rate_thrust_command older than 0.05 s, levels the
 #   vehicle and holds the height of that moment on the state (level_hold.hpp). Asserted
-#   from 1 s after the kill to the end (5 s later): tilt under 5 degrees, quadrotor height
+#   from 1 s after the kill to the end (5 s later): tilt under 1 degree, quadrotor height
 #   within 10 cm of its height at the kill. With the age limit lifted (10 s) INDI flies the
-#   NMPC's last command on and the vehicle leaves that band (the figure the limit removes).
+#   NMPC's last command on, its body rates included: the vehicle tilts past 2 degrees,
+#   leaves the band or crashes (the figure the limit removes; 4.5 to 13 degrees measured,
+#   depending on where in the segment the kill lands).
 # - the state estimator: the NMPC finds `state` older than 0.05 s and stops commanding;
 #   INDI, without commands and without state, levels on its gyro, holds v_z = 0 on its
 #   accelerometer for 1 s (descent_delay) and then descends at 0.5 m/s. Asserted: the
@@ -112,14 +114,17 @@ check "the heartbeat said so" grep -q "rate_thrust_command .* s old (limit 0.050
   "$WORK/nmpc_gone.indi.out"
 check "the run went on to 9 s without the NMPC: no crash (exit $(cat "$WORK/nmpc_gone.status"), lost member)" bash -c \
   "[ \$(cat '$WORK/nmpc_gone.status') -eq 1 ] && grep -q 'participants lost: uav0/nmpc' '$WORK/nmpc_gone.sim.out'"
-check "levelled: tilt under 5 degrees from 1 s after the kill ($tilt deg)" in_range "$tilt" 0 5
+check "levelled: tilt under 1 degree from 1 s after the kill ($tilt deg)" in_range "$tilt" 0 1
 check "height held within 10 cm ($band m)" in_range "$band" 0 0.10
 
 fly nmpc_gone_lifted nmpc --set failsafe.command_max_age_s=10
-read -r tilt_l band_l sink_l speed_l end_l <<< "$(figures "$WORK/nmpc_gone_lifted.truth.csv" "$t0")"
-echo "without the age limit: tilt <= $tilt_l deg, height within $band_l m (to t = $end_l s, exit $(cat "$WORK/nmpc_gone_lifted.status"))"
-check "without the age limit INDI flies the last command on and leaves the band or crashes" bash -c \
-  "[ \$(cat '$WORK/nmpc_gone_lifted.status') -eq 3 ] || python3 -c \"import sys; sys.exit(0 if $band_l > 0.10 or $tilt_l > 5 else 1)\""
+# No failsafe logs a time here: the kill's is the step at which the bridge lost the NMPC
+# (the lockstep stalls until it is dropped, so that step is the last the NMPC answered).
+t0_l=$(grep -o 'uav0/nmpc was lost at step [0-9]*' "$WORK/nmpc_gone_lifted.sim.out" | head -1 | awk '{print $NF / 1000}')
+read -r tilt_l band_l sink_l speed_l end_l <<< "$(figures "$WORK/nmpc_gone_lifted.truth.csv" "${t0_l:-3.5}")"
+echo "without the age limit (killed at t = ${t0_l:-?} s): tilt <= $tilt_l deg, height within $band_l m (to t = $end_l s, exit $(cat "$WORK/nmpc_gone_lifted.status"))"
+check "without the age limit INDI flies the last command on: tilts past 2 degrees, leaves the band or crashes" bash -c \
+  "[ \$(cat '$WORK/nmpc_gone_lifted.status') -eq 3 ] || python3 -c \"import sys; sys.exit(0 if $band_l > 0.10 or $tilt_l > 2 else 1)\""
 
 # State gone.
 fly state_gone state_estimator
