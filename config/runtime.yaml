@@ -1,7 +1,8 @@
 # Settings every participant shares (schema: components/runtime/src/node.cpp,
 # runtime_schema). Environment variables AUTOTRANS_VEHICLE, AUTOTRANS_DOMAIN,
-# AUTOTRANS_CLOCK, AUTOTRANS_LOCKSTEP and the flags --vehicle, --domain, --clock,
-# --lockstep, --log-level, --transport override them, in that order.
+# AUTOTRANS_CLOCK, AUTOTRANS_LOCKSTEP, AUTOTRANS_TRANSPORT, AUTOTRANS_INJECTED_LOSS_PERCENT
+# and the flags --vehicle, --domain, --clock, --lockstep, --log-level, --transport
+# override them, in that order.
 vehicle: uav0              # topic namespace: <vehicle>/state, <vehicle>/motor_command, ...
 domain_id: 0               # DDS domain
 clock: wall                # wall (real flight, real-time simulation) or sim (time from the clock topic)
@@ -11,4 +12,5 @@ heartbeat_period_s: 1.0    # health heartbeat period
 watchdog_s: 5.0            # main loop without progress this long: the heartbeat says degraded ("main loop stalled")
 log_level: info            # trace, debug, info, warn, error, off
 transport: default         # default: shared memory + UDP; udp: UDP only
+injected_loss_percent: 0   # fault injection for tests: share of outgoing data messages dropped (needs udp)
 discovery_announcement_period_s: 0.5  # participant announcements after the first ten (50 ms apart); lease 20 s

@@ -147,7 +147,7 @@ int run(std::vector<std::string> args) {
   sim::DepthCamera camera(simulator.params().depth, simulator.params().seed * 8 + 4);
   const auto depth_every = static_cast<uint64_t>(std::llround(1.0 / (simulator.params().depth.rate_hz * step)));
   sim::DepthFrame frame;
-  auto motor_commands = node.subscribe<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  auto motor_commands = node.subscribe<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Setpoint);
   // A member is gone after three of its heartbeats (1 s apart by default) did not come.
   const double member_timeout_s = std::max(3.0, 3.0 * node_options.heartbeat_period_s);
   runtime::LockstepMaster master(node, std::chrono::nanoseconds(bridge::to_ns(step)), bridge.lockstep,

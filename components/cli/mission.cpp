@@ -88,6 +88,7 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
     std::string name, exec;
     std::vector<std::string> args;
     bool required = true;
+    bool respawn = false;  // restarted by the launcher when it dies (mission respawn: on-failure)
   };
   std::vector<Entry> entries;
   auto with_clock = [&](std::vector<std::string> args) {
@@ -116,6 +117,8 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
   entries.push_back({"estimator", "autotrans-estimator", with_clock({})});
   entries.push_back({"nmpc", "autotrans-nmpc", with_clock({})});
   entries.push_back({"indi", "autotrans-indi", with_clock({"--set", "mode=indi"})});
+  // The simulator is the world, not a participant that may fail and return.
+  for (auto& entry : entries) entry.respawn = mission.respawn;
   entries.push_back({"sim", "autotrans-sim-bridge", bridge});
   // The flight's samples, camera frames and the lockstep protocol's own traffic left
   // out (docs/missions.md); `autotrans report flight.mcap` makes the report again from it.
@@ -124,14 +127,22 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
                                              "--exclude", "lockstep/announce"},
                      false});
 
+  // Real time flies over UDP only: a participant killed while it held one of Fast DDS's
+  // shared-memory port mutexes made its peers' next writes throw "Interprocess mutex
+  // timeout when locking" and took the simulator bridge down with it (conformance_respawn,
+  // SIGKILL of INDI, 2 runs of 2; docs/reliability.md). Lockstep keeps shared memory.
+  const std::string transport = mission.lockstep ? "" : ", AUTOTRANS_TRANSPORT: udp";
   std::string out = "# The participants of mission '" + mission.name + "' (written by autotrans mission; " +
                     "fly it again with autotrans launch and a goal on " + options.vehicle + "/goal).\n";
   out += "format: autotrans-launch/1\nvehicle: " + options.vehicle + "\ndomain: " + std::to_string(options.domain_id) +
          "\nparticipants:\n";
   for (const auto& entry : entries) {
     out += "  - name: " + entry.name + "\n    exec: " + entry.exec + "\n    args: " + yaml_list(entry.args) +
-           "\n    env: {AUTOTRANS_CONFIG_DIR: \"" + dir + "/config\"}\n" +
-           (entry.required ? "" : "    required: false\n");
+           "\n    env: {AUTOTRANS_CONFIG_DIR: \"" + dir + "/config\"" + transport + "}\n" +
+           (entry.required ? "" : "    required: false\n") +
+           // The shortest wait the launcher allows (docs/launch.md), so that the vehicle
+           // spends as little time as it can on a failsafe.
+           (entry.respawn ? "    respawn: on-failure\n    respawn_delay_s: 0.5\n    max_respawns: 3\n" : "");
   }
   return out;
 }

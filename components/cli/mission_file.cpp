@@ -50,7 +50,7 @@ Mission read_mission_file(const std::string& path, const std::string& config_dir
   if (!root.IsMap()) throw ConfigError(path, root.Mark().line + 1, "", "expected a mapping");
   const YamlReader top(path, "");
   top.only_keys(root, {"format", "name", "scenario", "vehicle", "map", "clock", "time_limit_s", "seed",
-                       "disturbances", "arrival", "goals"});
+                       "respawn", "disturbances", "arrival", "goals"});
   auto required = [&](const char* key, const char* what) {
     if (!root[key]) throw ConfigError(path, 1, key, std::string("required: ") + what);
     return root[key];
@@ -97,6 +97,15 @@ Mission read_mission_file(const std::string& path, const std::string& config_dir
     if (clock != "lockstep" && clock != "realtime")
       top.fail(root["clock"], "clock", "'" + clock + "' is not one of: lockstep, realtime");
     mission.lockstep = clock == "lockstep";
+  }
+  if (root["respawn"]) {
+    const std::string respawn = top.text(root["respawn"], "respawn");
+    if (respawn != "never" && respawn != "on-failure")
+      top.fail(root["respawn"], "respawn", "'" + respawn + "' is not one of: never, on-failure");
+    mission.respawn = respawn == "on-failure";
+    if (mission.respawn && mission.lockstep)
+      top.fail(root["respawn"], "respawn",
+               "on-failure needs clock: realtime (in lockstep a lost member ends the run: docs/lockstep.md)");
   }
   mission.time_limit_s = top.number(required("time_limit_s", "simulated seconds"), "time_limit_s", 1e-3, 86400);
   if (root["seed"]) mission.seed = static_cast<std::uint64_t>(top.number(root["seed"], "seed", 0, 4294967295.0));
@@ -153,6 +162,7 @@ std::string mission_yaml(const Mission& mission) {
       << "\nvehicle: " << mission.vehicle_path << "\nmap: " << (mission.map == MapKnowledge::Known ? "known" : "unknown")
       << "\nclock: " << (mission.lockstep ? "lockstep" : "realtime") << "\ntime_limit_s: " << mission.time_limit_s
       << "\n";
+  if (mission.respawn) out << "respawn: on-failure\n";
   if (mission.seed) out << "seed: " << *mission.seed << "\n";
   if (!mission.disturbances.empty()) {
     out << "disturbances:\n";

@@ -122,5 +122,22 @@ TEST_F(MissionFileTest, RefusesBadInputNamingLineAndKey) {
   EXPECT_NE(error_of("format: autotrans-mission/1\nname: [unclosed\n").find("YAML syntax error"), std::string::npos);
 }
 
+// respawn: on-failure is an extension (docs/missions.md): real time only, since in
+// lockstep a lost member ends the run; it survives a write and read back.
+TEST_F(MissionFileTest, RespawnOnlyInRealTime) {
+  const std::string realtime = kGood + "clock: realtime\nrespawn: on-failure\n";
+  const Mission mission = read_mission_file(write("mission.yaml", realtime), AUTOTRANS_SOURCE_DIR "/config");
+  EXPECT_TRUE(mission.respawn);
+  EXPECT_FALSE(mission.lockstep);
+  const Mission again = read_mission_file(write("again.yaml", mission_yaml(mission)), AUTOTRANS_SOURCE_DIR "/config");
+  EXPECT_TRUE(again.respawn);
+  EXPECT_FALSE(read_mission_file(write("never.yaml", kGood + "respawn: never\n"), AUTOTRANS_SOURCE_DIR "/config").respawn);
+  const std::string in_lockstep = error_of(kGood + "respawn: on-failure\n");
+  EXPECT_NE(in_lockstep.find(":17"), std::string::npos) << in_lockstep;
+  EXPECT_NE(in_lockstep.find("respawn"), std::string::npos) << in_lockstep;
+  EXPECT_NE(in_lockstep.find("needs clock: realtime"), std::string::npos) << in_lockstep;
+  EXPECT_NE(error_of(kGood + "clock: realtime\nrespawn: always\n").find("not one of: never, on-failure"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace autotrans::cli

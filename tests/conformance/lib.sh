@@ -10,6 +10,8 @@ cleanup_work() {
   pkill -TERM -P $$ 2>/dev/null || true
   sleep 0.3
   pkill -KILL -P $$ 2>/dev/null || true
+  # AUTOTRANS_KEEP_WORK=DIR keeps a copy of the test's files there (for a failure's logs).
+  if [ -n "${AUTOTRANS_KEEP_WORK:-}" ]; then mkdir -p "$AUTOTRANS_KEEP_WORK" && cp -r "$WORK"/. "$AUTOTRANS_KEEP_WORK"/; fi
   rm -rf "$WORK"
 }
 trap cleanup_work EXIT
@@ -66,6 +68,20 @@ stop_within() {  # stop_within SECONDS PID...
 }
 # json FILE EXPR: EXPR evaluated in Python with r = the JSON object of FILE (a report).
 json() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(eval(sys.argv[2], {'r': r}))" "$@"; }
+# A real-time mission in the open room, known map, two goals (message_loss, respawn):
+# realtime_mission FILE NAME [EXTRA_TOP_LEVEL_LINE...]
+realtime_mission() {
+  local file=$1 name=$2; shift 2
+  {
+    echo "format: autotrans-mission/1"
+    echo "name: $name"
+    echo "scenario: $(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/scenarios/open_room.yaml"
+    echo "map: known"
+    echo "clock: realtime"
+    for line in "$@"; do echo "$line"; done
+    printf '%s\n' "seed: 1" "goals:" "  - payload: [2.5, 1.0, 1.3]" "    hold_s: 1.0" "  - payload: [0.0, 0.0, 1.0]"
+  } > "$file"
+}
 dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^((sem\.)?fastrtps_|fast_datasharing)' || true; }
 finish() {
   echo "$PASSED passed, $FAILED failed"

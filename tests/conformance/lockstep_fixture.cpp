@@ -63,7 +63,7 @@ int run_plant(std::vector<std::string> args) {
   options.lockstep = !realtime;  // the master's endpoints use the lockstep QoS too
   Node node(options);
   auto state_publisher = node.publisher<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
-  auto command = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto command = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Setpoint);
   std::vector<std::string> required;
   for (const std::string name : {"filter", "controller"})
     if (name != optional) required.push_back(node.vehicle() + "/" + name);
@@ -153,7 +153,7 @@ int run_controller(std::vector<std::string> args) {
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto damping = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
   auto goal = node.subscribe<msg::Goal>(node.ns("goal"), QosProfile::Latched);
-  auto command = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto command = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Setpoint);
   double target[3] = {1.0, -0.5, 1.0};
   bool first = true, forces_seen = false, goal_seen = false;
   node.every(std::chrono::milliseconds(10), [&] {
@@ -201,7 +201,7 @@ int run_motors(std::vector<std::string> args) {
   const vehicle::Vehicle vehicle = vehicle::load_vehicle_file(runtime::config_dir() + "/vehicle.yaml");
   Node node(options);
   auto state = node.subscribe<msg::VehicleState>(node.ns("ground_truth"), QosProfile::Sensor);
-  auto motors = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  auto motors = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Setpoint);
   const double mass = vehicle.quad_mass + vehicle.payload_mass;
   node.every(std::chrono::milliseconds(2), [&] {
     auto s = state->latest();

@@ -2,7 +2,7 @@
 # A member that leaves and comes back is a new process: a new DDS participant, whose
 # writers are new writers (their sequence numbers start again at 1 and are counted
 # apart from the old ones), and the run's summary says that determinism was lost.
-#  1. Restarted quickly: while the plant pauses (6 s) after step 2000, the filter is
+#  1. Restarted quickly: while the plant pauses (6 s, 15 s under ASan) after step 2000, the filter is
 #     killed (SIGKILL) and a new one starts, announcing itself before the master noticed
 #     the loss (a process replacing a killed one takes up to about 3 s to be discovered). Before, the master took the new announcement for the old member and the
 #     run reported "0 incomplete" as if nothing had happened.
@@ -38,6 +38,7 @@ run() {  # run NAME PAUSE_S RESTART_AFTER_S|never [SIGNAL]
   kill -INT $filter2 $controller 2>/dev/null || true
   wait $filter2 $controller 2>/dev/null || true
   cat "$WORK/$name.out"
+  [ -n "$filter2" ] && head -n 5 "$WORK/$name.filter2.out" | sed 's/^/new filter: /'
   echo "$status" > "$WORK/$name.status"
 }
 near_target() {
@@ -51,7 +52,12 @@ PY
 }
 
 STEPS=8000
-run quick 6 0.2
+# Under AddressSanitizer a new process starts and is discovered several times slower:
+# in CI (2026-12-21) the new filter was not heard of within the 6 s pause, and the
+# master counted the member lost instead of rejoined.
+QUICK_PAUSE=6
+[ -n "${ASAN_OPTIONS:-}" ] && QUICK_PAUSE=15
+run quick $QUICK_PAUSE 0.2
 check "restarted quickly: every step logged" test "$(wc -l < "$WORK/quick.csv")" -eq 8000
 check "the summary says determinism was lost: the filter rejoined as a new process" \
   grep -qE "not reproducible: uav0/filter rejoined at step 2000 \(a new process under the same name\)" "$WORK/quick.out"

@@ -2,7 +2,8 @@
 // publish-side check: how a faulty foreign participant would send NaN. Used to
 // prove that readers built on the runtime drop and count such samples.
 //
-// usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN]
+// usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN [PERIOD_MS]]
+// PERIOD_MS (default 20) is the time between samples.
 // The type follows the topic: `.../motor_command` carries MotorCommand (NaN rotor
 // speed when bad), anything else VehicleState (NaN payload velocity when bad).
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -24,11 +25,12 @@ using namespace eprosima::fastdds::dds;
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN]\n");
+    std::fprintf(stderr, "usage: raw_publisher TOPIC BAD_COUNT GOOD_COUNT [DOMAIN [PERIOD_MS]]\n");
     return 2;
   }
   const int bad = std::stoi(argv[2]), good = std::stoi(argv[3]);
   const int domain = argc > 4 ? std::stoi(argv[4]) : 0;
+  const int period_ms = argc > 5 ? std::stoi(argv[5]) : 20;
   auto* participant = DomainParticipantFactory::get_instance()->create_participant(domain, PARTICIPANT_QOS_DEFAULT);
   const std::string topic_name = argv[1];
   const bool motor = topic_name.size() >= 13 && topic_name.compare(topic_name.size() - 13, 13, "motor_command") == 0;
@@ -72,7 +74,7 @@ int main(int argc, char** argv) {
       if (i < bad) state.payload_velocity().z(nan);
       writer->write(&state);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }
   const bool acknowledged =
       writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10.0)) == ReturnCode_t::RETCODE_OK;

@@ -114,7 +114,7 @@ for (const [id, channel] of channels) {
 JS
 
 # Record while the bridge flies (hovering rotors are not needed: any motion will do),
-# the state estimator makes `state` from its sensors, and an operator sends a goal (latched); `topic echo` prints five VehicleStates meanwhile,
+# the state estimator makes `state` from its sensors, and an operator sends a goal (latched); `topic echo` prints 20 VehicleStates meanwhile,
 # once both it and the recorder have matched the bridge (the first samples of a new
 # best-effort writer may reach one reader and not the other).
 "$AUTOTRANS" record --out "$REC" --duration 6 > "$WORK/record.out" 2> "$WORK/record.err" &
@@ -126,7 +126,10 @@ bridge_pid=$!
 "$BIN/autotrans-state-estimator" --clock sim --log-level warn > "$WORK/state_estimator.out" 2>&1 &
 state_estimator_pid=$!
 "$AUTOTRANS" topic pub goal '{payload_position: {x: 1.5, y: -2.25, z: 1.0}, yaw: 0.125}' 2> /dev/null
-timeout 5 "$AUTOTRANS" topic echo uav0/state -n 5 > "$WORK/live.yaml" 2> /dev/null || true
+# 20 samples, of which at least 3 must be in the recording too: `state` is best effort, and
+# under AddressSanitizer the recorder lost more than half of them once (CI, 2026-12-20),
+# leaving fewer than 3 of 5 echoed samples to compare.
+timeout 5 "$AUTOTRANS" topic echo uav0/state -n 20 > "$WORK/live.yaml" 2> /dev/null || true
 status=0; wait $record_pid || status=$?
 wait $bridge_pid || true
 stop_within 10 $state_estimator_pid

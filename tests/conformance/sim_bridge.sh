@@ -36,8 +36,12 @@ bridge=$!
 "$AUTOTRANS" topic hz uav0/imu --duration 3 > "$WORK/imu_hz.txt" &
 timeout 4 "$AUTOTRANS" topic echo uav0/depth_points -n 1 > "$WORK/depth.yaml" &
 sleep 1
+# 100 ms apart: the bridge's reader keeps only the newest command (the setpoint profile),
+# so a delivered sample is replaced before it is taken only if the listener stalls for
+# 0.1 s. 20 ms apart, one of the 5 was lost that way once under AddressSanitizer (CI,
+# 2026-12-21, when the reader still kept 4).
 check "a foreign writer sent 5 NaN motor commands and the bridge acknowledged them" \
-  "$BIN/raw_publisher" uav0/motor_command 5 0
+  "$BIN/raw_publisher" uav0/motor_command 5 0 0 100
 wait $bridge || true
 rate_of() { grep -oE 'average rate [0-9.]+' "$1" | tail -n 1 | awk '{print $3}'; }
 mocap_rate=$(rate_of "$WORK/mocap_hz.txt"); imu_rate=$(rate_of "$WORK/imu_hz.txt")

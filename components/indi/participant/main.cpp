@@ -147,9 +147,9 @@ int run(std::vector<std::string> args) {
   runtime::Node node(node_options);
   auto imu = node.subscribe<msg::ImuSample>(node.ns("imu"), QosProfile::Sensor);
   auto rotors = node.subscribe<msg::RotorSpeeds>(node.ns("rotor_speeds"), QosProfile::Sensor);
-  auto commands = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto commands = node.subscribe<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Setpoint);
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
-  auto motor_pub = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Command);
+  auto motor_pub = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Setpoint);
 
   uint64_t skipped = 0, published = 0, failsafe_cycles = 0;
   bool reset_needed = true;

@@ -138,7 +138,7 @@ int run(std::vector<std::string> args) {
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto trajectory_sub = node.subscribe<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
   auto forces = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
-  auto command_pub = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Command);
+  auto command_pub = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Setpoint);
 
   if (const std::string file = params.text("trajectory_file"); !file.empty()) {
     const planner::TrajectoryFile loaded = planner::read_trajectory_file(file);

@@ -26,7 +26,7 @@ LockstepMaster::LockstepMaster(Node& node, std::chrono::nanoseconds step_period,
   if (node.options().clock != ClockSource::Master)
     throw std::logic_error("LockstepMaster needs a node with ClockSource::Master");
   if (period_ns_ <= 0) throw std::invalid_argument("LockstepMaster: step period must be positive");
-  clock_publisher_ = node_.housekeeping_publisher<msg::Clock>("clock", QosProfile::Lockstep);
+  clock_publisher_ = node_.housekeeping_publisher<msg::Clock>("clock", QosProfile::Clock);
   announce_subscription_ = node_.subscribe_sourced<msg::LockstepAnnounce>(
       "lockstep/announce", QosProfile::Latched,
       [this](const msg::LockstepAnnounce& a, const SampleSource& s) { on_announce(a, s); }, housekeeping());

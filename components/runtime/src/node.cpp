@@ -2,6 +2,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <unistd.h>
 
@@ -31,6 +32,9 @@ ParamSchema runtime_schema() {
               "the main loop counts as stalled (heartbeat: degraded) after this long without progress, s")
       .text("log_level", "info", {"trace", "debug", "info", "warn", "error", "off"}, "spdlog level")
       .text("transport", "default", {"default", "udp"}, "default: shared memory and UDP; udp: UDP only")
+      .integer("injected_loss_percent", 0, 0, 100,
+               "fault injection for tests: this share of the participant's outgoing data messages is dropped "
+               "(Fast DDS's test UDPv4 transport; needs transport: udp); 0 in flight")
       .number("discovery_announcement_period_s", 0.5, 0.05, 10.0,
               "period of the participant announcements after the first ten (50 ms apart)");
   return schema;
@@ -77,6 +81,8 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   apply_env(params, "AUTOTRANS_DOMAIN", "domain_id");
   apply_env(params, "AUTOTRANS_CLOCK", "clock");
   apply_env(params, "AUTOTRANS_LOCKSTEP", "lockstep");
+  apply_env(params, "AUTOTRANS_TRANSPORT", "transport");
+  apply_env(params, "AUTOTRANS_INJECTED_LOSS_PERCENT", "injected_loss_percent");
   for (const auto& [key, value] : flags) params.set_value(key, value, "command line", "", 0);
   args = rest;
 
@@ -95,6 +101,11 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   options.watchdog_s = params.number("watchdog_s");
   options.log_level = params.text("log_level");
   options.transport = params.text("transport");
+  options.injected_loss_percent = static_cast<int>(params.integer("injected_loss_percent"));
+  // Loss is injected on the UDP path; over shared memory the samples would bypass it.
+  if (options.injected_loss_percent > 0 && options.transport != "udp")
+    throw ConfigError(params.origin("injected_loss_percent"), 0, "injected_loss_percent",
+                      "needs transport: udp (shared memory would carry the samples around the lossy transport)");
   options.discovery_announcement_period_s = params.number("discovery_announcement_period_s");
   return options;
 }
@@ -201,7 +212,17 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
       eprosima::fastrtps::Duration_t(options_.discovery_announcement_period_s);
   discovery.initial_announcements.count = 10;
   discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 50000000);
-  if (options_.transport == "udp") {
+  if (options_.transport == "udp" && options_.injected_loss_percent > 0) {
+    // Fast DDS's test transport drops the stated share of DATA and DATA_FRAG submessages
+    // at random as it sends them (to every destination independently); heartbeats,
+    // acknowledgements and discovery pass, so reliable topics repair what is lost.
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->dropDataMessagesPercentage = static_cast<uint8_t>(options_.injected_loss_percent);
+    lossy->dropDataFragMessagesPercentage = static_cast<uint8_t>(options_.injected_loss_percent);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(lossy);
+    spdlog::warn("fault injection: {} % of outgoing data messages are dropped", options_.injected_loss_percent);
+  } else if (options_.transport == "udp") {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
@@ -227,7 +248,7 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
     clock_options.history = false;
     clock_options.tracked = false;
     clock_subscription_ = subscribe<msg::Clock>(
-        "clock", QosProfile::Lockstep,
+        "clock", QosProfile::Clock,
         [this](const msg::Clock& clock) {
           {
             std::lock_guard<std::mutex> lock(clock_mutex_);

@@ -7,17 +7,19 @@ using namespace eprosima::fastdds::dds;
 const char* to_string(QosProfile profile) {
   switch (profile) {
     case QosProfile::Sensor: return "sensor";
+    case QosProfile::Setpoint: return "setpoint";
     case QosProfile::Command: return "command";
     case QosProfile::Latched: return "latched";
     case QosProfile::Status: return "status";
     case QosProfile::Lockstep: return "lockstep";
+    case QosProfile::Clock: return "clock";
   }
   return "?";
 }
 
 std::optional<QosProfile> qos_from_string(const std::string& name) {
-  for (auto profile : {QosProfile::Sensor, QosProfile::Command, QosProfile::Latched, QosProfile::Status,
-                       QosProfile::Lockstep})
+  for (auto profile : {QosProfile::Sensor, QosProfile::Setpoint, QosProfile::Command, QosProfile::Latched, QosProfile::Status,
+                       QosProfile::Lockstep, QosProfile::Clock})
     if (name == to_string(profile)) return profile;
   return std::nullopt;
 }
@@ -35,11 +37,23 @@ Policy policy_of(QosProfile profile, bool lockstep) {
   Policy policy{};
   switch (profile) {
     case QosProfile::Sensor: policy = {false, false, 1, 1}; break;
+    // Best effort for setpoints: a reliable reader delivers in order, so one lost
+    // sample holds every newer one back until the writer's next heartbeat (100 ms)
+    // brings its repair. With 5 % of data messages dropped that made INDI's commands
+    // 52 ms old and tripped its 50 ms failsafe; with 20 % the vehicle crashed
+    // (conformance_message_loss, 2026-12-21).
+    case QosProfile::Setpoint: policy = {false, false, 1, 1}; break;
     case QosProfile::Command: policy = {true, false, 4, 4}; break;
     // Reader depth above 1: a late joiner receives the latest of every writer.
     case QosProfile::Latched: policy = {true, true, 1, 16}; break;
     case QosProfile::Status: policy = {true, false, 32, 32}; break;
     case QosProfile::Lockstep: policy = {true, false, 256, 256}; break;
+    // Reliable, a lost tick would stop every participant's time until its repair (up
+    // to a heartbeat period, 100 ms) and then release a burst of old ticks. Only a
+    // lockstep run needs every tick, and gets them.
+    case QosProfile::Clock:
+      policy = lockstep ? Policy{true, false, 256, 256} : Policy{false, false, 1, 8};
+      break;
   }
   // Lockstep: nothing may be lost, not even what was written before a reader
   // matched (the first steps run while discovery may still be completing).
@@ -48,7 +62,7 @@ Policy policy_of(QosProfile profile, bool lockstep) {
 }
 
 bool data_sharing(QosProfile profile, bool lockstep, bool shared_memory) {
-  return shared_memory && !lockstep && profile != QosProfile::Lockstep;
+  return shared_memory && !lockstep && profile != QosProfile::Lockstep && profile != QosProfile::Clock;
 }
 
 }  // namespace

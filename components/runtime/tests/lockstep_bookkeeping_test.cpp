@@ -158,7 +158,7 @@ TEST(LockstepBookkeeping, StartsOnlyWhenEveryMembersOwnClockReaderMatched) {
   SubscriptionOptions volatile_clock;
   volatile_clock.history = false;
   volatile_clock.tracked = false;
-  auto clock = member_node.subscribe<msg::Clock>("clock", QosProfile::Lockstep, {}, volatile_clock);
+  auto clock = member_node.subscribe<msg::Clock>("clock", QosProfile::Clock, {}, volatile_clock);
   EXPECT_TRUE(master.wait_for_participants(std::chrono::seconds(10)));
 }
 

@@ -111,3 +111,25 @@ TEST(Params, NodeOptionsPrecedence) {
   EXPECT_THROW(autotrans::runtime::node_options_from_args("test", bad), ConfigError);  // lockstep without sim clock
   unsetenv("AUTOTRANS_VEHICLE");
 }
+
+TEST(Params, InjectedLossNeedsUdpAndNamesTheKey) {
+  setenv("AUTOTRANS_CONFIG_DIR", (std::string(AUTOTRANS_SOURCE_DIR) + "/config").c_str(), 1);
+  setenv("AUTOTRANS_INJECTED_LOSS_PERCENT", "20", 1);
+  std::vector<std::string> shm = {};
+  try {
+    autotrans::runtime::node_options_from_args("test", shm);
+    ADD_FAILURE() << "loss injection over shared memory was accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("injected_loss_percent"), std::string::npos) << error.what();
+  }
+  setenv("AUTOTRANS_TRANSPORT", "udp", 1);
+  std::vector<std::string> udp = {};
+  const auto options = autotrans::runtime::node_options_from_args("test", udp);
+  EXPECT_EQ(options.transport, "udp");
+  EXPECT_EQ(options.injected_loss_percent, 20);
+  setenv("AUTOTRANS_INJECTED_LOSS_PERCENT", "101", 1);
+  std::vector<std::string> too_much = {};
+  EXPECT_THROW(autotrans::runtime::node_options_from_args("test", too_much), ConfigError);
+  unsetenv("AUTOTRANS_INJECTED_LOSS_PERCENT");
+  unsetenv("AUTOTRANS_TRANSPORT");
+}

@@ -62,6 +62,7 @@ struct NodeOptions {
   double watchdog_s = 5.0;
   std::string log_level = "info";
   std::string transport = "default";  // "default": shared memory + UDP; "udp": UDP only
+  int injected_loss_percent = 0;       // fault injection: share of outgoing data messages dropped (udp only)
   double discovery_announcement_period_s = 0.5;  // periodic participant announcements, s
   // Optional: discovery callbacks (tools such as `autotrans topic list`). Not owned.
   eprosima::fastdds::dds::DomainParticipantListener* participant_listener = nullptr;

@@ -12,10 +12,14 @@ namespace autotrans::runtime {
 
 enum class QosProfile {
   Sensor,    // best effort, keep last 1, volatile: the newest measurement is all that matters
-  Command,   // reliable, keep last 4, volatile: setpoints must arrive, stale ones may be replaced
+  Setpoint,  // best effort, keep last 1, volatile: high-rate setpoints (rate and motor commands); the
+             // next one supersedes a lost one, where a reliable repair would hold newer ones back
+  Command,   // reliable, keep last 4, volatile: low-rate requests that must arrive
   Latched,   // reliable, transient local, keep last 1: plans and maps; a late joiner gets the latest
   Status,    // reliable, keep last 32, volatile: heartbeats and statuses of many writers
-  Lockstep,  // reliable, keep last 256, volatile: clock and step acknowledgements
+  Lockstep,  // reliable, keep last 256, volatile: step acknowledgements
+  Clock,     // the simulated time: in lockstep as Lockstep; in real time best effort, keep last 1
+             // (the next tick, 1 ms later, supersedes a lost one)
 };
 
 const char* to_string(QosProfile profile);
