@@ -26,6 +26,8 @@ qp:
 use_external_forces: true    # false: NMPC without force compensation (ablation)
 external_forces_max_age_s: 0.5  # an older external_forces sample is dropped (the estimator gone): no force in the model, s
 state_max_age_s: 0.05           # a state older than this is not flown on: no command (INDI's failsafe flies), s
+tracking_error_bound: 0.3       # payload this far from its reference: tracking_status exceeded, the planner replans, m
+tracking_status_rate_hz: 10     # rate of tracking_status, Hz
 trajectory_file: ""           # autotrans-trajectory/1 file to track without a planner (empty: wait for the topic)
 trajectory_start_s: 0.0      # clock time at which the file's t = 0, s
 max_yaw_rate: 1.0            # the yaw reference turns toward a trajectory's yaw at most this fast (continuous), rad/s

@@ -1,7 +1,8 @@
 # The autotrans-planner participant (schema: components/planner/participant/src/
 # participant_params.cpp). The planning itself is set by config/planner.yaml; this file
 # says when the participant replans and from where. Unknown keys are errors.
-drift_threshold: 0.5        # replan when the payload is this far from the reference, m
+drift_threshold: 0.5        # replan when the payload is this far from the reference, m (the planner's own check)
+tracking_status_max_age_s: 0.5  # replan when the NMPC's tracking_status (at most this old, s) says its bound is passed
 replan_period: 0.1          # period of the goal, map and drift checks, s
 look_ahead: 0.3             # the new trajectory starts this long after a replan begins, s
 search_time_budget_ms: 80.0 # wall-clock budget of a replan's seed search in real time ("no path" within it), ms;

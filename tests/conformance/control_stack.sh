@@ -31,8 +31,20 @@ sim_status=0
 sim=$!
 # While it flies: who reads what. No controller may read the exact ground truth; they
 # get `state` from the state estimator, which reads the raw sensors.
+timeout 60 "$AUTOTRANS" topic echo uav0/tracking_status -n 20 > "$WORK/tracking.yaml" 2> /dev/null &
+tracking_echo=$!
 "$AUTOTRANS" topic list --endpoints --wait 3 > "$WORK/endpoints.txt" 2>&1 || true
 wait $sim || sim_status=$?
+wait $tracking_echo || true
+check "the NMPC's tracking_status: 20 samples, payload within 5 cm of its reference, bound 0.3 m, never exceeded" \
+  python3 - "$WORK/tracking.yaml" <<'PY'
+import sys, yaml
+docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d]
+worst = max((d["payload_error"] for d in docs), default=float("nan"))
+print(f"{len(docs)} samples, payload error at most {worst:.4f} m, quadrotor at most "
+      f"{max((d['quad_error'] for d in docs), default=float('nan')):.4f} m")
+sys.exit(0 if len(docs) == 20 and worst < 0.05 and all(d["bound"] == 0.3 and not d["exceeded"] for d in docs) else 1)
+PY
 cat "$WORK/endpoints.txt"
 check "no participant reads uav0/ground_truth" bash -c \
   "grep -A1 '^uav0/ground_truth ' '$WORK/endpoints.txt' | grep -q 'readers: -\$'"

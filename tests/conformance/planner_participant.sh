@@ -160,6 +160,32 @@ sleep 1
 timeout 10 "$AUTOTRANS" topic echo trajectory -n 1 > "$WORK/latest.yaml" 2> /dev/null || true
 check "the latest trajectory is still the second one (rejections keep it)" grep -q '^  seq: 2$' "$WORK/latest.yaml"
 
+# The recovery handshake (docs/reliability.md): the NMPC's tracking_status. A status
+# within its bound, and one past it but stamped long before the trajectory in force, are
+# not acted upon; a fresh one past it makes the planner replan from the measured state
+# (the published state stands at (-4, -4, 1) while the reference has moved on).
+"$AUTOTRANS" topic pub tracking_status '{trajectory_seq: 2, payload_error: 0.05, quad_error: 0.04, bound: 0.3, exceeded: false}' 2> /dev/null
+"$AUTOTRANS" topic pub tracking_status '{header: {stamp_ns: 1000}, trajectory_seq: 2, payload_error: 0.42, quad_error: 0.3, bound: 0.3, exceeded: true}' 2> /dev/null
+sleep 1
+timeout 10 "$AUTOTRANS" topic echo trajectory -n 1 > "$WORK/latest.yaml" 2> /dev/null || true
+check "a status within the bound and an old one past it: no replan (still the second trajectory)" \
+  grep -q '^  seq: 2$' "$WORK/latest.yaml"
+check "a fresh status past the bound published" "$AUTOTRANS" topic pub tracking_status \
+  '{trajectory_seq: 2, payload_error: 0.42, quad_error: 0.3, bound: 0.3, exceeded: true}'
+check "handshake: a third trajectory arrives" fetch_trajectory uav0 3 "$WORK/handshake.yaml"
+check "handshake: the status names the NMPC's report as the reason" \
+  wait_for_text "$WORK/status.yaml" 'reason: "tracking \(the NMPC reports the payload 0.42 m from its reference \(bound 0.30 m\)\)"' 5
+check "handshake: the new trajectory starts at the measured payload (1e-6 m)" python3 - "$WORK/handshake.yaml" <<'PY'
+import sys, yaml
+t = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d][-1]
+piece = t["pieces"][0]
+n = piece["degree"] + 1
+start = [piece["coeffs"][k * n] for k in range(3)]
+error = max(abs(a - b) for a, b in zip(start, [-4.0, -4.0, 1.0]))
+print(f"starts at {start}, {error:.2g} m from the measured payload")
+sys.exit(0 if error <= 1e-6 else 1)
+PY
+
 # Map mode (uav1, no --scenario): the map comes from the mapper. A new map version with a
 # wall across the trajectory being flown makes the planner replan around it.
 # limit_fraction 0.5: the planner flies at half of the limits, so the first trajectory lasts

@@ -140,21 +140,21 @@ samples_of() { awk -v t="$2" '$1 == t {print $3}' "$1"; }
 check "record saw more than 300 VehicleStates on uav0/state ($(samples_of "$WORK/record.out" uav0/state))" \
   test "$(samples_of "$WORK/record.out" uav0/state)" -gt 300
 check "record has the latched goal" test "$(samples_of "$WORK/record.out" uav0/goal)" -eq 1
-check "record lists every contract topic of uav0 and the domain (18)" \
-  test "$(awk 'NR > 2 && NF == 4' "$WORK/record.out" | wc -l)" -eq 18
+check "record lists every contract topic of uav0 and the domain (19)" \
+  test "$(awk 'NR > 2 && NF == 4' "$WORK/record.out" | wc -l)" -eq 19
 
 status=0
 node "$WORK/read_mcap.cjs" "$REC" "$WORK/states.json" > "$WORK/read.out" 2> "$WORK/read.err" || status=$?
 cat "$WORK/read.err"
 check "@mcap/core reads every record, index and CRC without a problem (exit $status)" test $status -eq 0
-check "@mcap/core's count per channel equals what record reported, for all 18 channels" python3 - "$WORK/record.out" "$WORK/read.out" <<'PY'
+check "@mcap/core's count per channel equals what record reported, for all 19 channels" python3 - "$WORK/record.out" "$WORK/read.out" <<'PY'
 import sys
 reported = {f[0]: int(f[2]) for f in (l.split() for l in open(sys.argv[1]).readlines()[2:]) if len(f) == 4}
 read = {f[1]: (int(f[0]), f[2], int(f[3])) for f in (l.split() for l in open(sys.argv[2])) if len(f) == 4}
 bad = [t for t in reported if t not in read or read[t][0] != reported[t]]
 for t in sorted(reported):
     print(f"  {t}: record {reported[t]}, @mcap/core {read.get(t, ('missing',))[0]}, schema {read.get(t, ('', '-', 0))[1]} ({read.get(t, ('', '', 0))[2]} bytes)")
-sys.exit(0 if len(reported) == 18 and not bad and all(v[2] > 0 for v in read.values()) else 1)
+sys.exit(0 if len(reported) == 19 and not bad and all(v[2] > 0 for v in read.values()) else 1)
 PY
 # The live echo and the recording saw the same samples: match them by header.seq.
 check "VehicleStates decoded by hand from the file equal what topic echo printed live" python3 - "$WORK/live.yaml" "$WORK/states.json" <<'PY'

@@ -12,7 +12,10 @@
 // published. State gone (docs/reliability.md): a state older than state_max_age_s by
 // the clock in use is not flown on; the NMPC publishes nothing (autotrans-indi's
 // failsafe takes over when the commands stop), says so in its heartbeat, and starts
-// its iterate afresh from the first fresh state.
+// its iterate afresh from the first fresh state. Every 1/tracking_status_rate_hz it
+// publishes <vehicle>/tracking_status: how far the payload and the quadrotor are from
+// their references, and whether the payload is past tracking_error_bound, which makes
+// the planner replan from the measured state (docs/reliability.md, the handshake).
 //
 //   autotrans-nmpc [--config FILE] [--set key=value ...] [runtime flags]
 #include <cmath>
@@ -67,6 +70,9 @@ runtime::ParamSchema nmpc_schema() {
            "an external_forces sample older than this (clock in use) is dropped: the model flies without, s");
   s.number("state_max_age_s", 0.05, 1e-3, 10,
            "a state older than this (clock in use) is not flown on: no command is published, s");
+  s.number("tracking_error_bound", 0.3, 1e-3, 100,
+           "payload tracking error past which tracking_status says exceeded (the planner replans), m");
+  s.number("tracking_status_rate_hz", 10, 0.1, 1000, "rate of tracking_status, Hz");
   return s;
 }
 
@@ -139,6 +145,10 @@ int run(std::vector<std::string> args) {
   auto trajectory_sub = node.subscribe<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
   auto forces = node.subscribe<msg::ExternalForces>(node.ns("external_forces"), QosProfile::Sensor);
   auto command_pub = node.publisher<msg::RateThrustCommand>(node.ns("rate_thrust_command"), QosProfile::Setpoint);
+  auto tracking_pub = node.publisher<msg::TrackingStatus>(node.ns("tracking_status"), QosProfile::Sensor);
+  const double tracking_bound = params.number("tracking_error_bound");
+  const auto tracking_period = std::chrono::nanoseconds(std::llround(1e9 / params.number("tracking_status_rate_hz")));
+  int64_t next_tracking_ns = 0;
 
   if (const std::string file = params.text("trajectory_file"); !file.empty()) {
     const planner::TrajectoryFile loaded = planner::read_trajectory_file(file);
@@ -243,6 +253,20 @@ int run(std::vector<std::string> args) {
       }
     }
     controller.set_external_forces(external);
+    // Node 0's reference is this cycle's (set for now at the end of the last one).
+    if (const int64_t now_ns = node.now_ns(); now_ns >= next_tracking_ns) {
+      next_tracking_ns = now_ns + tracking_period.count();
+      msg::TrackingStatus status;
+      status.header().stamp_ns(now_ns);
+      status.trajectory_seq(trajectory_seq);
+      status.payload_error((x.segment<3>(nmpc::index::kPayloadPosition) -
+                            nodes[0].state.segment<3>(nmpc::index::kPayloadPosition)).norm());
+      status.quad_error((x.segment<3>(nmpc::index::kQuadPosition) -
+                         nodes[0].state.segment<3>(nmpc::index::kQuadPosition)).norm());
+      status.bound(tracking_bound);
+      status.exceeded(status.payload_error() > tracking_bound);
+      tracking_pub->publish(status);
+    }
     const nmpc::Input u = controller.feedback(x);
     if (!controller.last_qp_result().converged) ++qp_failures;
     const auto& inputs = controller.predicted_inputs();

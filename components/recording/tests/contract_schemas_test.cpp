@@ -18,7 +18,7 @@ const std::set<std::string> kPrimitives = {"double", "float",  "boolean", "octet
 TEST(ContractSchemas, EveryContractTopicTypeHasOne) {
   std::set<std::string> types;
   for (const auto& topic : runtime::contract_topics()) types.insert(topic.type);
-  EXPECT_EQ(types.size(), 16u);  // VehicleState, MotionCapture, ImuSample, ..., Heartbeat
+  EXPECT_EQ(types.size(), 17u);  // VehicleState, MotionCapture, ImuSample, ..., TrackingStatus, Heartbeat
   for (const auto& type : types) {
     const ContractSchema* schema = find_contract_schema("autotrans::msg::" + type);
     ASSERT_NE(schema, nullptr) << type;

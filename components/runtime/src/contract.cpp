@@ -26,6 +26,7 @@ const std::vector<TopicInfo>& contract_topics() {
       {"planner_status", "PlannerStatus", QosProfile::Latched, true, "on change", "planner", "operator"},
       {"external_forces", "ExternalForces", QosProfile::Sensor, true, "100 Hz", "estimator", "nmpc"},
       {"rate_thrust_command", "RateThrustCommand", QosProfile::Setpoint, true, "50-100 Hz", "nmpc", "indi"},
+      {"tracking_status", "TrackingStatus", QosProfile::Sensor, true, "10 Hz", "nmpc", "planner"},
       {"motor_command", "MotorCommand", QosProfile::Setpoint, true, ">= 400 Hz", "indi",
        "simulator bridge or hardware bridge"},
       {"clock", "Clock", QosProfile::Clock, false, "every sim step", "simulator bridge",

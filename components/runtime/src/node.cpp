@@ -586,8 +586,17 @@ void Node::spin_sim() {
     {
       std::unique_lock<std::mutex> lock(clock_mutex_);
       if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) continue;
-      clock = std::move(clock_queue_.front());
-      clock_queue_.pop_front();
+      if (options_.lockstep) {
+        clock = std::move(clock_queue_.front());
+        clock_queue_.pop_front();
+      } else {
+        // Real time on the simulator's clock: only the newest time matters. After a stall
+        // (the process starved or stopped) the backlog is skipped: working through it ran
+        // the tasks on past times and stamped their outputs with them, and INDI found every
+        // NMPC command stale for the 3 s of conformance_cpu_starvation.
+        clock = std::move(clock_queue_.back());
+        clock_queue_.clear();
+      }
     }
     const int64_t t = clock.time_ns();
     sim_time_ns_ = t;
@@ -614,13 +623,16 @@ void Node::spin_sim() {
       ack_publisher_->publish(ack);
       continue;
     }
-    // Simulated time without lockstep: run whatever is due, never wait.
+    // Simulated time without lockstep: run whatever is due, never wait. A task found a
+    // whole period or more past its due time (the process was starved, or stopped) counts
+    // a missed deadline, as in wall time, and runs once on the newest samples.
     for (auto& task : tasks_) {
       if (first) task.next_sim_ns = t;
       if (t >= task.next_sim_ns) {
+        const int64_t period = task.period.count();
+        if (t >= task.next_sim_ns + period) counters_.deadlines_missed++;
         task.run();
         note_progress();
-        const int64_t period = task.period.count();
         task.next_sim_ns = (t / period + 1) * period;
       }
     }

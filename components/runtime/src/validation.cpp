@@ -123,6 +123,13 @@ std::optional<std::string> range_error(const msg::RateThrustCommand& sample) {
   return std::nullopt;
 }
 
+std::optional<std::string> range_error(const msg::TrackingStatus& sample) {
+  if (sample.payload_error() < 0) return std::string("payload_error is negative");
+  if (sample.quad_error() < 0) return std::string("quad_error is negative");
+  if (!(sample.bound() > 0)) return std::string("bound is not positive");
+  return std::nullopt;
+}
+
 std::optional<std::string> range_error(const msg::PointCloud& sample) {
   if (sample.points_xyz().size() % 3 != 0)
     return "points_xyz has " + std::to_string(sample.points_xyz().size()) + " values, not a multiple of 3";

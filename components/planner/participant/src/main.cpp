@@ -12,9 +12,12 @@
 //    the current reference at now + look_ahead (x_L, v_L, a_L, j_L of the trajectory
 //    being flown there: the controller sees no jump), or from the measured payload
 //    position and velocity when nothing is being flown yet;
-//  - when the payload is more than drift_threshold from the reference: from the measured
-//    payload position and velocity (with the reference's acceleration and jerk), since a
-//    plan from the reference would keep the drift.
+//  - when the NMPC's tracking_status says the payload is past its bound (stamped after
+//    the latest trajectory took over, at most tracking_status_max_age_s old), or when the
+//    payload is more than drift_threshold from the reference (a check of its own, for an
+//    NMPC that says nothing): from the measured payload position and velocity (with the
+//    reference's acceleration and jerk), since a plan from the reference would keep the
+//    drift.
 // Unless the map put it in collision, the trajectory being flown is the first seed of the
 // replan (plan_from_state's continuation), so a swing under way is continued.
 // A failed plan keeps the current trajectory and says why in the status.
@@ -143,6 +146,7 @@ class PlannerParticipant {
       }
     }
     states_ = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
+    tracking_ = node.subscribe<msg::TrackingStatus>(node.ns("tracking_status"), QosProfile::Sensor);
     trajectory_pub_ = node.publisher<msg::Trajectory>(node.ns("trajectory"), QosProfile::Latched);
     status_pub_ = node.publisher<msg::PlannerStatus>(node.ns("planner_status"), QosProfile::Latched);
   }
@@ -179,6 +183,18 @@ class PlannerParticipant {
       current_clear = false;
     }
     bool from_measurement = !current_;
+    // The handshake: the NMPC says the payload is past its tracking bound. Only a status
+    // stamped after the latest trajectory took over is about it, and only a fresh one.
+    if (auto status = tracking_->latest(); !why && current_ && status && status->exceeded()) {
+      const int64_t stamp = static_cast<int64_t>(status->header().stamp_ns());
+      if (stamp > current_start_ns_ && seconds_between(stamp, now) <= params_.tracking_status_max_age_s) {
+        char text[160];
+        std::snprintf(text, sizeof(text), "the NMPC reports the payload %.2f m from its reference (bound %.2f m)",
+                      status->payload_error(), status->bound());
+        why = text;
+        from_measurement = true;
+      }
+    }
     if (!why && current_ && state &&
         (vec(state->payload_position()) - reference_in_force(now)).norm() > params_.drift_threshold) {
       why = "the payload drifted from the trajectory";
@@ -407,6 +423,7 @@ class PlannerParticipant {
   std::unique_ptr<runtime::SampleQueue<msg::MapUpdate>> maps_;
   std::shared_ptr<runtime::Subscription<msg::Goal>> goals_;
   std::shared_ptr<runtime::Subscription<msg::VehicleState>> states_;
+  std::shared_ptr<runtime::Subscription<msg::TrackingStatus>> tracking_;
   std::shared_ptr<runtime::Publisher<msg::Trajectory>> trajectory_pub_;
   std::shared_ptr<runtime::Publisher<msg::PlannerStatus>> status_pub_;
   std::optional<std::pair<int64_t, uint64_t>> handled_goal_;  // (stamp, seq) of the last goal looked at

@@ -19,6 +19,8 @@ void require(bool ok, const char* field, const char* rule) {
 
 void ParticipantParams::validate() const {
   require(std::isfinite(drift_threshold) && drift_threshold > 0.0, "drift_threshold", "finite and > 0");
+  require(std::isfinite(tracking_status_max_age_s) && tracking_status_max_age_s > 0.0, "tracking_status_max_age_s",
+          "finite and > 0");
   require(std::isfinite(replan_period) && replan_period > 0.0, "replan_period", "finite and > 0");
   require(std::isfinite(look_ahead) && look_ahead >= 0.0, "look_ahead", "finite and >= 0");
   require(std::isfinite(collision_clearance), "collision_clearance", "finite");
@@ -34,6 +36,8 @@ runtime::ParamSchema ParticipantParams::schema() {
   const ParticipantParams d;
   runtime::ParamSchema s;
   s.number("drift_threshold", d.drift_threshold, 1e-3, kBig, "replan when the payload is this far from the reference, m")
+      .number("tracking_status_max_age_s", d.tracking_status_max_age_s, 1e-3, 60.0,
+              "the NMPC's tracking_status is acted upon (replan past its bound) while at most this old, s")
       .number("replan_period", d.replan_period, 1e-3, 60.0, "period of the goal, map and drift checks, s")
       .number("look_ahead", d.look_ahead, 0.0, 10.0, "the new trajectory starts this long after a replan begins, s")
       .number("search_time_budget_ms", d.search_time_budget_ms, 0.0, 1e7,
@@ -67,6 +71,7 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   for (const std::string& assignment : overrides) values.set_from_string(assignment, "--set");
   ParticipantParams out;
   out.drift_threshold = values.number("drift_threshold");
+  out.tracking_status_max_age_s = values.number("tracking_status_max_age_s");
   out.replan_period = values.number("replan_period");
   out.look_ahead = values.number("look_ahead");
   out.search_time_budget_ms = values.number("search_time_budget_ms");

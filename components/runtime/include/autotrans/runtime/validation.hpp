@@ -82,6 +82,7 @@ std::optional<std::string> range_error(const msg::MotionCapture& sample);
 std::optional<std::string> range_error(const msg::RotorSpeeds& sample);
 std::optional<std::string> range_error(const msg::MotorCommand& sample);
 std::optional<std::string> range_error(const msg::RateThrustCommand& sample);
+std::optional<std::string> range_error(const msg::TrackingStatus& sample);
 std::optional<std::string> range_error(const msg::PointCloud& sample);
 std::optional<std::string> range_error(const msg::MapUpdate& sample);
 std::optional<std::string> range_error(const msg::Trajectory& sample);
