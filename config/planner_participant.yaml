@@ -2,6 +2,8 @@
 # participant_params.cpp). The planning itself is set by config/planner.yaml; this file
 # says when the participant replans and from where. Unknown keys are errors.
 drift_threshold: 0.5        # replan when the payload is this far from the reference, m (the planner's own check)
+state_max_age_s: 0.5        # a state older than this is not planned from (a first plan waits, a replan starts
+                            # from the reference), s
 tracking_status_max_age_s: 0.5  # replan when the NMPC's tracking_status (at most this old, s) says its bound is passed
 replan_period: 0.1          # period of the goal, map and drift checks, s
 look_ahead: 0.3             # the new trajectory starts this long after a replan begins, s

@@ -186,6 +186,32 @@ print(f"starts at {start}, {error:.2g} m from the measured payload")
 sys.exit(0 if error <= 1e-6 else 1)
 PY
 
+# A stale state (uav4): a state stamped 0.8 s in the past, past state_max_age_s (0.5 s), is
+# not planned from; the goal waits until a fresh state comes, and is then planned from it.
+"$AUTOTRANS" topic echo planner_status --vehicle uav4 > "$WORK/status4.yaml" 2> /dev/null &
+echo_status4=$!
+sleep 0.3
+"$BIN/autotrans-planner" --vehicle uav4 --set participant.search_time_budget_ms=0 --scenario "$SCENARIO" > "$WORK/planner4.log" 2>&1 &
+planner4=$!
+sleep 1
+old_ns=$(python3 -c "import time; print(int((time.time() - 0.8) * 1e9))")
+check "stale state: an old state and a goal published" bash -c "
+  '$AUTOTRANS' topic pub state --vehicle uav4 '{header: {stamp_ns: $old_ns}, quad_position: {x: -4.0, y: -4.0, z: 1.668},
+    quad_attitude: {w: 1.0}, payload_position: {x: -4.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' 2> /dev/null &&
+  '$AUTOTRANS' topic pub goal --vehicle uav4 '{payload_position: {x: 4.0, y: 3.5, z: 1.2}, yaw: 0.0}' 2> /dev/null"
+check "stale state: the planner waits for a fresh one" \
+  wait_for_text "$WORK/status4.yaml" 'reason: "waiting for a fresh vehicle state on uav4/state"' 10
+check "stale state: the log gives its age and the limit" grep -qE "state [0-9]+\.[0-9]+ s old \(limit 0\.50 s\): not planned from" "$WORK/planner4.log"
+"$AUTOTRANS" topic pub state --vehicle uav4 '{quad_position: {x: -3.0, y: -4.0, z: 1.668}, quad_attitude: {w: 1.0},
+  payload_position: {x: -3.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
+state_pub4=$!
+check "stale state: with a fresh state the goal is planned from it" fetch_trajectory uav4 1 "$WORK/trajectory4.yaml"
+check "stale state: the trajectory starts at the fresh state's payload (1e-6 m)" \
+  python3 "$WORK/check_trajectory.py" "$WORK/trajectory4.yaml" 1 -3.0 -4.0 1.0 4.0 3.5 1.2
+kill -TERM $planner4 2>/dev/null || true
+kill -INT $state_pub4 $echo_status4 2>/dev/null || true
+wait $planner4 $state_pub4 $echo_status4 2>/dev/null || true
+
 # Map mode (uav1, no --scenario): the map comes from the mapper. A new map version with a
 # wall across the trajectory being flown makes the planner replan around it.
 # limit_fraction 0.5: the planner flies at half of the limits, so the first trajectory lasts

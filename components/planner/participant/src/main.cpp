@@ -156,7 +156,18 @@ class PlannerParticipant {
     const bool map_changed = update_map();
     if (maps_ && octomap_.empty()) return report(msg::PLANNER_IDLE, "waiting for a map on " + node_.ns("map"));
     count_rejected_goals();
-    const auto state = states_->latest();
+    auto state = states_->latest();
+    // A state older than state_max_age_s (the state estimator gone) is not planned from:
+    // a first plan waits for a fresh one, a replan starts from the reference.
+    if (state) {
+      const double age_s = seconds_between(static_cast<int64_t>(state->header().stamp_ns()), now);
+      if ((age_s > params_.state_max_age_s) != state_stale_) {
+        state_stale_ = !state_stale_;
+        if (state_stale_) spdlog::warn("state {:.2f} s old (limit {:.2f} s): not planned from", age_s, params_.state_max_age_s);
+        else spdlog::info("state fresh again");
+      }
+      if (state_stale_) state.reset();
+    }
     const double t_now = current_ ? seconds_between(current_start_ns_, now) : 0.0;
     std::optional<std::string> why;
     if (auto goal = goals_->latest(); goal && is_new(*goal)) {
@@ -206,6 +217,7 @@ class PlannerParticipant {
       // A goal that arrives before the first state (the state estimator publishes only
       // once its filters have settled) is planned when the state comes, not dropped.
       goal_waiting_for_state_ = true;
+      if (state_stale_) return report(msg::PLANNER_IDLE, "waiting for a fresh vehicle state on " + node_.ns("state"));
       return report(msg::PLANNER_IDLE, "waiting for the vehicle state on " + node_.ns("state"));
     }
     goal_waiting_for_state_ = false;
@@ -424,6 +436,7 @@ class PlannerParticipant {
   std::shared_ptr<runtime::Subscription<msg::Goal>> goals_;
   std::shared_ptr<runtime::Subscription<msg::VehicleState>> states_;
   std::shared_ptr<runtime::Subscription<msg::TrackingStatus>> tracking_;
+  bool state_stale_ = false;
   std::shared_ptr<runtime::Publisher<msg::Trajectory>> trajectory_pub_;
   std::shared_ptr<runtime::Publisher<msg::PlannerStatus>> status_pub_;
   std::optional<std::pair<int64_t, uint64_t>> handled_goal_;  // (stamp, seq) of the last goal looked at

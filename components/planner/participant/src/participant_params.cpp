@@ -19,6 +19,7 @@ void require(bool ok, const char* field, const char* rule) {
 
 void ParticipantParams::validate() const {
   require(std::isfinite(drift_threshold) && drift_threshold > 0.0, "drift_threshold", "finite and > 0");
+  require(std::isfinite(state_max_age_s) && state_max_age_s > 0.0, "state_max_age_s", "finite and > 0");
   require(std::isfinite(tracking_status_max_age_s) && tracking_status_max_age_s > 0.0, "tracking_status_max_age_s",
           "finite and > 0");
   require(std::isfinite(replan_period) && replan_period > 0.0, "replan_period", "finite and > 0");
@@ -36,6 +37,8 @@ runtime::ParamSchema ParticipantParams::schema() {
   const ParticipantParams d;
   runtime::ParamSchema s;
   s.number("drift_threshold", d.drift_threshold, 1e-3, kBig, "replan when the payload is this far from the reference, m")
+      .number("state_max_age_s", d.state_max_age_s, 1e-3, 60.0,
+              "a state older than this is not planned from (a first plan waits, a replan starts from the reference), s")
       .number("tracking_status_max_age_s", d.tracking_status_max_age_s, 1e-3, 60.0,
               "the NMPC's tracking_status is acted upon (replan past its bound) while at most this old, s")
       .number("replan_period", d.replan_period, 1e-3, 60.0, "period of the goal, map and drift checks, s")
@@ -71,6 +74,7 @@ ParticipantParams ParticipantParams::from_file(const std::string& yaml_path, con
   for (const std::string& assignment : overrides) values.set_from_string(assignment, "--set");
   ParticipantParams out;
   out.drift_threshold = values.number("drift_threshold");
+  out.state_max_age_s = values.number("state_max_age_s");
   out.tracking_status_max_age_s = values.number("tracking_status_max_age_s");
   out.replan_period = values.number("replan_period");
   out.look_ahead = values.number("look_ahead");

@@ -16,6 +16,8 @@ namespace autotrans::planner {
 struct ParticipantParams {
   // m, > 0: replan when |payload - reference position| exceeds this.
   double drift_threshold = 0.5;
+  // s, > 0: a state older than this is not planned from.
+  double state_max_age_s = 0.5;
   // s, > 0: a tracking_status from the NMPC older than this is not acted upon.
   double tracking_status_max_age_s = 0.5;
   // s, > 0: period of the participant's work (goal, map and drift checks).
