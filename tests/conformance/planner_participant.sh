@@ -195,13 +195,19 @@ sleep 0.3
 planner4=$!
 sleep 1
 old_ns=$(python3 -c "import time; print(int((time.time() - 0.8) * 1e9))")
-check "stale state: an old state and a goal published" bash -c "
-  '$AUTOTRANS' topic pub state --vehicle uav4 '{header: {stamp_ns: $old_ns}, quad_position: {x: -4.0, y: -4.0, z: 1.668},
-    quad_attitude: {w: 1.0}, payload_position: {x: -4.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' 2> /dev/null &&
-  '$AUTOTRANS' topic pub goal --vehicle uav4 '{payload_position: {x: 4.0, y: 3.5, z: 1.2}, yaw: 0.0}' 2> /dev/null"
+# Published as a stream with that one stamp (best effort: a single sample can be lost
+# before the planner's reader has matched), so every sample the planner gets is stale.
+"$AUTOTRANS" topic pub state --vehicle uav4 "{header: {stamp_ns: $old_ns}, quad_position: {x: -4.0, y: -4.0, z: 1.668},
+  quad_attitude: {w: 1.0}, payload_position: {x: -4.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}" --rate 20 2> /dev/null &
+stale_pub4=$!
+sleep 1
+check "stale state: an old state streamed and a goal published" \
+  "$AUTOTRANS" topic pub goal --vehicle uav4 '{payload_position: {x: 4.0, y: 3.5, z: 1.2}, yaw: 0.0}'
 check "stale state: the planner waits for a fresh one" \
   wait_for_text "$WORK/status4.yaml" 'reason: "waiting for a fresh vehicle state on uav4/state"' 10
 check "stale state: the log gives its age and the limit" grep -qE "state [0-9]+\.[0-9]+ s old \(limit 0\.50 s\): not planned from" "$WORK/planner4.log"
+kill -INT $stale_pub4 2>/dev/null || true
+wait $stale_pub4 2>/dev/null || true
 "$AUTOTRANS" topic pub state --vehicle uav4 '{quad_position: {x: -3.0, y: -4.0, z: 1.668}, quad_attitude: {w: 1.0},
   payload_position: {x: -3.0, y: -4.0, z: 1.0}, cable_direction: {z: -1.0}}' --rate 20 2> /dev/null &
 state_pub4=$!
