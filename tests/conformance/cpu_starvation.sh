@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CPU starvation (docs/reliability.md, "Overload"): in a real-time mission (the whole
 # stack, known map, two goals in the open room) the NMPC is starved the way cpulimit does
-# it: SIGSTOP for 60 ms of every 100 ms, for 3 s from 1 s after the first goal was sent.
+# it: SIGSTOP for 60 ms of every 100 ms, 25 times (some 3 s) from 1 s after the first goal was sent.
 # Asserted: its heartbeat counts missed deadlines (a control period found a whole period
 # late); INDI sees its commands go stale and flies its failsafe through the gaps; after
 # each stop the NMPC skips the clock ticks it missed and computes its next command on the
@@ -26,10 +26,9 @@ if wait_for_text "$WORK/flight.out" "goal 1 of 2 sent" 60; then
   timeout 8 "$AUTOTRANS" topic echo health > "$WORK/health.yaml" 2> /dev/null &
   monitor=$!
   if [ -n "$nmpc" ]; then
-    end=$((SECONDS + 3))
-    while [ $SECONDS -lt $end ]; do
-      kill -STOP "$nmpc"; sleep 0.06; kill -CONT "$nmpc"; sleep 0.04
-      stops=$((stops + 1))
+    # 25 cycles (some 3 s): counted, not timed, so that a slow machine starves it as often.
+    for _ in $(seq 25); do
+      kill -STOP "$nmpc" && stops=$((stops + 1)); sleep 0.06; kill -CONT "$nmpc"; sleep 0.04
     done
   fi
   wait $monitor || true
@@ -39,7 +38,7 @@ wait $runner || status=$?
 R="$WORK/flight/report.json"
 log="$WORK/flight/launch.log"
 tail -n 3 "$WORK/flight.out"
-check "the NMPC was stopped and continued ($stops times)" test "$stops" -ge 20
+check "the NMPC was stopped and continued ($stops times of 25)" test "$stops" -eq 25
 check "its heartbeat counts missed deadlines" python3 - "$WORK/health.yaml" <<'PY'
 import sys, yaml
 docs = [d for d in yaml.safe_load_all(open(sys.argv[1])) if d and d.get("participant") == "nmpc" and d.get("vehicle") == "uav0"]
