@@ -14,3 +14,9 @@ log_level: info            # trace, debug, info, warn, error, off
 transport: default         # default: shared memory + UDP; udp: UDP only
 injected_loss_percent: 0   # fault injection for tests: share of outgoing data messages dropped (needs udp)
 discovery_announcement_period_s: 0.5  # participant announcements after the first ten (50 ms apart); lease 20 s
+# DDS-Security (docs/security.md; env AUTOTRANS_SECURITY, AUTOTRANS_SECURITY_DIR,
+# AUTOTRANS_IDENTITY; flags --security, --security-dir, --identity): authentication,
+# access control and encryption with the files scripts/security-setup made.
+security: false
+security_dir: ""           # that directory (relative: to the working directory)
+identity: ""               # empty: the participant's own (planner, nmpc, ...; tools: observer, a mission: operator)

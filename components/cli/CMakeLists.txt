@@ -25,7 +25,9 @@ add_executable(autotrans
   report_command.cpp
   flight_report.cpp
   plot_series.cpp
-  flight_video.cpp)
+  flight_video.cpp
+  security_policy.cpp
+  security_command.cpp)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 target_include_directories(autotrans SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim autotrans_trajectory_check
@@ -36,6 +38,6 @@ target_link_libraries(autotrans PRIVATE autotrans_runtime autotrans_sim autotran
 target_compile_options(autotrans PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(cli_unit_tests SOURCES launch_file_test.cpp launch_file.cpp mission_file_test.cpp mission_file.cpp
-                    flight_video_test.cpp flight_video.cpp
+                    flight_video_test.cpp flight_video.cpp security_policy_test.cpp security_policy.cpp
                     LIBS autotrans_runtime autotrans_sim autotrans_scenario autotrans_vehicle autotrans_trajectory_plot
                     opencv_core opencv_imgproc opencv_videoio)

@@ -58,12 +58,21 @@ namespace {
 
 // bench/<session>/ping and bench/<session>/pong, the session being the ping's pid:
 // two benchmarks on one domain do not answer each other's samples.
-std::string ping_topic(const std::string& session) { return "bench/" + session + "/ping"; }
-std::string pong_topic(const std::string& session) { return "bench/" + session + "/pong"; }
+// With DDS-Security (--security) the pair runs as the two identities of the inner
+// control path, the simulator bridge ("sim", the ping) and INDI ("indi", the pong), on
+// the topics their permissions grant: bench<session>/imu out, bench<session>/motor_command
+// back (a vehicle namespace of its own; the payload stays a VehicleState).
+std::string ping_topic(const std::string& session, bool secured = false) {
+  return secured ? "bench" + session + "/imu" : "bench/" + session + "/ping";
+}
+std::string pong_topic(const std::string& session, bool secured = false) {
+  return secured ? "bench" + session + "/motor_command" : "bench/" + session + "/pong";
+}
 
 constexpr const char* kBenchUsage = R"(usage: autotrans bench dds [--samples N] [--warmup N] [--transport default|udp]
                           [--qos command|sensor] [--pin split|same|none]
                           [--no-ddsperf] [--csv FILE] [--domain ID]
+                          [--security --security-dir DIR]
 
 Round trip of a VehicleState between this process and a pong participant it
 starts (the same binary, `bench dds --pong`), both on the autotrans runtime,
@@ -78,6 +87,9 @@ then Cyclone DDS's ddsperf ping/pong with a payload of the same serialized size.
   --qos NAME     sensor (default: best effort, the QoS of VehicleState's topics
                  state and ground_truth; ddsperf then runs with -u) or command
                  (reliable, keep last 4; ddsperf reliable)
+  --security     with security-dir (scripts/security-setup): the round trip with
+                 DDS-Security off and on, side by side, as the identities sim and
+                 indi (docs/security.md); no ddsperf, no thread mode
 ddsperf is $AUTOTRANS_DDSPERF when set, else the one on PATH, else /usr/bin/ddsperf.
 Exit status: 0 measured (targets are reported, not asserted), 1 could not
 measure, 2 bad input.
@@ -584,9 +596,9 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
   box.listener = listener;
   box.sample = bench_sample();
   runtime::Node node(options);
-  auto ping = node.publisher<msg::VehicleState>(ping_topic(session), qos);
+  auto ping = node.publisher<msg::VehicleState>(ping_topic(session, options.security), qos);
   box.ping = ping;
-  auto echo = node.subscribe<msg::VehicleState>(pong_topic(session), qos,
+  auto echo = node.subscribe<msg::VehicleState>(pong_topic(session, options.security), qos,
                                                 [&box](const msg::VehicleState& sample) {
                                                   const auto now = Clock::now();
                                                   if (box.listener) return box.on_echo_listener(sample.header().seq(), now);
@@ -707,9 +719,9 @@ Ours measure_ours(const runtime::NodeOptions& options, runtime::QosProfile qos, 
 int run_pong(const runtime::NodeOptions& options, runtime::QosProfile qos, const std::string& session) {
   const pid_t parent = getppid();
   runtime::Node node(options);
-  auto echo = node.publisher<msg::VehicleState>(pong_topic(session), qos);
+  auto echo = node.publisher<msg::VehicleState>(pong_topic(session, options.security), qos);
   auto ping = node.subscribe<msg::VehicleState>(
-      ping_topic(session), qos, [echo](const msg::VehicleState& sample) { echo->publish_as_is(sample); });
+      ping_topic(session, options.security), qos, [echo](const msg::VehicleState& sample) { echo->publish_as_is(sample); });
   while (!runtime::shutdown_requested() && getppid() == parent)
     runtime::wait_for_shutdown(std::chrono::milliseconds(100));
   return 0;
@@ -882,6 +894,59 @@ bool write_csv(const std::string& path, const Ours& listener, const Ours& thread
   return static_cast<bool>(out);
 }
 
+// `bench dds --security`: the listener round trip with security off and on, side by
+// side in one run (the same machine state, the same placement), and their ratio.
+int bench_dds_security(const runtime::NodeOptions& secured, runtime::QosProfile qos, const std::string& qos_name,
+                       const std::string& session, const std::string& runtime_config, uint64_t samples,
+                       uint64_t warmup, const Placement& placement) {
+  runtime::NodeOptions plain = secured;
+  plain.security = false;
+  const Machine machine = describe_machine();
+  std::printf("DDS round trip of autotrans::msg::VehicleState, DDS-Security off and on (%s)\n", secured.security_dir.c_str());
+  std::printf("machine:   %s, %d logical CPUs (%d usable), %s, load average %s\n", machine.cpu.c_str(),
+              machine.logical_cpus, machine.usable_cpus, machine.kernel.c_str(), machine.load.c_str());
+  std::printf("placement: %s (--pin %s)\n", placement.describe().c_str(), placement.mode.c_str());
+  std::printf("off:       topics %s and %s\n", ping_topic(session).c_str(), pong_topic(session).c_str());
+  std::printf("on:        identities sim (ping) and indi (pong), topics %s and %s; protection as the\n"
+              "           directory's governance says (%s/governance.xml; data sharing off)\n",
+              ping_topic(session, true).c_str(), pong_topic(session, true).c_str(), secured.security_dir.c_str());
+  std::printf("           Fast DDS %s, %s, QoS %s; %llu round trips after %llu warm-up each, the ping's\n"
+              "           next sample sent from the echo's callback (\"listener\")\n",
+              FASTRTPS_VERSION_STR, secured.transport == "udp" ? "UDPv4 only" : "shared memory + UDPv4",
+              qos_name.c_str(), static_cast<unsigned long long>(samples), static_cast<unsigned long long>(warmup));
+  std::fflush(stdout);
+  std::vector<Ours> runs;
+  for (const runtime::NodeOptions* options : {static_cast<const runtime::NodeOptions*>(&plain), &secured}) {
+    std::vector<std::string> pong_argv{self_executable(), "bench", "dds", "--pong", "--session", session,
+                                       "--qos", qos_name,
+                                       "--domain", std::to_string(options->domain_id),
+                                       "--transport", options->transport,
+                                       "--vehicle", options->vehicle,
+                                       "--log-level", options->log_level};
+    if (!runtime_config.empty()) pong_argv.insert(pong_argv.end(), {"--runtime-config", runtime_config});
+    // The pong inherits the environment: security is said explicitly either way.
+    if (options->security) {
+      pong_argv.insert(pong_argv.end(), {"--security", "--security-dir", options->security_dir, "--identity", "indi"});
+    }
+    runs.push_back(measure_ours(*options, qos, session, placement, samples, warmup, pong_argv, true));
+    if (!runs.back().ok) {
+      std::fprintf(stderr, "autotrans bench: the round trip with security %s could not be measured: %s\n",
+                   options->security ? "on" : "off", runs.back().failure.c_str());
+      return 1;
+    }
+    if (runtime::shutdown_requested()) return 1;
+  }
+  const Stats off = summarize(runs[0].rtt_ns), on = summarize(runs[1].rtt_ns);
+  std::printf("\nround trip, us                               median      p90      p99       max  samples  bg CPU\n");
+  print_row("security off", off, runs[0].cpu);
+  print_row("security on", on, runs[1].cpu);
+  std::printf("\nsecurity on / off: median %.2fx, p99 %.2fx\n", on.median_us / off.median_us, on.p99_us / off.p99_us);
+  if ((runs[0].cpu.valid && runs[0].cpu.others_cpus > 0.1) || (runs[1].cpu.valid && runs[1].cpu.others_cpus > 0.1))
+    std::printf("warning:  other processes were busy during the measurement: the figures are inflated\n");
+  std::fflush(stdout);
+  return 0;
+}
+
 int bench_dds(std::vector<std::string> args) {
   if (take_flag(args, "-h") || take_flag(args, "--help")) {
     std::fputs(kBenchUsage, stdout);
@@ -911,13 +976,15 @@ int bench_dds(std::vector<std::string> args) {
   if (pin_mode != "split" && pin_mode != "same" && pin_mode != "none")
     throw ConfigError("", 0, "--pin", "expected split, same or none, got '" + pin_mode + "'");
   const bool best_effort = qos == runtime::QosProfile::Sensor;
-  auto options = runtime::node_options_from_args(pong_mode ? "bench-pong" : "bench-ping", args);
+  auto options = runtime::node_options_from_args(pong_mode ? "bench-pong" : "bench-ping", args, pong_mode ? "indi" : "sim");
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument; see autotrans bench dds --help");
   // Round trips are wall-clock measurements; simulated time and lockstep do not apply.
   options.clock = runtime::ClockSource::Wall;
   options.lockstep = false;
   runtime::install_shutdown_handlers();
   if (pong_mode) return run_pong(options, qos, session);
+  if (options.security) return bench_dds_security(options, qos, qos_name, session, runtime_config, samples, warmup,
+                                                  make_placement(pin_mode));
 
   const std::string transport_text =
       options.transport == "udp"

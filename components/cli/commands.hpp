@@ -23,6 +23,7 @@ int record_command(std::vector<std::string> args);
 int replay_command(std::vector<std::string> args);
 int mission_command(std::vector<std::string> args);
 int report_command(std::vector<std::string> args);
+int security_command(std::vector<std::string> args);
 
 // Path of the running executable's directory (participants are looked up there).
 std::string executable_dir();

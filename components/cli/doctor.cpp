@@ -175,6 +175,8 @@ void check_discovery(Report& report, const runtime::NodeOptions& base, double ti
     b.name = "doctor-b";
     a.transport = b.transport = transport;
     a.log_level = b.log_level = "warn";
+    // The loopback check is of the transports; the doctor's own pair needs no identities.
+    a.security = b.security = false;
     const auto start = std::chrono::steady_clock::now();
     // Before the nodes: their receive threads may still call back while this scope ends.
     std::mutex mutex;
@@ -288,7 +290,7 @@ int doctor_command(std::vector<std::string> args) {
   check_config(report);
   runtime::NodeOptions options;
   try {
-    options = runtime::node_options_from_args("doctor", rest);
+    options = runtime::node_options_from_args("doctor", rest, "observer");
   } catch (const runtime::ConfigError& error) {
     report.problem(std::string("runtime options: ") + error.what(), "correct the flag or environment variable");
     return 1;

@@ -92,6 +92,12 @@ ExecImage exec_image(const LaunchDescription& launch, const LaunchParticipant& s
   std::map<std::string, std::string> overrides;
   if (!launch.vehicle.empty()) overrides["AUTOTRANS_VEHICLE"] = launch.vehicle;
   if (launch.domain_id >= 0) overrides["AUTOTRANS_DOMAIN"] = std::to_string(launch.domain_id);
+  if (launch.security) {
+    overrides["AUTOTRANS_SECURITY"] = *launch.security ? "true" : "false";
+    // Each participant is its own identity (its name in config/security.yaml).
+    if (*launch.security) overrides["AUTOTRANS_SECURITY_DIR"] = launch.security_dir;
+    overrides["AUTOTRANS_IDENTITY"] = "";
+  }
   for (const auto& [name, value] : spec.env) overrides[name] = value;
   for (char** entry = environ; *entry; ++entry) {
     const std::string variable = *entry;
@@ -513,13 +519,20 @@ int launch_command(std::vector<std::string> args) {
   // carries them, and a launcher killed with SIGKILL then leaves nothing in /dev/shm, not
   // even its share of a port its participants use, which would keep that port's files.
   const bool transport_given = std::find(rest.begin(), rest.end(), "--transport") != rest.end();
-  auto options = runtime::node_options_from_args("launch", rest);
+  auto options = runtime::node_options_from_args("launch", rest, "observer");
   if (!transport_given) options.transport = "udp";
   if (rest.size() != 1) throw ConfigError("", 0, "FILE", "usage: autotrans launch FILE [--status-period S]");
   // Nothing starts unless the whole file is right.
-  const LaunchDescription launch = read_launch_file(rest[0], executable_dir());
+  LaunchDescription launch = read_launch_file(rest[0], executable_dir());
   if (!launch.vehicle.empty()) options.vehicle = launch.vehicle;
   if (launch.domain_id >= 0) options.domain_id = launch.domain_id;
+  if (launch.security) {
+    // The launcher reads its participants' heartbeats: it is secured with them.
+    options.security = *launch.security;
+    if (!launch.security_dir.empty()) options.security_dir = launch.security_dir;
+    runtime::resolve_security(options, "observer");
+    launch.security_dir = options.security_dir;
+  }
 
   // A second Ctrl-C must not end the launcher before its participants.
   runtime::set_second_signal(runtime::SecondSignal::Count);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -12,6 +13,8 @@
 #include "yaml_reader.hpp"
 
 namespace autotrans::cli {
+
+namespace fs = std::filesystem;
 
 using runtime::ConfigError;
 
@@ -45,17 +48,18 @@ LaunchDescription read_launch_file(const std::string& path, const std::string& s
   LaunchDescription launch;
   launch.path = path;
   YamlReader top(path, "");
-  static const std::set<std::string> top_keys = {"format", "vehicle", "domain", "participants"};
-  for (const auto& item : root) {
-    const std::string key = item.first.as<std::string>();
-    if (!top_keys.count(key))
-      top.fail(item.first, key, "unknown field (fields: format, vehicle, domain, participants)");
-  }
+  top.only_keys(root, {"format", "vehicle", "domain", "security", "security_dir", "participants"});
   if (!root["format"] || top.text(root["format"], "format") != "autotrans-launch/1")
     throw ConfigError(path, root["format"] ? root["format"].Mark().line + 1 : 1, "format",
                       "must be 'autotrans-launch/1'");
   if (root["vehicle"]) launch.vehicle = top.text(root["vehicle"], "vehicle");
   if (root["domain"]) launch.domain_id = static_cast<int>(top.number(root["domain"], "domain", 0, 232));
+  if (root["security"]) launch.security = top.boolean(root["security"], "security");
+  if (root["security_dir"]) {
+    if (!launch.security.value_or(false)) top.fail(root["security_dir"], "security_dir", "needs security: true");
+    launch.security_dir =
+        fs::absolute(relative_to(base, top.text(root["security_dir"], "security_dir"))).lexically_normal().string();
+  }
   const YAML::Node participants = root["participants"];
   if (!participants || !participants.IsSequence() || participants.size() == 0)
     throw ConfigError(path, participants ? participants.Mark().line + 1 : 1, "participants",

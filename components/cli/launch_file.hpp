@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct LaunchDescription {
   std::string path;
   std::string vehicle;                    // empty: each participant's default
   int domain_id = -1;                     // -1: each participant's default
+  // security: true|false (docs/security.md): every participant, and the launcher, secured
+  // or not; unset: each participant's runtime configuration decides. security_dir is
+  // absolute (written relative to the file).
+  std::optional<bool> security;
+  std::string security_dir;
   std::vector<LaunchParticipant> participants;
 };
 

@@ -80,6 +80,26 @@ TEST(LaunchFile, ErrorsNameParticipantFieldAndLine) {
   EXPECT_EQ(e.key(), "participant 'x'.params");
 }
 
+// security: true|false for every participant; security_dir relative to the file.
+TEST(LaunchFile, SecuritySwitch) {
+  const std::string path = write_launch(
+      "format: autotrans-launch/1\nsecurity: true\nsecurity_dir: keys\nparticipants:\n  - name: a\n    exec: /bin/true\n");
+  const auto launch = read_launch_file(path, "/nonexistent");
+  std::remove(path.c_str());
+  ASSERT_TRUE(launch.security.has_value());
+  EXPECT_TRUE(*launch.security);
+  EXPECT_EQ(launch.security_dir, "/tmp/keys");
+  const std::string head = "format: autotrans-launch/1\n";
+  const std::string tail = "participants:\n  - name: a\n    exec: /bin/true\n";
+  ConfigError e = error_of(head + "security: yes please\n" + tail);
+  EXPECT_EQ(e.key(), "security");
+  EXPECT_EQ(e.line(), 2);
+  e = error_of(head + "security_dir: keys\n" + tail);  // without security: true
+  EXPECT_EQ(e.key(), "security_dir");
+  e = error_of(head + "securty: true\n" + tail);
+  EXPECT_EQ(e.key(), "securty");
+}
+
 TEST(RespawnBackoff, ZeroDelayStartsAtTheFloorAndDoublesToTheCeiling) {
   RespawnBackoff backoff;
   std::vector<double> waits;

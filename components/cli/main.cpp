@@ -43,9 +43,14 @@ constexpr const char* kUsage = R"(usage: autotrans COMMAND ...
   mission FILE [--out DIR]                          fly a mission (autotrans-mission/1) with the whole stack,
                                                     write its report folder (docs/missions.md)
   report FILE.mcap [--mission FILE] [--out DIR]     a mission's report folder made again from its recording
+  security identities|governance|permissions NAME [--not-before T] [--not-after T]|subject NAME [--policy FILE]
+                                                    DDS-Security documents from config/security.yaml
+                                                    (scripts/security-setup signs them; docs/security.md)
 
 Common flags: --vehicle NAME --domain ID --transport default|udp --log-level LEVEL
               --runtime-config FILE (default config/runtime.yaml)
+              --security --security-dir DIR --identity NAME (DDS-Security; tools default to
+              identity observer, a mission to operator)
 )";
 
 }  // namespace
@@ -78,6 +83,7 @@ int main(int argc, char** argv) {
     if (command == "replay") return autotrans::cli::replay_command(args);
     if (command == "mission") return autotrans::cli::mission_command(args);
     if (command == "report") return autotrans::cli::report_command(args);
+    if (command == "security") return autotrans::cli::security_command(args);
   } catch (const autotrans::runtime::ConfigError& error) {
     std::fprintf(stderr, "autotrans %s: %s\n", command.c_str(), error.what());
     return 2;

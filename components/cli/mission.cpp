@@ -135,7 +135,11 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
   std::string out = "# The participants of mission '" + mission.name + "' (written by autotrans mission; " +
                     "fly it again with autotrans launch and a goal on " + options.vehicle + "/goal).\n";
   out += "format: autotrans-launch/1\nvehicle: " + options.vehicle + "\ndomain: " + std::to_string(options.domain_id) +
-         "\nparticipants:\n";
+         "\n";
+  // Each participant as its own identity (docs/security.md); the folder's runtime.yaml
+  // is a copy and would carry the switch only when it was on there already.
+  if (options.security) out += "security: true\nsecurity_dir: \"" + options.security_dir + "\"\n";
+  out += "participants:\n";
   for (const auto& entry : entries) {
     out += "  - name: " + entry.name + "\n    exec: " + entry.exec + "\n    args: " + yaml_list(entry.args) +
            "\n    env: {AUTOTRANS_CONFIG_DIR: \"" + dir + "/config\"" + transport + "}\n" +
@@ -342,12 +346,16 @@ int mission_command(std::vector<std::string> args) {
       rest.push_back(args[i]);
     }
   }
-  auto options = runtime::node_options_from_args("mission", rest);
+  auto options = runtime::node_options_from_args("mission", rest, "operator");
   if (rest.size() != 1 || rest[0].rfind("--", 0) == 0)
     throw ConfigError("", 0, rest.empty() ? "FILE" : rest[0], "usage: autotrans mission FILE [--out DIR]");
   const std::string config_dir = runtime::config_dir();
   // Nothing starts unless the whole mission is right.
   const Mission mission = read_mission_file(rest[0], config_dir);
+  if (mission.security && !options.security) {
+    options.security = true;
+    runtime::resolve_security(options, "operator");
+  }
   for (const char* exec : {"autotrans-sim-bridge", "autotrans-planner", "autotrans-state-estimator",
                            "autotrans-estimator", "autotrans-nmpc", "autotrans-indi", "autotrans-mapper"}) {
     if (std::string(exec) == "autotrans-mapper" && mission.map == MapKnowledge::Known) continue;

@@ -50,7 +50,7 @@ Mission read_mission_file(const std::string& path, const std::string& config_dir
   if (!root.IsMap()) throw ConfigError(path, root.Mark().line + 1, "", "expected a mapping");
   const YamlReader top(path, "");
   top.only_keys(root, {"format", "name", "scenario", "vehicle", "map", "clock", "time_limit_s", "seed",
-                       "respawn", "disturbances", "arrival", "goals"});
+                       "respawn", "security", "disturbances", "arrival", "goals"});
   auto required = [&](const char* key, const char* what) {
     if (!root[key]) throw ConfigError(path, 1, key, std::string("required: ") + what);
     return root[key];
@@ -97,6 +97,12 @@ Mission read_mission_file(const std::string& path, const std::string& config_dir
     if (clock != "lockstep" && clock != "realtime")
       top.fail(root["clock"], "clock", "'" + clock + "' is not one of: lockstep, realtime");
     mission.lockstep = clock == "lockstep";
+  }
+  if (root["security"]) {
+    mission.security = top.boolean(root["security"], "security");
+    if (mission.security && mission.lockstep)
+      top.fail(root["security"], "security",
+               "needs clock: realtime (lockstep is not supported with DDS-Security: docs/security.md)");
   }
   if (root["respawn"]) {
     const std::string respawn = top.text(root["respawn"], "respawn");
@@ -163,6 +169,7 @@ std::string mission_yaml(const Mission& mission) {
       << "\nclock: " << (mission.lockstep ? "lockstep" : "realtime") << "\ntime_limit_s: " << mission.time_limit_s
       << "\n";
   if (mission.respawn) out << "respawn: on-failure\n";
+  if (mission.security) out << "security: true\n";
   if (mission.seed) out << "seed: " << *mission.seed << "\n";
   if (!mission.disturbances.empty()) {
     out << "disturbances:\n";

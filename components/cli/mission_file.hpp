@@ -46,6 +46,7 @@ struct Mission {
   std::string vehicle_path;   // the vehicle file every participant flies
   MapKnowledge map = MapKnowledge::Known;
   bool lockstep = true;       // clock: lockstep (default) or realtime
+  bool security = false;      // security: true: every participant secured (DDS-Security, docs/security.md)
   bool respawn = false;       // respawn: on-failure (real time only): the launcher restarts a flight participant that dies
   double time_limit_s = 0;    // simulated s
   std::optional<std::uint64_t> seed;

@@ -139,5 +139,20 @@ TEST_F(MissionFileTest, RespawnOnlyInRealTime) {
   EXPECT_NE(error_of(kGood + "clock: realtime\nrespawn: always\n").find("not one of: never, on-failure"), std::string::npos);
 }
 
+// security: true is an extension (docs/security.md); it survives a write and read back.
+TEST_F(MissionFileTest, SecuritySwitch) {
+  const Mission mission =
+      read_mission_file(write("mission.yaml", kGood + "clock: realtime\nsecurity: true\n"), AUTOTRANS_SOURCE_DIR "/config");
+  EXPECT_TRUE(mission.security);
+  const Mission again = read_mission_file(write("again.yaml", mission_yaml(mission)), AUTOTRANS_SOURCE_DIR "/config");
+  EXPECT_TRUE(again.security);
+  EXPECT_FALSE(read_mission_file(write("plain.yaml", kGood), AUTOTRANS_SOURCE_DIR "/config").security);
+  const std::string bad = error_of(kGood + "security: on\n");
+  EXPECT_NE(bad.find(":17"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("expected true or false"), std::string::npos) << bad;
+  const std::string in_lockstep = error_of(kGood + "security: true\n");
+  EXPECT_NE(in_lockstep.find("needs clock: realtime"), std::string::npos) << in_lockstep;
+}
+
 }  // namespace
 }  // namespace autotrans::cli

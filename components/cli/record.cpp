@@ -205,7 +205,7 @@ int record_command(std::vector<std::string> args) {
   // Topic suffixes (e.g. depth_points) or names left out: a recording of a flight's
   // decisions need not carry its camera frames.
   const std::vector<std::string> excluded = take_all(args, "--exclude");
-  auto options = runtime::node_options_from_args("record", args);
+  auto options = runtime::node_options_from_args("record", args, "observer");
   reject_leftovers(args, "record");
   if (out.empty())
     throw ConfigError("", 0, "--out",

@@ -145,7 +145,7 @@ int replay_command(std::vector<std::string> args) {
   const bool loop = take_flag(args, "--loop");
   const double wait_s = take_number(args, "--wait", 2.0);
   const std::vector<std::string> excluded = take_all(args, "--exclude");
-  auto options = runtime::node_options_from_args("replay", args);
+  auto options = runtime::node_options_from_args("replay", args, "observer");
   if (args.size() != 1 || args[0].rfind("--", 0) == 0)
     throw ConfigError("", 0, args.empty() ? "FILE" : args[0],
                       "usage: autotrans replay FILE.mcap [--rate R] [--loop] [--exclude TOPIC]... [--wait S]");

@@ -99,7 +99,7 @@ int topic_list(std::vector<std::string> args) {
   const bool markdown = take_flag(args, "--markdown");
   const bool endpoints = take_flag(args, "--endpoints");
   const double wait_s = take_number(args, "--wait", 2.0);
-  auto options = runtime::node_options_from_args("topic-list", args);
+  auto options = runtime::node_options_from_args("topic-list", args, "observer");
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
   if (markdown) {
     std::fputs(runtime::contract_markdown().c_str(), stdout);
@@ -141,7 +141,7 @@ int topic_list(std::vector<std::string> args) {
 
 int topic_echo(std::vector<std::string> args) {
   const double count = take_number(args, "-n", 0);
-  auto options = runtime::node_options_from_args("topic-echo", args);
+  auto options = runtime::node_options_from_args("topic-echo", args, "observer");
   if (args.size() != 1) throw ConfigError("", 0, "TOPIC", "usage: autotrans topic echo TOPIC [-n N]");
   std::string name;
   const TopicInfo& topic = resolve(args[0], options.vehicle, &name);
@@ -174,7 +174,7 @@ int topic_echo(std::vector<std::string> args) {
 int topic_hz(std::vector<std::string> args) {
   const double window = take_number(args, "--window", 1000);
   const double duration = take_number(args, "--duration", 0);
-  auto options = runtime::node_options_from_args("topic-hz", args);
+  auto options = runtime::node_options_from_args("topic-hz", args, "observer");
   if (args.size() != 1) throw ConfigError("", 0, "TOPIC", "usage: autotrans topic hz TOPIC [--window N] [--duration S]");
   if (window < 2) throw ConfigError("", 0, "--window", "needs at least 2 samples");
   std::string name;
@@ -242,7 +242,7 @@ int topic_pub(std::vector<std::string> args) {
   const double rate = take_number(args, "--rate", 0);
   const double count = take_number(args, "--count", rate > 0 ? 0 : 1);
   const double wait_s = take_number(args, "--wait", 3.0);
-  auto options = runtime::node_options_from_args("topic-pub", args);
+  auto options = runtime::node_options_from_args("topic-pub", args, "operator");
   if (args.size() != 2)
     throw ConfigError("", 0, "TOPIC", "usage: autotrans topic pub TOPIC YAML|@FILE [--rate HZ] [--count N] [--wait S]");
   if (rate < 0) throw ConfigError("", 0, "--rate", "must not be negative");

@@ -25,7 +25,8 @@ if(AUTOTRANS_BUILD_TESTS)
     tests/validation_test.cpp
     tests/contract_test.cpp
     tests/qos_test.cpp
-    tests/lockstep_bookkeeping_test.cpp)
+    tests/lockstep_bookkeeping_test.cpp
+    tests/security_options_test.cpp)
   target_link_libraries(runtime_unit_tests PRIVATE autotrans_runtime GTest::gtest_main)
   target_compile_options(runtime_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(runtime_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

@@ -82,6 +82,24 @@ realtime_mission() {
     printf '%s\n' "seed: 1" "goals:" "  - payload: [2.5, 1.0, 1.3]" "    hold_s: 1.0" "  - payload: [0.0, 0.0, 1.0]"
   } > "$file"
 }
+# fly_mission LABEL FILE OUT [NAME=VALUE...]: flies the mission FILE (with those variables
+# set) into the folder OUT; prints "LABEL EXIT goals payload-RMSE/max quadrotor-RMSE
+# INDI-failsafe-cycles states-withheld" and sets MISSION_STATUS; a missing report is a
+# failure (and returns 1).
+fly_mission() {
+  local label=$1 file=$2 out=$3; shift 3
+  MISSION_STATUS=0
+  env "$@" "$AUTOTRANS" mission "$file" --out "$out" > "$out.out" 2>&1 || MISSION_STATUS=$?
+  if [ ! -s "$out/report.json" ]; then
+    tail -n 5 "$out.out"
+    fail "$label: no report (exit $MISSION_STATUS)"
+    return 1
+  fi
+  local cycles withheld
+  cycles=$(grep -oE '[0-9]+ failsafe cycles' "$out/launch.log" | awk '{print $1}' | tail -n 1)
+  withheld=$(grep -oE '[0-9]+ withheld' "$out/launch.log" | awk '{print $1}' | tail -n 1)
+  echo "$label $MISSION_STATUS $(json "$out/report.json" "'%d/%d  %.2f / %.2f  %.2f' % (r['goals']['reached'], r['goals']['total'], r['tracking_cm']['payload']['rmse'], r['tracking_cm']['payload']['max'], r['tracking_cm']['quadrotor']['rmse'])") ${cycles:-?} ${withheld:-?}"
+}
 dds_shm_files() { ls /dev/shm 2>/dev/null | grep -E '^((sem\.)?fastrtps_|fast_datasharing)' || true; }
 finish() {
   echo "$PASSED passed, $FAILED failed"

@@ -22,6 +22,14 @@ run_lockstep() {  # NAME
   sleep 0.3
   "$BIN/autotrans-mapper" --clock sim --lockstep --log-level warn > "$WORK/$1.mapper" 2>&1 &
   local mapper=$!
+  # The clock starts only once the reader has matched the mapper's map writer (and a
+  # moment more for the writer's side of the match): the map is latched with depth 1,
+  # so a reader matched after the first increments would get an increment first (a
+  # fresh-clone CI run, 2026-12-21, saw 19 increments ignored that way).
+  local i
+  for i in $(seq 1 300); do grep -q '^matched$' "$WORK/$1.reader" && break; sleep 0.1; done
+  grep -q '^matched$' "$WORK/$1.reader" || { echo "the reader did not match the mapper within 30 s"; return 1; }
+  sleep 0.5
   local status=0
   "$BIN/autotrans-sim-bridge" --scenario "$SCENARIO" --duration 3 --lockstep --participants uav0/motors,uav0/mapper \
     "${OFF[@]}" --log-level warn > "$WORK/$1.bridge" 2>&1 || status=$?

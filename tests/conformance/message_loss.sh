@@ -45,18 +45,9 @@ check "20 % injected: 17 to 23 % of imu samples missing (${share20})" \
 realtime_mission "$WORK/mission.yaml" message-loss "time_limit_s: 30"
 echo "loss  exit  goals  payload RMSE / max (cm)  quadrotor RMSE (cm)  INDI failsafe cycles  states withheld"
 for loss in 0 5 20; do
-  status=0
-  AUTOTRANS_INJECTED_LOSS_PERCENT=$loss "$AUTOTRANS" mission "$WORK/mission.yaml" --out "$WORK/loss$loss" \
-    > "$WORK/loss$loss.out" 2>&1 || status=$?
+  fly_mission "$loss %" "$WORK/mission.yaml" "$WORK/loss$loss" AUTOTRANS_INJECTED_LOSS_PERCENT=$loss || continue
+  status=$MISSION_STATUS
   R="$WORK/loss$loss/report.json"
-  if [ ! -s "$R" ]; then
-    tail -n 5 "$WORK/loss$loss.out"
-    fail "$loss % loss: no report (exit $status)"
-    continue
-  fi
-  cycles=$(grep -oE '[0-9]+ failsafe cycles' "$WORK/loss$loss/launch.log" | awk '{print $1}' | tail -n 1)
-  withheld=$(grep -oE '[0-9]+ withheld' "$WORK/loss$loss/launch.log" | awk '{print $1}' | tail -n 1)
-  echo "$loss % $status $(json "$R" "'%d/%d  %.2f / %.2f  %.2f' % (r['goals']['reached'], r['goals']['total'], r['tracking_cm']['payload']['rmse'], r['tracking_cm']['payload']['max'], r['tracking_cm']['quadrotor']['rmse'])") ${cycles:-?} ${withheld:-?}"
   check "$loss % loss: the mission exits 0 with both goals reached (exit $status)" \
     test "$status" -eq 0 -a "$(json "$R" "r['goals']['reached']")" = 2
   check "$loss % loss: no contact (every clearance > 0)" test "$(json "$R" "min(r['min_clearance_m'].values()) > 0")" = True

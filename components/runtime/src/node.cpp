@@ -4,9 +4,13 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <fnmatch.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 #include <set>
 #include <stdexcept>
@@ -36,7 +40,12 @@ ParamSchema runtime_schema() {
                "fault injection for tests: this share of the participant's outgoing data messages is dropped "
                "(Fast DDS's test UDPv4 transport; needs transport: udp); 0 in flight")
       .number("discovery_announcement_period_s", 0.5, 0.05, 10.0,
-              "period of the participant announcements after the first ten (50 ms apart)");
+              "period of the participant announcements after the first ten (50 ms apart)")
+      .boolean("security", false,
+               "DDS-Security: authentication, access control and encryption (docs/security.md)")
+      .text("security_dir", "", {},
+            "with security: the directory scripts/security-setup made (relative: to the working directory)")
+      .text("identity", "", {}, "with security: the identity to run as (empty: the participant's own)");
   return schema;
 }
 
@@ -53,14 +62,73 @@ void apply_env(Params& params, const char* variable, const char* key) {
 
 }  // namespace
 
-NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args) {
+// The files DDS-Security needs for `identity` in a directory made by
+// scripts/security-setup; a missing one is a ConfigError naming it (and, for an unknown
+// identity, the ones there are).
+SecurityFiles security_files(const std::string& dir, const std::string& identity) {
+  namespace fs = std::filesystem;
+  SecurityFiles files;
+  files.identity_ca = dir + "/ca.cert.pem";
+  files.permissions_ca = dir + "/ca.cert.pem";
+  files.governance = dir + "/governance.p7s";
+  const std::string own = dir + "/identities/" + identity;
+  files.certificate = own + "/cert.pem";
+  files.private_key = own + "/key.pem";
+  files.permissions = own + "/permissions.p7s";
+  for (const std::string* file : {&files.identity_ca, &files.governance})
+    if (!fs::is_regular_file(*file))
+      throw ConfigError(*file, 0, "security_dir",
+                        "missing: is '" + dir + "' a directory made by scripts/security-setup?");
+  if (!fs::is_directory(own)) {
+    std::string known;
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(dir + "/identities", error))
+      known += (known.empty() ? "" : ", ") + entry.path().filename().string();
+    throw ConfigError(own, 0, "identity", "no identity '" + identity + "' in " + dir + " (there are: " +
+                                              (known.empty() ? "none" : known) + ")");
+  }
+  for (const std::string* file : {&files.certificate, &files.private_key, &files.permissions})
+    if (!fs::is_regular_file(*file)) throw ConfigError(*file, 0, "identity", "missing");
+  return files;
+}
+
+void resolve_security(NodeOptions& options, const std::string& default_identity) {
+  if (!options.security) return;
+  if (options.security_dir.empty())
+    throw ConfigError("", 0, "security_dir",
+                      "security is on: name the directory scripts/security-setup made (security_dir: in "
+                      "config/runtime.yaml, AUTOTRANS_SECURITY_DIR or --security-dir)");
+  options.security_dir = std::filesystem::absolute(options.security_dir).lexically_normal().string();
+  if (options.identity.empty()) options.identity = default_identity.empty() ? options.name : default_identity;
+  security_files(options.security_dir, options.identity);  // fails now, naming what is missing
+}
+
+bool grants_publish(const std::string& permissions_file, const std::string& topic) {
+  std::ifstream in(permissions_file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t block = text.find("<publish>"); block != std::string::npos; block = text.find("<publish>", block + 1)) {
+    const size_t end = text.find("</publish>", block);
+    for (size_t open = text.find("<topic>", block); open != std::string::npos && open < end;
+         open = text.find("<topic>", open + 1)) {
+      const size_t close = text.find("</topic>", open);
+      if (close == std::string::npos) break;
+      const std::string pattern = text.substr(open + 7, close - open - 7);
+      if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
+    }
+  }
+  return false;
+}
+
+NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args,
+                                   const std::string& default_identity) {
   Params params(runtime_schema());
   std::string file = config_dir() + "/runtime.yaml";
   std::vector<std::pair<std::string, std::string>> flags;
   std::vector<std::string> rest;
   static const std::map<std::string, std::string> flag_keys = {
       {"--vehicle", "vehicle"}, {"--domain", "domain_id"}, {"--clock", "clock"},
-      {"--log-level", "log_level"}, {"--transport", "transport"}};
+      {"--log-level", "log_level"}, {"--transport", "transport"}, {"--security-dir", "security_dir"},
+      {"--identity", "identity"}};
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--runtime-config" || flag_keys.count(arg)) {
@@ -72,6 +140,8 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
       }
     } else if (arg == "--lockstep") {
       flags.emplace_back("lockstep", "true");
+    } else if (arg == "--security") {
+      flags.emplace_back("security", "true");
     } else {
       rest.push_back(arg);
     }
@@ -83,6 +153,9 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   apply_env(params, "AUTOTRANS_LOCKSTEP", "lockstep");
   apply_env(params, "AUTOTRANS_TRANSPORT", "transport");
   apply_env(params, "AUTOTRANS_INJECTED_LOSS_PERCENT", "injected_loss_percent");
+  apply_env(params, "AUTOTRANS_SECURITY", "security");
+  apply_env(params, "AUTOTRANS_SECURITY_DIR", "security_dir");
+  apply_env(params, "AUTOTRANS_IDENTITY", "identity");
   for (const auto& [key, value] : flags) params.set_value(key, value, "command line", "", 0);
   args = rest;
 
@@ -107,6 +180,24 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
     throw ConfigError(params.origin("injected_loss_percent"), 0, "injected_loss_percent",
                       "needs transport: udp (shared memory would carry the samples around the lossy transport)");
   options.discovery_announcement_period_s = params.number("discovery_announcement_period_s");
+  // Kept when security is off too: a launch or mission file may turn it on.
+  options.security = params.boolean("security");
+  options.security_dir = params.text("security_dir");
+  options.identity = params.text("identity");
+  if (options.security && options.security_dir.empty())
+    throw ConfigError(params.origin("security_dir"), 0, "security_dir",
+                      "security is on (" + params.origin("security") +
+                          "): name the directory scripts/security-setup made (security_dir:, "
+                          "AUTOTRANS_SECURITY_DIR or --security-dir)");
+  // Fast DDS 2.9 with DDS-Security loses reliable, transient-local samples between
+  // some pairs of participants that match while others authenticate: lockstep members
+  // waited the whole lockstep timeout on inputs that never came (1 step per 10 s) and
+  // announcements never reached the master (docs/security.md, 2026-12-21).
+  if (options.security && options.lockstep)
+    throw ConfigError(params.origin("security"), 0, "security",
+                      "lockstep is not supported with DDS-Security (Fast DDS 2.9 loses lockstep samples "
+                      "between secured participants; docs/security.md): fly secured in real time");
+  resolve_security(options, default_identity);
   return options;
 }
 
@@ -226,6 +317,25 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
     qos.transport().use_builtin_transports = false;
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
+  if (options_.security) {
+    // DDS-Security's builtin plugins (DDS-Security 1.1, sections 9.3-9.5): PKI-DH
+    // authentication against the identity CA, access control by the signed governance
+    // and this identity's signed permissions, AES-GCM-GMAC for what the governance
+    // protects. Fast DDS checks the certificate and permissions here and refuses the
+    // participant (create_participant fails) when they do not verify.
+    const SecurityFiles files = security_files(options_.security_dir, options_.identity);
+    auto& properties = qos.properties().properties();
+    const auto set = [&](const std::string& key, const std::string& value) { properties.emplace_back(key, value); };
+    set("dds.sec.auth.plugin", "builtin.PKI-DH");
+    set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + files.identity_ca);
+    set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + files.certificate);
+    set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + files.private_key);
+    set("dds.sec.access.plugin", "builtin.Access-Permissions");
+    set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + files.permissions_ca);
+    set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + files.governance);
+    set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + files.permissions);
+    set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  }
   // The listener is for discovery: without data_on_readers in its mask, since a
   // participant listener that takes that status keeps every reader's on_data_available
   // from being called (DDS hands "data on readers" to the highest listener that asks),
@@ -233,12 +343,26 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
   participant_ = DomainParticipantFactory::get_instance()->create_participant(
       options_.domain_id, qos, options_.participant_listener,
       StatusMask::all() >> StatusMask::data_on_readers());
-  if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options_.domain_id));
+  if (!participant_) {
+    if (options_.security)
+      throw std::runtime_error("DDS-Security refused identity '" + options_.identity + "' (" + options_.security_dir +
+                               "): its certificate, key, permissions or the governance did not verify "
+                               "(expired, signed by another CA, or not made by scripts/security-setup)");
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options_.domain_id));
+  }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create DDS publisher/subscriber");
 
-  heartbeat_publisher_ = housekeeping_publisher<msg::Heartbeat>("health", QosProfile::Status);
+  // An identity without the right to write `health` (the observer writes nothing) runs
+  // without a heartbeat rather than not at all; asked first, so that Fast DDS does not
+  // log the refused writer as an error.
+  if (!options_.security ||
+      grants_publish(security_files(options_.security_dir, options_.identity).permissions, "health")) {
+    heartbeat_publisher_ = housekeeping_publisher<msg::Heartbeat>("health", QosProfile::Status);
+  } else {
+    spdlog::info("identity '{}' may not write 'health': no heartbeat", options_.identity);
+  }
   if (options_.clock == ClockSource::Sim) {
     // Volatile: a participant that joins a running simulation starts at the current
     // step instead of replaying the last 256 (the master's writer keeps them). At the
@@ -300,14 +424,26 @@ Topic* Node::topic_for(const std::string& name, TypeSupport type) {
   return topic;
 }
 
+// Data sharing hands samples over in shared memory past the RTPS layer, where DDS-Security
+// signs and encrypts; a secured participant sends everything through it.
+bool Node::data_sharing_allowed() const { return options_.transport != "udp" && !options_.security; }
+
+// Under access control a refused endpoint is almost always one the identity's
+// permissions do not grant; said so, with where they are.
+std::string Node::refusal_reason(const char* action) const {
+  if (!options_.security) return "";
+  return ": identity '" + options_.identity + "' may not " + action + " it (its permissions: " +
+         options_.security_dir + "/identities/" + options_.identity + "/permissions.xml; config/security.yaml)";
+}
+
 DataWriter* Node::create_writer(const std::string& topic, TypeSupport type, QosProfile profile) {
-  const DataWriterQos qos = writer_qos(profile, options_.lockstep, options_.transport != "udp");
+  const DataWriterQos qos = writer_qos(profile, options_.lockstep, data_sharing_allowed());
   auto listener = std::make_shared<WriterQosListener>(topic);
   DataWriter* writer = publisher_->create_datawriter(topic_for(topic, type), qos, listener.get(),
                                                      StatusMask::offered_incompatible_qos() <<
                                                          StatusMask::publication_matched());
   keep_alive_.push_back(listener);
-  if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'");
+  if (!writer) throw std::runtime_error("cannot create a writer for '" + topic + "'" + refusal_reason("publish"));
   return writer;
 }
 
@@ -317,11 +453,11 @@ DataReader* Node::create_reader(const std::string& topic, TypeSupport type, QosP
     std::lock_guard<std::mutex> lock(lockstep_mutex_);
     subscribed_topics_[topic]++;
   }
-  DataReaderQos qos = reader_qos(profile, options_.lockstep, options_.transport != "udp");
+  DataReaderQos qos = reader_qos(profile, options_.lockstep, data_sharing_allowed());
   if (!history) qos.durability().kind = VOLATILE_DURABILITY_QOS;
   DataReader* reader = subscriber_->create_datareader(topic_for(topic, type), qos, listener,
                                                      StatusMask::data_available() << StatusMask::requested_incompatible_qos());
-  if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'");
+  if (!reader) throw std::runtime_error("cannot create a reader for '" + topic + "'" + refusal_reason("subscribe"));
   return reader;
 }
 
@@ -560,6 +696,7 @@ void Node::spin_sim() {
   int64_t grid_ns = 0;
   for (const auto& task : tasks_) grid_ns = std::gcd(grid_ns, static_cast<int64_t>(task.period.count()));
   const std::string me = options_.vehicle + "/" + options_.name;
+  msg::LockstepAnnounce repeat_announce;
   if (options_.lockstep) {
     if (grid_ns == 0) throw std::logic_error("a lockstep participant needs at least one periodic task");
     msg::LockstepAnnounce announce;
@@ -567,6 +704,7 @@ void Node::spin_sim() {
     announce.period_ns(grid_ns);
     announce.offset_ns(0);
     announce.writers(samples_of(writers()));
+    repeat_announce = announce;
     announce_publisher_->publish(announce);
     // Act on clocks only once the master has the announcement: before, it would ignore
     // this node's acknowledgements and take its samples for an outsider's. (A process
@@ -580,12 +718,27 @@ void Node::spin_sim() {
   }
   bool first = true;
   const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(options_.lockstep_timeout_s * 1e9));
+  // Until the first clock arrives the announcement is repeated every second: an
+  // acknowledged latched sample still failed to reach the master now and then (1 to 2
+  // members of 6 never joined a secured mission within 60 s, 2026-12-21; Fast DDS
+  // 2.9's late-joiner delivery, eProsima/Fast-DDS#3822). The master takes a repeat
+  // from the same process as no change.
+  auto last_announce = std::chrono::steady_clock::now();
+  bool clock_seen = false;
   while (!stopping()) {
     note_progress();
     msg::Clock clock;
     {
       std::unique_lock<std::mutex> lock(clock_mutex_);
-      if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) continue;
+      if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) {
+        if (options_.lockstep && !clock_seen && std::chrono::steady_clock::now() - last_announce > std::chrono::seconds(1)) {
+          lock.unlock();
+          announce_publisher_->publish(repeat_announce);
+          last_announce = std::chrono::steady_clock::now();
+        }
+        continue;
+      }
+      clock_seen = true;
       if (options_.lockstep) {
         clock = std::move(clock_queue_.front());
         clock_queue_.pop_front();
@@ -701,7 +854,7 @@ void Node::publish_heartbeat(msg::ParticipantState state, const std::string& det
   // Heartbeats carry wall time even in simulation: they are about the process.
   heartbeat.header().stamp_ns(
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  heartbeat_publisher_->publish(heartbeat);
+  if (heartbeat_publisher_) heartbeat_publisher_->publish(heartbeat);
 }
 
 }  // namespace autotrans::runtime

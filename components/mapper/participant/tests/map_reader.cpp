@@ -1,7 +1,8 @@
 // Conformance helper (tests/conformance/mapper.sh): a reader of <vehicle>/map that does
 // what the planner does with it (planner::OctomapMap::apply, every sample in order,
 // increments ignored until a full map when one does not apply) and says what arrived.
-// Prints one line per sample ("version V full|incremental on B, N bytes: applied |
+// Prints "matched" once it has matched a writer of the map (a lockstep test starts the
+// clock only then, so the first full map is not missed), then one line per sample ("version V full|incremental on B, N bytes: applied |
 // ignored ... (at T s)", T the reader's wall time since its start), then a summary:
 //   first: full|incremental
 //   applied: F full, I incremental; ignored: K
@@ -57,7 +58,13 @@ int main(int argc, char** argv) {
     bool waiting_for_full = true;
     const auto start = std::chrono::steady_clock::now();
     const auto end = start + std::chrono::duration<double>(duration);
+    bool matched = false;
     while (std::chrono::steady_clock::now() < end && !node.stopping()) {
+      if (!matched && updates.subscription().matched() > 0) {
+        matched = true;
+        std::printf("matched\n");
+        std::fflush(stdout);
+      }
       for (const msg::MapUpdate& u : updates.take()) {
         if (!first_full) first_full = u.full();
         std::string what;
@@ -77,6 +84,7 @@ int main(int argc, char** argv) {
                     u.full() ? "full" : "incremental", static_cast<unsigned long long>(u.base_version()),
                     u.octomap_binary().size(), what.c_str(),
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        std::fflush(stdout);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }

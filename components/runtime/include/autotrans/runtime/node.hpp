@@ -64,6 +64,12 @@ struct NodeOptions {
   std::string transport = "default";  // "default": shared memory + UDP; "udp": UDP only
   int injected_loss_percent = 0;       // fault injection: share of outgoing data messages dropped (udp only)
   double discovery_announcement_period_s = 0.5;  // periodic participant announcements, s
+  // DDS-Security (docs/security.md): authentication, access control and encryption with
+  // the files scripts/security-setup made in security_dir, as `identity` (its
+  // certificate, key and permissions).
+  bool security = false;
+  std::string security_dir;
+  std::string identity;
   // Optional: discovery callbacks (tools such as `autotrans topic list`). Not owned.
   eprosima::fastdds::dds::DomainParticipantListener* participant_listener = nullptr;
 };
@@ -74,7 +80,23 @@ ParamSchema runtime_schema();
 // --runtime-config), then AUTOTRANS_VEHICLE / AUTOTRANS_DOMAIN / AUTOTRANS_CLOCK /
 // AUTOTRANS_LOCKSTEP, then the flags --vehicle --domain --clock --lockstep
 // --log-level --transport. Consumed flags are removed from args. Throws ConfigError.
-NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args);
+// Under security the participant is `default_identity` (empty: `name`) unless the
+// configuration names another (identity:, AUTOTRANS_IDENTITY, --identity).
+NodeOptions node_options_from_args(const std::string& name, std::vector<std::string>& args,
+                                   const std::string& default_identity = "");
+// The DDS-Security files of `identity` in a directory made by scripts/security-setup
+// (docs/security.md). Throws ConfigError naming a missing one.
+struct SecurityFiles {
+  std::string identity_ca, permissions_ca, governance, certificate, private_key, permissions;
+};
+SecurityFiles security_files(const std::string& dir, const std::string& identity);
+// Whether a permissions document (the signed one's clear text will do) grants publishing
+// `topic`: some <topic> pattern of a <publish> block matches it. Without deny rules (the
+// documents scripts/security-setup makes have none) this is what access control decides.
+bool grants_publish(const std::string& permissions_file, const std::string& topic);
+// With options.security: makes security_dir absolute, sets the identity (when empty:
+// default_identity, else options.name) and checks its files. Throws ConfigError.
+void resolve_security(NodeOptions& options, const std::string& default_identity);
 // Where config/ is: $AUTOTRANS_CONFIG_DIR, else the source tree's config/.
 std::string config_dir();
 
@@ -361,6 +383,8 @@ class Node {
     return eprosima::fastdds::dds::TypeSupport(new typename reflect::PubSubTypeOf<T>::type());
   }
   eprosima::fastdds::dds::Topic* topic_for(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  bool data_sharing_allowed() const;
+  std::string refusal_reason(const char* action) const;
   eprosima::fastdds::dds::DataWriter* create_writer(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
                                                     QosProfile profile);
   eprosima::fastdds::dds::DataReader* create_reader(const std::string& topic, eprosima::fastdds::dds::TypeSupport type,
@@ -423,7 +447,7 @@ class Node {
   // heartbeats go out loses the oldest of them, never the current state.
   static constexpr size_t kMaxQueuedStateChanges = 16;
   std::deque<std::pair<msg::ParticipantState, std::string>> state_changes_;
-  std::shared_ptr<Publisher<msg::Heartbeat>> heartbeat_publisher_;
+  std::shared_ptr<Publisher<msg::Heartbeat>> heartbeat_publisher_;  // none for an identity that may not write health
   std::thread heartbeat_thread_;
 };
 
