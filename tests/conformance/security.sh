@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # DDS-Security (docs/security.md).
-# 1. Secured participants as the simulator bridge (telemetry on ground_truth), the
-#    planner (reading goals) and an operator (writing one) while strangers try the
-#    domain:
+# 1. Secured participants as the simulator bridge (telemetry on ground_truth, reading
+#    motor_command), the planner (reading goals), INDI and an operator (writing one
+#    command and one goal) while strangers try the domain:
 #    - a participant without security, and one whose certificate another CA signed,
-#      discover no secured endpoint, read no telemetry, and their goals never reach
-#      the planner's reader;
+#      discover no secured endpoint, read no telemetry, and their goals and motor
+#      commands never reach the planner's and the bridge's readers;
 #    - the observer identity reads telemetry and the operator's goal arrives (the
 #      controls: the strangers' silence is not a dead domain); the observer is refused
 #      writing motor_command and goal;
@@ -48,6 +48,9 @@ truth='{header: {frame_id: world}, quad_position: {z: 1.5}, quad_attitude: {w: 1
 truth_pid=$!
 "${on[@]}" timeout -s INT 16 "$AUTOTRANS" topic echo uav0/goal --identity planner "${quiet[@]}" > "$WORK/planner.goals" 2>&1 &
 planner_pid=$!
+"${on[@]}" timeout -s INT 16 "$AUTOTRANS" topic echo uav0/motor_command --identity sim "${quiet[@]}" \
+  > "$WORK/bridge.motors" 2>&1 &
+bridge_pid=$!
 sleep 2
 # Readers for 8 s each: the observer must see telemetry, the strangers nothing.
 timeout -s INT 8 "$AUTOTRANS" topic echo uav0/ground_truth -n 3 "${quiet[@]}" > "$WORK/plain.echo" 2>&1 &
@@ -67,7 +70,13 @@ timeout -s INT 10 env AUTOTRANS_SECURITY=true AUTOTRANS_SECURITY_DIR="$ROGUE" \
   "$AUTOTRANS" topic pub uav0/goal "$stranger_goal" --rate 5 --count 25 --identity operator "${quiet[@]}" \
   > "$WORK/rogue.pub" 2>&1 &
 p6=$!
+timeout -s INT 10 "$AUTOTRANS" topic pub uav0/motor_command '{rotor_speeds: [111, 111, 111, 111]}' --rate 5 --count 25 \
+  "${quiet[@]}" > "$WORK/plain_motor.pub" 2>&1 &
+p7=$!
 set +e
+"${on[@]}" timeout -s INT 10 "$AUTOTRANS" topic pub uav0/motor_command '{rotor_speeds: [222, 222, 222, 222]}' \
+  --identity indi "${quiet[@]}" > "$WORK/indi.pub" 2>&1
+indi=$?
 "${on[@]}" timeout -s INT 10 "$AUTOTRANS" topic pub uav0/goal '{payload_position: {x: 1.11, y: 0.0, z: 1.0}}' \
   --identity operator "${quiet[@]}" > "$WORK/operator.pub" 2>&1
 operator=$?
@@ -83,8 +92,8 @@ expired=$?
 AUTOTRANS_SECURITY=true AUTOTRANS_SECURITY_DIR="$WORK/tampered" timeout -s INT 8 \
   "$AUTOTRANS" topic echo uav0/ground_truth -n 1 --identity observer "${quiet[@]}" > "$WORK/tampered.echo" 2>&1
 tampered=$?
-wait $p1 $p2 $p3 $p4 $p5 $p6
-wait $planner_pid
+wait $p1 $p2 $p3 $p4 $p5 $p6 $p7
+wait $planner_pid $bridge_pid
 kill -INT $truth_pid 2>/dev/null; wait $truth_pid
 set -e
 count_samples() { grep -c '^---$' "$1" || true; }
@@ -100,6 +109,10 @@ check "the operator's goal reached the planner's reader (exit $operator)" \
   bash -c "[ $operator -eq 0 ] && grep -q 'x: 1.11' '$WORK/planner.goals'"
 check "no stranger's goal reached the planner's reader ($(count_samples "$WORK/planner.goals") goal samples)" \
   bash -c "! grep -q '4.44' '$WORK/planner.goals'"
+check "INDI's motor command reached the bridge's reader (exit $indi)" \
+  bash -c "[ $indi -eq 0 ] && grep -q '222' '$WORK/bridge.motors'"
+check "no stranger's motor command reached the bridge's reader, 25 sent" \
+  bash -c "grep -q 'published 25 sample' '$WORK/plain_motor.pub' && ! grep -q '111' '$WORK/bridge.motors'"
 check "the observer may not write motor_command (exit $observer_motor)" \
   bash -c "[ $observer_motor -ne 0 ] && grep -q \"identity 'observer' may not publish\" '$WORK/observer_motor.pub'"
 check "the observer may not write goal (exit $observer_goal)" \
