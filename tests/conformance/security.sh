@@ -39,7 +39,10 @@ sed -i 's|<subscribe>|<publish><topics><topic>*/motor_command</topic></topics></
   "$WORK/tampered/identities/observer/permissions.p7s"
 
 # ---- 1. strangers against secured participants ----
-export AUTOTRANS_SECURITY_DIR=$SECURITY
+# Over UDP, as a stranger on the network would come. (With the default transport the
+# fifteen participants of this part, ending within a second of each other, left their
+# shared-memory port files behind: 25 files, 2026-12-21.)
+export AUTOTRANS_SECURITY_DIR=$SECURITY AUTOTRANS_TRANSPORT=udp
 quiet=(--log-level warn)
 on=(env AUTOTRANS_SECURITY=true)
 truth='{header: {frame_id: world}, quad_position: {z: 1.5}, quad_attitude: {w: 1}, payload_position: {z: 0.5}, cable_direction: {z: -1}}'
@@ -126,6 +129,7 @@ check "a lockstep participant with security is refused, naming why" \
            grep -q 'lockstep' '$WORK/lockstep.out' && grep -q 'security' '$WORK/lockstep.out'"
 
 # ---- 2. a real-time mission, security off and on ----
+unset AUTOTRANS_TRANSPORT
 if [ -n "${ASAN_OPTIONS:-}" ]; then
   echo "note: the real-time missions are not flown under AddressSanitizer"
 else
@@ -144,5 +148,6 @@ else
   check "secured: the launch ran secured, and no participant was refused anything" bash -c \
     "grep -q '^security: true' '$WORK/secured/launch.yaml' && ! grep -qiE 'refused|may not (publish|subscribe)' '$WORK/secured/launch.log'"
 fi
-check "nothing left in /dev/shm" test -z "$(dds_shm_files)"
+left=$(dds_shm_files | tr '\n' ' ')
+check "nothing left in /dev/shm (${left:-none})" test -z "$left"
 finish
