@@ -11,10 +11,13 @@ add_library(autotrans_runtime STATIC
   src/lockstep.cpp
   src/node.cpp
   src/qos.cpp
+  src/security_check.cpp
   src/shutdown.cpp
   src/validation.cpp)
 target_include_directories(autotrans_runtime PUBLIC include)
-target_link_libraries(autotrans_runtime PUBLIC autotrans_params autotrans_msgs fastrtps spdlog::spdlog yaml-cpp)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(autotrans_runtime PUBLIC autotrans_params autotrans_msgs fastrtps spdlog::spdlog yaml-cpp
+                      PRIVATE OpenSSL::Crypto)
 target_compile_options(autotrans_runtime PRIVATE ${AUTOTRANS_WARNINGS})
 target_compile_definitions(autotrans_runtime PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")
 

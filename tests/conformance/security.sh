@@ -9,7 +9,8 @@
 #    - the observer identity reads telemetry and the operator's goal arrives (the
 #      controls: the strangers' silence is not a dead domain); the observer is refused
 #      writing motor_command and goal;
-#    - an expired certificate and a tampered permissions document are refused outright.
+#    - an expired certificate, one signed by another CA and a tampered permissions
+#      document are refused outright, each naming its reason.
 # 2. A real-time mission flies with security off and then on, every participant its
 #    own identity: both reach their goals, tracking within the message_loss bounds.
 #    (Real time: skipped under AddressSanitizer. Lockstep is refused with security:
@@ -95,6 +96,12 @@ expired=$?
 AUTOTRANS_SECURITY=true AUTOTRANS_SECURITY_DIR="$WORK/tampered" timeout -s INT 8 \
   "$AUTOTRANS" topic echo uav0/ground_truth -n 1 --identity observer "${quiet[@]}" > "$WORK/tampered.echo" 2>&1
 tampered=$?
+# Our CA's directory with the rogue CA's certificate in place of the observer's own.
+cp -r "$SECURITY" "$WORK/mixed"
+cp "$ROGUE/identities/observer/cert.pem" "$WORK/mixed/identities/observer/cert.pem"
+AUTOTRANS_SECURITY=true AUTOTRANS_SECURITY_DIR="$WORK/mixed" timeout -s INT 8 \
+  "$AUTOTRANS" topic echo uav0/ground_truth -n 1 --identity observer "${quiet[@]}" > "$WORK/mixed.echo" 2>&1
+mixed=$?
 wait $p1 $p2 $p3 $p4 $p5 $p6 $p7
 wait $planner_pid $bridge_pid
 kill -INT $truth_pid 2>/dev/null; wait $truth_pid
@@ -120,10 +127,12 @@ check "the observer may not write motor_command (exit $observer_motor)" \
   bash -c "[ $observer_motor -ne 0 ] && grep -q \"identity 'observer' may not publish\" '$WORK/observer_motor.pub'"
 check "the observer may not write goal (exit $observer_goal)" \
   bash -c "[ $observer_goal -ne 0 ] && grep -q \"identity 'observer' may not publish\" '$WORK/observer_goal.pub'"
-check "an expired certificate is refused (exit $expired)" \
-  bash -c "[ $expired -ne 0 ] && grep -q 'DDS-Security refused identity' '$WORK/expired.echo'"
-check "a tampered permissions document is refused (exit $tampered)" \
-  bash -c "[ $tampered -ne 0 ] && grep -q 'DDS-Security refused identity' '$WORK/tampered.echo'"
+check "an expired certificate is refused, saying so (exit $expired)" \
+  bash -c "[ $expired -ne 0 ] && grep -q 'cert.pem expired on 2021-01-01' '$WORK/expired.echo'"
+check "a tampered permissions document is refused, saying so (exit $tampered)" \
+  bash -c "[ $tampered -ne 0 ] && grep -q 'permissions.p7s does not verify' '$WORK/tampered.echo'"
+check "a certificate signed by another CA is refused, saying so (exit $mixed)" \
+  bash -c "[ $mixed -ne 0 ] && grep -q 'cert.pem is not signed by' '$WORK/mixed.echo'"
 check "a lockstep participant with security is refused, naming why" \
   bash -c "! AUTOTRANS_SECURITY=true '$BIN/autotrans-nmpc' --clock sim --lockstep > '$WORK/lockstep.out' 2>&1 &&
            grep -q 'lockstep' '$WORK/lockstep.out' && grep -q 'security' '$WORK/lockstep.out'"

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -318,6 +319,11 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
     qos.transport().user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
   if (options_.security) {
+    const SecurityFiles checked = security_files(options_.security_dir, options_.identity);
+    if (const auto days = certificate_days_left(checked.certificate, std::time(nullptr)); days && *days >= 0 && *days < 7)
+      spdlog::warn("identity '{}': its certificate ({}) expires in {:.1f} days; make new identities with "
+                   "scripts/security-setup",
+                   options_.identity, checked.certificate, *days);
     // DDS-Security's builtin plugins (DDS-Security 1.1, sections 9.3-9.5): PKI-DH
     // authentication against the identity CA, access control by the signed governance
     // and this identity's signed permissions, AES-GCM-GMAC for what the governance
@@ -346,8 +352,8 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
   if (!participant_) {
     if (options_.security)
       throw std::runtime_error("DDS-Security refused identity '" + options_.identity + "' (" + options_.security_dir +
-                               "): its certificate, key, permissions or the governance did not verify "
-                               "(expired, signed by another CA, or not made by scripts/security-setup)");
+                               "): " + security_problem(security_files(options_.security_dir, options_.identity),
+                                                        std::time(nullptr)));
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(options_.domain_id));
   }
   publisher_ = participant_->create_publisher(PUBLISHER_QOS_DEFAULT);

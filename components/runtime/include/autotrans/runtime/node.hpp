@@ -24,6 +24,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -94,6 +95,13 @@ SecurityFiles security_files(const std::string& dir, const std::string& identity
 // `topic`: some <topic> pattern of a <publish> block matches it. Without deny rules (the
 // documents scripts/security-setup makes have none) this is what access control decides.
 bool grants_publish(const std::string& permissions_file, const std::string& topic);
+// Why DDS-Security would refuse these files at `now` (seconds since the epoch), read with
+// OpenSSL the way the builtin plugins check them: the certificate's dates and its
+// signature by the CA, the signatures of the permissions and the governance. A sentence
+// naming the file; a generic one when each check passes (the key, say, does not match).
+std::string security_problem(const SecurityFiles& files, std::time_t now);
+// Days until the certificate's notAfter (negative: expired); nullopt when unreadable.
+std::optional<double> certificate_days_left(const std::string& certificate_file, std::time_t now);
 // With options.security: makes security_dir absolute, sets the identity (when empty:
 // default_identity, else options.name) and checks its files. Throws ConfigError.
 void resolve_security(NodeOptions& options, const std::string& default_identity);
