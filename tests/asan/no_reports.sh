@@ -3,7 +3,16 @@
 # (a memory error, or a leak not in leak_suppressions.txt). Prints every report found.
 dir=${1:?usage: $0 REPORT_DIR}
 shopt -s nullglob
-reports=("$dir"/report*)
+# A process whose only leaks were suppressed still writes a file, with the table of
+# suppressions used and no ERROR line: listed, not counted.
+reports=()
+for file in "$dir"/report*; do
+  if grep -q "ERROR: " "$file"; then
+    reports+=("$file")
+  else
+    echo "note: $file: suppressed leaks only ($(grep -E '^ +[0-9]+ +[0-9]+ ' "$file" | awk '{print $3 " x" $1}' | tr '\n' ' '))"
+  fi
+done
 if [ ${#reports[@]} -eq 0 ]; then
   echo "AddressSanitizer: no reports"
   exit 0
