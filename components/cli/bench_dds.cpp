@@ -894,6 +894,22 @@ bool write_csv(const std::string& path, const Ours& listener, const Ours& thread
   return static_cast<bool>(out);
 }
 
+// The pong participant's command line: this binary in --pong mode with the ping's
+// runtime settings (with security, as the identity indi).
+std::vector<std::string> pong_arguments(const runtime::NodeOptions& options, const std::string& qos_name,
+                                        const std::string& session, const std::string& runtime_config) {
+  std::vector<std::string> argv{self_executable(), "bench", "dds", "--pong", "--session", session,
+                                "--qos", qos_name,
+                                "--domain", std::to_string(options.domain_id),
+                                "--transport", options.transport,
+                                "--vehicle", options.vehicle,
+                                "--log-level", options.log_level};
+  if (!runtime_config.empty()) argv.insert(argv.end(), {"--runtime-config", runtime_config});
+  if (options.security)
+    argv.insert(argv.end(), {"--security", "--security-dir", options.security_dir, "--identity", "indi"});
+  return argv;
+}
+
 // `bench dds --security`: the listener round trip with security off and on, side by
 // side in one run (the same machine state, the same placement), and their ratio.
 int bench_dds_security(const runtime::NodeOptions& secured, runtime::QosProfile qos, const std::string& qos_name,
@@ -917,17 +933,7 @@ int bench_dds_security(const runtime::NodeOptions& secured, runtime::QosProfile 
   std::fflush(stdout);
   std::vector<Ours> runs;
   for (const runtime::NodeOptions* options : {static_cast<const runtime::NodeOptions*>(&plain), &secured}) {
-    std::vector<std::string> pong_argv{self_executable(), "bench", "dds", "--pong", "--session", session,
-                                       "--qos", qos_name,
-                                       "--domain", std::to_string(options->domain_id),
-                                       "--transport", options->transport,
-                                       "--vehicle", options->vehicle,
-                                       "--log-level", options->log_level};
-    if (!runtime_config.empty()) pong_argv.insert(pong_argv.end(), {"--runtime-config", runtime_config});
-    // The pong inherits the environment: security is said explicitly either way.
-    if (options->security) {
-      pong_argv.insert(pong_argv.end(), {"--security", "--security-dir", options->security_dir, "--identity", "indi"});
-    }
+    const auto pong_argv = pong_arguments(*options, qos_name, session, runtime_config);
     runs.push_back(measure_ours(*options, qos, session, placement, samples, warmup, pong_argv, true));
     if (!runs.back().ok) {
       std::fprintf(stderr, "autotrans bench: the round trip with security %s could not be measured: %s\n",
@@ -1024,16 +1030,7 @@ int bench_dds(std::vector<std::string> args) {
                 program->c_str(), payload_size, best_effort ? "best effort (-u)" : "reliable");
   std::fflush(stdout);
 
-  std::vector<std::string> pong_argv{self_executable(), "bench", "dds", "--pong", "--session", session,
-                                     "--qos", qos_name,
-                                     "--domain", std::to_string(options.domain_id),
-                                     "--transport", options.transport,
-                                     "--vehicle", options.vehicle,
-                                     "--log-level", options.log_level};
-  if (!runtime_config.empty()) {
-    pong_argv.push_back("--runtime-config");
-    pong_argv.push_back(runtime_config);
-  }
+  const auto pong_argv = pong_arguments(options, qos_name, session, runtime_config);
   const Ours ours = measure_ours(options, qos, session, placement, samples, warmup, pong_argv, true);
   const Ours threaded = ours.ok && !runtime::shutdown_requested()
                             ? measure_ours(options, qos, session, placement, samples, warmup, pong_argv, false)
