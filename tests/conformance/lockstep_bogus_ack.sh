@@ -18,7 +18,9 @@ run() {  # run LOG [stranger]
   local filter=$!
   "$FIXTURE" controller --clock sim --lockstep --log-level warn --runtime-config "$WORK/runtime.yaml" &
   local controller=$!
-  "$FIXTURE" plant --steps 20000 --log "$1" --log-level warn > "$1.out" 2>&1 &
+  # 40000 steps (about 20 s here): the stranger, started 1 s in, has time to be matched
+  # and acknowledged within the run (with 20000, a fresh-clone CI run once ended first).
+  "$FIXTURE" plant --steps 40000 --log "$1" --log-level warn > "$1.out" 2>&1 &
   local plant=$!
   if [ "${2:-}" = stranger ]; then
     sleep 1
@@ -36,7 +38,7 @@ check "undisturbed run completes every step" run "$WORK/clean.csv"
 start=$SECONDS
 check "run with the stranger's acknowledgement completes every step" run "$WORK/attacked.csv" stranger
 check "... within 120 s of wall time ($((SECONDS - start)) s)" test $((SECONDS - start)) -le 120
-check "the stranger's acknowledgement was sent during the run" grep -q "bogus acknowledgement sent" "$WORK/attacked.csv.stranger"
+check "the stranger's acknowledgement was sent during the run ($(cat "$WORK/attacked.csv.stranger"))" grep -q "bogus acknowledgement sent$" "$WORK/attacked.csv.stranger"
 check "the master says it ignored it" grep -q "ignored an acknowledgement of step 1000000000 for uav0/filter from [0-9a-f:]*; not the member's process" "$WORK/attacked.csv.out"
 check "the two runs are bit-identical" cmp -s "$WORK/clean.csv" "$WORK/attacked.csv"
 finish

@@ -282,7 +282,10 @@ int run_bogus_ack(std::vector<std::string> args) {
   options.lockstep = true;  // the lockstep QoS, so that the master's reader matches
   Node node(options);
   auto ack_publisher = node.publisher<msg::StepAck>("lockstep/ack", QosProfile::Lockstep);
-  if (!ack_publisher->wait_for_matched(1, std::chrono::seconds(10))) return 1;
+  if (!ack_publisher->wait_for_matched(1, std::chrono::seconds(10))) {
+    std::printf("bogus acknowledgement not sent: no reader of lockstep/ack matched within 10 s\n");
+    return 1;
+  }
   msg::StepAck ack;
   ack.participant(node.vehicle() + "/filter");
   ack.step(1000000000);
@@ -290,7 +293,14 @@ int run_bogus_ack(std::vector<std::string> args) {
   claimed.topic(node.ns("external_forces"));
   claimed.seq(1000000000000);
   ack.published().push_back(claimed);
-  if (!ack_publisher->publish(ack) || !ack_publisher->flush(std::chrono::seconds(5))) return 1;
+  if (!ack_publisher->publish(ack)) {
+    std::printf("bogus acknowledgement not sent: publish failed\n");
+    return 1;
+  }
+  if (!ack_publisher->flush(std::chrono::seconds(5))) {
+    std::printf("bogus acknowledgement sent but not acknowledged within 5 s\n");
+    return 1;
+  }
   std::printf("bogus acknowledgement sent\n");
   return 0;
 }
