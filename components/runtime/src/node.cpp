@@ -702,7 +702,6 @@ void Node::spin_sim() {
   int64_t grid_ns = 0;
   for (const auto& task : tasks_) grid_ns = std::gcd(grid_ns, static_cast<int64_t>(task.period.count()));
   const std::string me = options_.vehicle + "/" + options_.name;
-  msg::LockstepAnnounce repeat_announce;
   if (options_.lockstep) {
     if (grid_ns == 0) throw std::logic_error("a lockstep participant needs at least one periodic task");
     msg::LockstepAnnounce announce;
@@ -710,7 +709,6 @@ void Node::spin_sim() {
     announce.period_ns(grid_ns);
     announce.offset_ns(0);
     announce.writers(samples_of(writers()));
-    repeat_announce = announce;
     announce_publisher_->publish(announce);
     // Act on clocks only once the master has the announcement: before, it would ignore
     // this node's acknowledgements and take its samples for an outsider's. (A process
@@ -724,27 +722,12 @@ void Node::spin_sim() {
   }
   bool first = true;
   const auto timeout = std::chrono::nanoseconds(static_cast<int64_t>(options_.lockstep_timeout_s * 1e9));
-  // Until the first clock arrives the announcement is repeated every second: an
-  // acknowledged latched sample still failed to reach the master now and then (1 to 2
-  // members of 6 never joined a secured mission within 60 s, 2026-12-21; Fast DDS
-  // 2.9's late-joiner delivery, eProsima/Fast-DDS#3822). The master takes a repeat
-  // from the same process as no change.
-  auto last_announce = std::chrono::steady_clock::now();
-  bool clock_seen = false;
   while (!stopping()) {
     note_progress();
     msg::Clock clock;
     {
       std::unique_lock<std::mutex> lock(clock_mutex_);
-      if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) {
-        if (options_.lockstep && !clock_seen && std::chrono::steady_clock::now() - last_announce > std::chrono::seconds(1)) {
-          lock.unlock();
-          announce_publisher_->publish(repeat_announce);
-          last_announce = std::chrono::steady_clock::now();
-        }
-        continue;
-      }
-      clock_seen = true;
+      if (!clock_cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !clock_queue_.empty(); })) continue;
       if (options_.lockstep) {
         clock = std::move(clock_queue_.front());
         clock_queue_.pop_front();
