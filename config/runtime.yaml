@@ -20,3 +20,8 @@ discovery_announcement_period_s: 0.5  # participant announcements after the firs
 security: false
 security_dir: ""           # that directory (relative: to the working directory)
 identity: ""               # empty: the participant's own (planner, nmpc, ...; tools: observer, a mission: operator)
+# A link to one of ours not authenticated this long after its discovery is broken (Fast
+# DDS 2.9 leaves some handshakes of a busy start unfinished); before its first output
+# one side of such a pair ends so that its launcher starts it again (docs/security.md).
+security_link_timeout_s: 4.0
+security_relink: true      # false: such a link is only reported (env AUTOTRANS_SECURITY_RELINK; for measurements)

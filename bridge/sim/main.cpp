@@ -1,7 +1,7 @@
 // autotrans-sim-bridge: the simulator on the bus, in place of a hardware bridge.
 // It is the clock master: in lockstep every step waits for the participants due at
-// it (docs/lockstep.md); in real time it steps on the wall clock and waits for
-// nobody. It reads `motor_command` (the last valid one is kept: a sample with
+// it (docs/lockstep.md); in real time it steps on the wall clock, starting once the
+// --participants say they run. It reads `motor_command` (the last valid one is kept: a sample with
 // non-finite values is dropped and counted by the runtime; one older than
 // bridge_failsafe.motor_command_max_age_s is not applied: the bridge then flies its own
 // failsafe, bridge/failsafe, levelling and descending, as a flight controller would) and publishes
@@ -9,7 +9,7 @@
 // (the state estimator turns them into `state`), the exact `ground_truth` (for logs
 // and benchmarks, never the control stack) and `clock`.
 //
-//   autotrans-sim-bridge --scenario FILE [--duration S] [--lockstep --participants uav0/indi,...]
+//   autotrans-sim-bridge --scenario FILE [--duration S] [--lockstep] [--participants uav0/indi,...]
 //                        [--set key=value ...] [--log truth.csv] [runtime flags]
 #include <cmath>
 #include <cstdio>
@@ -21,6 +21,7 @@
 #include "autotrans/control_config/vehicle_models.hpp"
 #include "autotrans/runtime/lockstep.hpp"
 #include "autotrans/runtime/node.hpp"
+#include "autotrans/runtime/shutdown.hpp"
 #include "autotrans/scenario/scenario.hpp"
 #include "autotrans/sim/crash.hpp"
 #include "autotrans/sim/truth_log.hpp"
@@ -83,6 +84,9 @@ int run(std::vector<std::string> args) {
   if (!args.empty()) throw ConfigError("", 0, args[0], "unexpected argument");
   node_options.clock = runtime::ClockSource::Master;
   node_options.lockstep = bridge.lockstep;
+  // Of a broken secured link the other side restarts, unless it cannot (a tool): a new
+  // simulator would start the flight over.
+  if (node_options.relink_role == runtime::RelinkRole::Restartable) node_options.relink_role = runtime::RelinkRole::Bridge;
 
   scenario::Scenario world;
   try {
@@ -154,6 +158,17 @@ int run(std::vector<std::string> args) {
                                  bridge.participants,
                                  std::chrono::nanoseconds(bridge::to_ns(node_options.lockstep_timeout_s)),
                                  std::chrono::nanoseconds(bridge::to_ns(member_timeout_s)));
+  // Secured: no step before the links to the participants started with it are up (a
+  // broken one that is this bridge's to renew ends it here, for its launcher to restart).
+  if (!node.await_secure_links()) return 0;
+  // Real time with --participants: the vehicle is held (no step) until each of them says
+  // it is running, as a vehicle stays on the ground until its stack is up; one that
+  // starts late (restarted for a secured link) does not find it already falling.
+  if (!bridge.lockstep && !bridge.participants.empty() && !master.wait_until_started(std::chrono::seconds(60))) {
+    std::string missing;
+    for (const auto& name : master.not_started()) missing += " " + name;
+    spdlog::warn("participants not running after 60 s:{}; simulating anyway", missing);
+  }
   if (bridge.lockstep && !master.wait_for_participants(std::chrono::seconds(60))) {
     std::string missing;
     for (const auto& name : master.missing()) missing += " " + name;
@@ -282,7 +297,8 @@ int run(std::vector<std::string> args) {
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    return run(args);
+    const int code = run(args);
+    return runtime::requested_exit_code() != 0 ? runtime::requested_exit_code() : code;
   } catch (const ConfigError& error) {
     std::fprintf(stderr, "autotrans-sim-bridge: %s\n", error.what());
     return 2;

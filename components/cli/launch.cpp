@@ -43,10 +43,15 @@ std::chrono::milliseconds milliseconds(double seconds) {
   return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000));
 }
 
+// Restarts of one participant for broken DDS-Security links before its exit counts as
+// a failure: a link that stays broken this often is not Fast DDS's start-up race.
+constexpr int kMaxRelinks = 5;
+
 struct Process {
   LaunchParticipant spec;
   pid_t pid = -1;  // also its process group
   int restarts = 0;
+  int relinks = 0;      // restarts for a broken DDS-Security link (secure_links.hpp)
   int last_status = 0;  // exit code, or 128 + signal
   bool finished = false;
   Clock::time_point started_at{};
@@ -90,6 +95,8 @@ ExecImage exec_image(const LaunchDescription& launch, const LaunchParticipant& s
     image.argv_strings.push_back(file);
   }
   std::map<std::string, std::string> overrides;
+  // A supervised participant may end to be started again (secure_links.hpp).
+  overrides["AUTOTRANS_SUPERVISED"] = "1";
   if (!launch.vehicle.empty()) overrides["AUTOTRANS_VEHICLE"] = launch.vehicle;
   if (launch.domain_id >= 0) overrides["AUTOTRANS_DOMAIN"] = std::to_string(launch.domain_id);
   if (launch.security) {
@@ -381,6 +388,15 @@ void Launch::reap() {
     for (auto& process : processes_) {
       if (process.pid != pid || !process.running()) continue;
       process.last_status = exit_status(status);
+      if (process.last_status == runtime::kRelinkExitCode && process.relinks < kMaxRelinks && !ending_) {
+        // It ended to renew a DDS-Security link that never authenticated: at once, and
+        // not counted against its respawns (it did not fail).
+        process.relinks++;
+        spdlog::warn("{} ({}) ended to renew a DDS-Security link: starting it again ({} of at most {})",
+                     process.spec.name, pid, process.relinks, kMaxRelinks);
+        start_process(process);
+        continue;
+      }
       const bool failed = process.last_status != 0;
       const bool respawn = (process.spec.respawn == Respawn::Always ||
                             (process.spec.respawn == Respawn::OnFailure && failed)) &&

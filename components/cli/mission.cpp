@@ -52,6 +52,8 @@ using runtime::ConfigError;
 using runtime::QosProfile;
 
 constexpr auto kStepPeriod = std::chrono::milliseconds(20);  // the runner's lockstep rate, 50 Hz
+// A mission whose clock has not moved for this long (wall time) has lost its simulator.
+constexpr auto kClockSilence = std::chrono::seconds(90);
 constexpr double kTruthRate_hz = 100;      // ground_truth on the bus (the log has every physics step)
 
 std::string timestamp() {
@@ -97,7 +99,8 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
   };
   std::vector<std::string> bridge{"--scenario", scenario, "--duration", number(mission.time_limit_s + 5.0),
                                   "--log", dir + "/truth.csv", "--ground-truth-rate", number(kTruthRate_hz)};
-  if (mission.lockstep) bridge.insert(bridge.end(), {"--lockstep", "--participants", names});
+  if (mission.lockstep) bridge.push_back("--lockstep");
+  bridge.insert(bridge.end(), {"--participants", names});
   if (mission.seed) bridge.insert(bridge.end(), {"--set", "seed=" + std::to_string(*mission.seed)});
   for (const auto& [key, value] : mission.disturbances) bridge.insert(bridge.end(), {"--set", key + "=" + value});
   std::vector<std::string> planner{"--set", "participant.goal_file=" + dir + "/planner_goal"};
@@ -399,13 +402,27 @@ int mission_command(std::vector<std::string> args) {
     MissionRunner runner(node, mission, mission.vehicle);
     node.every(kStepPeriod, [&] { runner.step(); });
     // The launcher ends early when a required participant dies (a crash ends the bridge).
+    // ... and a clock that stops (the bridge gone, or no link to it) ends the mission
+    // after kClockSilence of wall time: longer than the bridge waits for lockstep members.
     std::atomic<bool> watching{true};
+    std::atomic<bool> clock_stopped{false};
     std::thread watcher([&] {
+      int64_t last_time_ns = node.now_ns();
+      auto last_progress = std::chrono::steady_clock::now();
       while (watching.load()) {
         int status = 0;
         if (waitpid(launcher, &status, WNOHANG) == launcher) {
           launcher_status = exit_code_of(status);
           launcher_ended = true;
+          node.stop();
+          return;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        if (const int64_t time_ns = node.now_ns(); time_ns != last_time_ns) {
+          last_time_ns = time_ns;
+          last_progress = now;
+        } else if (now - last_progress > kClockSilence) {
+          clock_stopped = true;
           node.stop();
           return;
         }
@@ -418,6 +435,10 @@ int mission_command(std::vector<std::string> args) {
     if (!runner.done()) {
       if (launcher_ended) {
         runner.abort(failure_from_launch_log(dir + "/launch.log"));
+      } else if (clock_stopped) {
+        runner.abort("no clock from the simulator for " +
+                     std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kClockSilence).count()) +
+                     " s of wall time (" + dir + "/launch.log)");
       } else {
         runner.abort("stopped by a signal");
       }

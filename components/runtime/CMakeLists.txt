@@ -1,7 +1,7 @@
 # The participant runtime: typed DDS publish/subscribe with QoS profiles,
 # validation, parameters, clock, lockstep, heartbeat, shutdown.
 # Parameter files alone (no DDS): for libraries such as sim/ and the planner.
-add_library(autotrans_params STATIC src/params.cpp src/participant_args.cpp)
+add_library(autotrans_params STATIC src/params.cpp src/participant_args.cpp src/shutdown.cpp)
 target_include_directories(autotrans_params PUBLIC include)
 target_link_libraries(autotrans_params PUBLIC yaml-cpp)
 target_compile_options(autotrans_params PRIVATE ${AUTOTRANS_WARNINGS})
@@ -11,8 +11,8 @@ add_library(autotrans_runtime STATIC
   src/lockstep.cpp
   src/node.cpp
   src/qos.cpp
+  src/secure_links.cpp
   src/security_check.cpp
-  src/shutdown.cpp
   src/validation.cpp)
 target_include_directories(autotrans_runtime PUBLIC include)
 find_package(OpenSSL REQUIRED)
@@ -29,7 +29,8 @@ if(AUTOTRANS_BUILD_TESTS)
     tests/contract_test.cpp
     tests/qos_test.cpp
     tests/lockstep_bookkeeping_test.cpp
-    tests/security_options_test.cpp)
+    tests/security_options_test.cpp
+    tests/secure_links_test.cpp)
   target_link_libraries(runtime_unit_tests PRIVATE autotrans_runtime GTest::gtest_main)
   target_compile_options(runtime_unit_tests PRIVATE ${AUTOTRANS_WARNINGS})
   target_compile_definitions(runtime_unit_tests PRIVATE AUTOTRANS_SOURCE_DIR="${AUTOTRANS_SOURCE_DIR}")

@@ -33,7 +33,13 @@ sim=$!
 # get `state` from the state estimator, which reads the raw sensors.
 timeout 60 "$AUTOTRANS" topic echo uav0/tracking_status -n 20 > "$WORK/tracking.yaml" 2> /dev/null &
 tracking_echo=$!
-"$AUTOTRANS" topic list --endpoints --wait 3 > "$WORK/endpoints.txt" 2>&1 || true
+# The bridge may take a while to start on a loaded machine: list again until its
+# writers are seen, for as long as it runs.
+for attempt in 1 2 3 4 5 6 7 8; do
+  "$AUTOTRANS" topic list --endpoints --wait 2 > "$WORK/endpoints.txt" 2>&1 || true
+  grep -A1 '^uav0/mocap ' "$WORK/endpoints.txt" | grep -q 'writers: uav0/sim;' && break
+  kill -0 $sim 2>/dev/null || break
+done
 wait $sim || sim_status=$?
 wait $tracking_echo || true
 check "the NMPC's tracking_status: 20 samples, payload within 5 cm of its reference, bound 0.3 m, never exceeded" \

@@ -56,6 +56,7 @@ void LockstepMaster::note_determinism_lost(std::string why) {
 
 void LockstepMaster::on_heartbeat(const msg::Heartbeat& heartbeat, const SampleSource& source) {
   std::lock_guard<std::mutex> lock(mutex_);
+  states_[heartbeat.vehicle() + "/" + heartbeat.participant()] = heartbeat.state();
   auto it = members_.find(heartbeat.vehicle() + "/" + heartbeat.participant());
   // Only the member's own process keeps it alive (not an old one, not a namesake).
   if (it != members_.end() && same_participant(it->second.participant, source.writer))
@@ -229,6 +230,27 @@ bool LockstepMaster::wait_for_participants(std::chrono::nanoseconds timeout) {
                 });
     }
     if (ready) return true;
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+std::vector<std::string> LockstepMaster::not_started() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> names;
+  for (const auto& name : required_) {
+    const auto it = states_.find(name);
+    if (it == states_.end() || (it->second != msg::PARTICIPANT_RUNNING && it->second != msg::PARTICIPANT_DEGRADED))
+      names.push_back(name);
+  }
+  return names;
+}
+
+bool LockstepMaster::wait_until_started(std::chrono::nanoseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!node_.stopping()) {
+    if (not_started().empty()) return true;
     if (std::chrono::steady_clock::now() >= end) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -1,6 +1,7 @@
 #include "autotrans/runtime/node.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -14,6 +15,7 @@
 #include <iterator>
 #include <numeric>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "autotrans/runtime/shutdown.hpp"
@@ -46,7 +48,12 @@ ParamSchema runtime_schema() {
                "DDS-Security: authentication, access control and encryption (docs/security.md)")
       .text("security_dir", "", {},
             "with security: the directory scripts/security-setup made (relative: to the working directory)")
-      .text("identity", "", {}, "with security: the identity to run as (empty: the participant's own)");
+      .text("identity", "", {}, "with security: the identity to run as (empty: the participant's own)")
+      .number("security_link_timeout_s", 4.0, 0.5, 600.0,
+              "with security: a link to one of ours not authenticated this long after discovery is broken, and "
+              "one of the pair restarts (docs/security.md)")
+      .boolean("security_relink", true,
+               "with security: of a broken link one side restarts (false: it is only reported; for measurements)");
   return schema;
 }
 
@@ -104,11 +111,13 @@ void resolve_security(NodeOptions& options, const std::string& default_identity)
   security_files(options.security_dir, options.identity);  // fails now, naming what is missing
 }
 
-bool grants_publish(const std::string& permissions_file, const std::string& topic) {
+bool grants(const std::string& permissions_file, GrantAction action, const std::string& topic) {
   std::ifstream in(permissions_file);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (size_t block = text.find("<publish>"); block != std::string::npos; block = text.find("<publish>", block + 1)) {
-    const size_t end = text.find("</publish>", block);
+  const std::string open_tag = action == GrantAction::Publish ? "<publish>" : "<subscribe>";
+  const std::string close_tag = action == GrantAction::Publish ? "</publish>" : "</subscribe>";
+  for (size_t block = text.find(open_tag); block != std::string::npos; block = text.find(open_tag, block + 1)) {
+    const size_t end = text.find(close_tag, block);
     for (size_t open = text.find("<topic>", block); open != std::string::npos && open < end;
          open = text.find("<topic>", open + 1)) {
       const size_t close = text.find("</topic>", open);
@@ -157,6 +166,7 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   apply_env(params, "AUTOTRANS_SECURITY", "security");
   apply_env(params, "AUTOTRANS_SECURITY_DIR", "security_dir");
   apply_env(params, "AUTOTRANS_IDENTITY", "identity");
+  apply_env(params, "AUTOTRANS_SECURITY_RELINK", "security_relink");
   for (const auto& [key, value] : flags) params.set_value(key, value, "command line", "", 0);
   args = rest;
 
@@ -185,6 +195,10 @@ NodeOptions node_options_from_args(const std::string& name, std::vector<std::str
   options.security = params.boolean("security");
   options.security_dir = params.text("security_dir");
   options.identity = params.text("identity");
+  options.security_link_timeout_s = params.number("security_link_timeout_s");
+  options.security_relink = params.boolean("security_relink");
+  if (const char* supervised = std::getenv("AUTOTRANS_SUPERVISED"); supervised && std::string(supervised) == "1")
+    options.relink_role = RelinkRole::Restartable;
   if (options.security && options.security_dir.empty())
     throw ConfigError(params.origin("security_dir"), 0, "security_dir",
                       "security is on (" + params.origin("security") +
@@ -341,13 +355,25 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
     set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + files.governance);
     set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + files.permissions);
     set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    // Announced (propagated in discovery) so that both sides of a broken link agree on
+    // which of them restarts (secure_links.hpp).
+    properties.emplace_back(kRelinkProperty, std::to_string(static_cast<int>(options_.relink_role)), true);
+    properties.emplace_back(kIdentityProperty, options_.identity, true);
+    peer_links_ = std::make_unique<PeerLinks>(options_.participant_listener);
+    // A tool (Fixed) says what it set at once: it may never call spin().
+    links_settled_ = options_.relink_role == RelinkRole::Fixed;
   }
   // The listener is for discovery: without data_on_readers in its mask, since a
   // participant listener that takes that status keeps every reader's on_data_available
   // from being called (DDS hands "data on readers" to the highest listener that asks),
   // and the node's subscriptions would never see a sample (`record --all`).
+  // Fast DDS's own log (errors only by default) for diagnosing discovery and security:
+  // AUTOTRANS_DDS_LOG=warning shows its warnings too.
+  if (const char* level = std::getenv("AUTOTRANS_DDS_LOG"); level && std::string(level) == "warning")
+    eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Warning);
   participant_ = DomainParticipantFactory::get_instance()->create_participant(
-      options_.domain_id, qos, options_.participant_listener,
+      options_.domain_id, qos,
+      peer_links_ ? static_cast<DomainParticipantListener*>(peer_links_.get()) : options_.participant_listener,
       StatusMask::all() >> StatusMask::data_on_readers());
   if (!participant_) {
     if (options_.security)
@@ -364,7 +390,7 @@ Node::Node(NodeOptions options) : options_(std::move(options)) {
   // without a heartbeat rather than not at all; asked first, so that Fast DDS does not
   // log the refused writer as an error.
   if (!options_.security ||
-      grants_publish(security_files(options_.security_dir, options_.identity).permissions, "health")) {
+      grants(security_files(options_.security_dir, options_.identity).permissions, GrantAction::Publish, "health")) {
     heartbeat_publisher_ = housekeeping_publisher<msg::Heartbeat>("health", QosProfile::Status);
   } else {
     spdlog::info("identity '{}' may not write 'health': no heartbeat", options_.identity);
@@ -663,6 +689,7 @@ void Node::note_progress() {
 }
 
 void Node::spin() {
+  if (!await_secure_links()) return;
   set_state(msg::PARTICIPANT_RUNNING, "");
   note_progress();
   if (options_.clock == ClockSource::Sim) {
@@ -785,6 +812,7 @@ void Node::spin_sim() {
 void Node::heartbeat_loop() {
   const auto period = std::chrono::nanoseconds(static_cast<int64_t>(options_.heartbeat_period_s * 1e9));
   auto next = std::chrono::steady_clock::now();
+  auto next_link_check = next;
   std::unique_lock<std::mutex> lock(state_mutex_);
   while (!stop_requested_.load()) {
     // Every change in the order it was made, then the periodic heartbeat when due.
@@ -795,6 +823,12 @@ void Node::heartbeat_loop() {
     } else if (std::chrono::steady_clock::now() >= next) {
       report.emplace(state_, state_detail_);
       next += period;
+    }
+    if (peer_links_ && std::chrono::steady_clock::now() >= next_link_check) {
+      next_link_check = std::chrono::steady_clock::now() + std::chrono::milliseconds(250);
+      lock.unlock();
+      check_links();
+      lock.lock();
     }
     if (report) {
       lock.unlock();
@@ -810,10 +844,119 @@ void Node::heartbeat_loop() {
   publish_heartbeat(msg::PARTICIPANT_STOPPING, "");
 }
 
+bool Node::link_matters(const PeerLinks::Peer& peer) const {
+  // What the peer's permissions let flow between us: some topic this node reads that the
+  // peer may write, or writes that the peer may read. A peer whose permissions are not
+  // here (another machine's identity) counts as mattering.
+  const std::string file = options_.security_dir + "/identities/" + peer.identity + "/permissions.p7s";
+  if (peer.identity.empty() || !std::filesystem::is_regular_file(file)) return true;
+  std::vector<DataReader*> readers;
+  subscriber_->get_datareaders(readers);
+  for (DataReader* reader : readers)
+    if (grants(file, GrantAction::Publish, reader->get_topicdescription()->get_name())) return true;
+  std::vector<DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (DataWriter* writer : writers)
+    if (grants(file, GrantAction::Subscribe, writer->get_topic()->get_name())) return true;
+  return false;
+}
+
+bool Node::await_secure_links() {
+  if (!peer_links_ || settle_done_) return true;
+  const bool settled = settle_links();
+  settle_done_ = settled;
+  if (settled) {
+    links_settled_ = true;
+    // The state it set meanwhile goes out now, not with the next periodic heartbeat.
+    std::unique_lock<std::mutex> lock(state_mutex_);
+    state_changes_.emplace_back(state_, state_detail_);
+    lock.unlock();
+    state_cv_.notify_one();
+  }
+  return settled;
+}
+
+bool Node::settle_links() {
+  // Peers started with this one are all discovered within the first second; wait that
+  // long, then until each has authenticated or its link is found broken.
+  using Clock = std::chrono::steady_clock;
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(options_.security_link_timeout_s));
+  const auto settle_until = created_at_ + std::chrono::seconds(1);
+  const auto give_up = Clock::now() + 8 * timeout;
+  std::ostringstream own;
+  own << participant_->guid().guidPrefix;
+  std::set<std::string> ignored;
+  while (!stopping()) {
+    const auto now = Clock::now();
+    bool waiting = now < settle_until;
+    for (const auto& peer : peer_links_->unlinked(now, std::chrono::nanoseconds(0))) {
+      const auto age = now - peer.discovered_at;
+      if (ignored.count(peer.prefix)) continue;
+      if (age < timeout) {
+        waiting = true;
+        continue;
+      }
+      if (!link_matters(peer)) {
+        ignored.insert(peer.prefix);
+        spdlog::info("DDS-Security: the link to {} has not authenticated, but nothing flows between us", peer.name);
+        continue;
+      }
+      // Of the pair, one restarts (secure_links.hpp); if the other one should and has
+      // not within another timeout (it is past its own start), this one does.
+      const bool mine = restarts_for_link(options_.relink_role, own.str(), peer.role, peer.prefix);
+      if (options_.security_relink && options_.relink_role != RelinkRole::Fixed && (mine || age >= 2 * timeout)) {
+        spdlog::error("DDS-Security: the link to {} ({}) has not authenticated {:.1f} s after its discovery (Fast "
+                      "DDS 2.9 leaves some handshakes unfinished; docs/security.md): ending so that the launcher "
+                      "starts this participant again (exit {})",
+                      peer.name, peer.prefix, std::chrono::duration<double>(age).count(), kRelinkExitCode);
+        request_exit(kRelinkExitCode);
+        return false;
+      }
+      if (age >= 2 * timeout) {
+        ignored.insert(peer.prefix);  // a tool, and the peer did not restart: check_links reports it
+        continue;
+      }
+      waiting = true;  // the peer restarts for it
+    }
+    if (!waiting) {
+      const auto [count, slowest] = peer_links_->authorized();
+      spdlog::info("DDS-Security: {} links authenticated, the slowest in {:.2f} s", count,
+                   std::chrono::duration<double>(slowest).count());
+      return true;
+    }
+    if (now >= give_up) {
+      spdlog::warn("DDS-Security: links still not authenticated after {:g} s; starting anyway",
+                   8 * options_.security_link_timeout_s);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+void Node::check_links() {
+  // After the start: reported, never acted on (a restart in flight would do more harm
+  // than the link's absence; a participant that joins later settles its own links).
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(options_.security_link_timeout_s));
+  for (const auto& peer : peer_links_->unlinked(std::chrono::steady_clock::now(), 2 * timeout))
+    if (links_reported_.insert(peer.prefix).second && link_matters(peer))
+      spdlog::warn("DDS-Security: the link to {} ({}) has not authenticated {:g} s after its discovery; nothing "
+                   "flows between us (docs/security.md)",
+                   peer.name, peer.prefix, 2 * options_.security_link_timeout_s);
+}
+
 void Node::publish_heartbeat(msg::ParticipantState state, const std::string& detail) {
   msg::Heartbeat heartbeat;
   heartbeat.state(state);
   heartbeat.detail(detail);
+  // Not started while its secured links are not settled, whatever it set: a bridge
+  // holds the vehicle until its participants have started (await_secure_links).
+  if (!links_settled_.load() && (state == msg::PARTICIPANT_RUNNING || state == msg::PARTICIPANT_DEGRADED)) {
+    heartbeat.state(msg::PARTICIPANT_STARTING);
+    heartbeat.detail("authenticating DDS-Security links");
+  }
   // The watchdog: this thread's own liveness says nothing about the main loop's.
   if (const int64_t progress = loop_progress_ns_.load(); progress != 0) {
     const double stalled_s =

@@ -1,5 +1,7 @@
 #include "autotrans/runtime/participant_args.hpp"
 
+#include "autotrans/runtime/shutdown.hpp"
+
 #include <cstdio>
 
 namespace autotrans::runtime {
@@ -30,7 +32,8 @@ Params load_participant_params(const ParamSchema& schema, const std::string& def
 int participant_main(const char* program, int argc, char** argv,
                      const std::function<int(std::vector<std::string>)>& run) {
   try {
-    return run(std::vector<std::string>(argv + 1, argv + argc));
+    const int code = run(std::vector<std::string>(argv + 1, argv + argc));
+    return requested_exit_code() != 0 ? requested_exit_code() : code;
   } catch (const ConfigError& error) {
     std::fprintf(stderr, "%s: %s\n", program, error.what());
     return 2;

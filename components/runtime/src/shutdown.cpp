@@ -12,6 +12,7 @@ namespace {
 
 std::atomic<int> g_signal_count{0};
 std::atomic<bool> g_requested{false};
+std::atomic<int> g_exit_code{0};
 std::atomic<bool> g_exit_on_second{true};
 
 void on_signal(int signal_number) {
@@ -42,6 +43,13 @@ void set_second_signal(SecondSignal action) { g_exit_on_second.store(action == S
 bool shutdown_requested() { return g_requested.load(); }
 
 void request_shutdown() { g_requested.store(true); }
+
+void request_exit(int code) {
+  g_exit_code.store(code);
+  g_requested.store(true);
+}
+
+int requested_exit_code() { return g_exit_code.load(); }
 
 int shutdown_signals() { return g_signal_count.load(); }
 

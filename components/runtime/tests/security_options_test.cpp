@@ -73,19 +73,22 @@ TEST_F(SecurityOptions, MissingPiecesAreNamedBeforeAnythingStarts) {
   EXPECT_EQ(refused_key({"--security-dir", (dir_ / "nowhere").string()}), "");
 }
 
-TEST_F(SecurityOptions, PublishGrantIsReadFromThePublishBlocksOnly) {
+TEST_F(SecurityOptions, GrantsAreReadFromTheirOwnBlocksOnly) {
   const fs::path file = dir_ / "permissions.xml";
   std::ofstream(file) << "<grant><allow_rule><publish><topics><topic>*/motor_command</topic><topic>health</topic>"
                          "</topics></publish><subscribe><topics><topic>clock</topic></topics></subscribe>"
                          "</allow_rule><default>DENY</default></grant>";
-  EXPECT_TRUE(grants_publish(file.string(), "health"));
-  EXPECT_TRUE(grants_publish(file.string(), "uav2/motor_command"));
-  EXPECT_FALSE(grants_publish(file.string(), "clock"));  // subscribe only
-  EXPECT_FALSE(grants_publish(file.string(), "uav0/goal"));
+  EXPECT_TRUE(grants(file.string(), GrantAction::Publish, "health"));
+  EXPECT_TRUE(grants(file.string(), GrantAction::Publish, "uav2/motor_command"));
+  EXPECT_FALSE(grants(file.string(), GrantAction::Publish, "clock"));  // subscribe only
+  EXPECT_FALSE(grants(file.string(), GrantAction::Publish, "uav0/goal"));
+  EXPECT_TRUE(grants(file.string(), GrantAction::Subscribe, "clock"));
+  EXPECT_FALSE(grants(file.string(), GrantAction::Subscribe, "health"));  // publish only
   std::ofstream(file) << "<grant><allow_rule><subscribe><topics><topic>*</topic></topics></subscribe>"
                          "</allow_rule></grant>";
-  EXPECT_FALSE(grants_publish(file.string(), "health"));
-  EXPECT_FALSE(grants_publish((dir_ / "absent.xml").string(), "health"));
+  EXPECT_FALSE(grants(file.string(), GrantAction::Publish, "health"));
+  EXPECT_TRUE(grants(file.string(), GrantAction::Subscribe, "uav0/state"));
+  EXPECT_FALSE(grants((dir_ / "absent.xml").string(), GrantAction::Publish, "health"));
 }
 
 }  // namespace

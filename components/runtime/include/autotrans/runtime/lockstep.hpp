@@ -32,6 +32,10 @@ class LockstepMaster {
   // Blocks until every required participant announced itself and can hear the
   // clock. False on timeout or shutdown; missing() names who is absent.
   bool wait_for_participants(std::chrono::nanoseconds timeout);
+  // Real time: until every required participant's heartbeat says it is past its start
+  // (running or degraded), at most `timeout` (false). The names of those that are not.
+  bool wait_until_started(std::chrono::nanoseconds timeout);
+  std::vector<std::string> not_started() const;
   std::vector<std::string> missing() const;
 
   struct StepReport {
@@ -96,6 +100,7 @@ class LockstepMaster {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::map<std::string, Member> members_;
+  std::map<std::string, msg::ParticipantState> states_;  // by "<vehicle>/<name>": the latest heartbeat
   std::vector<std::string> lost_;
   uint64_t current_step_ = 0;  // the last step whose clock went out
   bool stepped_ = false;

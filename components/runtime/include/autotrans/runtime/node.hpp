@@ -32,10 +32,12 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "autotrans/runtime/secure_links.hpp"
 #include "autotrans/runtime/params.hpp"
 #include "autotrans/runtime/qos.hpp"
 #include "autotrans/runtime/validation.hpp"
@@ -71,6 +73,12 @@ struct NodeOptions {
   bool security = false;
   std::string security_dir;
   std::string identity;
+  // With security: a link to one of ours that has not authenticated this long after its
+  // discovery is broken, and of the pair one restarts (secure_links.hpp). The role is
+  // Restartable under a launcher (AUTOTRANS_SUPERVISED=1), else Fixed; a bridge sets Bridge.
+  double security_link_timeout_s = 4.0;
+  bool security_relink = true;  // false: a broken link is only reported (to measure what the restarts buy)
+  RelinkRole relink_role = RelinkRole::Fixed;
   // Optional: discovery callbacks (tools such as `autotrans topic list`). Not owned.
   eprosima::fastdds::dds::DomainParticipantListener* participant_listener = nullptr;
 };
@@ -92,9 +100,11 @@ struct SecurityFiles {
 };
 SecurityFiles security_files(const std::string& dir, const std::string& identity);
 // Whether a permissions document (the signed one's clear text will do) grants publishing
-// `topic`: some <topic> pattern of a <publish> block matches it. Without deny rules (the
-// documents scripts/security-setup makes have none) this is what access control decides.
-bool grants_publish(const std::string& permissions_file, const std::string& topic);
+// (subscribing) `topic`: some <topic> pattern of a <publish> (<subscribe>) block matches
+// it. Without deny rules (the documents scripts/security-setup makes have none) this is
+// what access control decides. False for a file that cannot be read.
+enum class GrantAction { Publish, Subscribe };
+bool grants(const std::string& permissions_file, GrantAction action, const std::string& topic);
 // Why DDS-Security would refuse these files at `now` (seconds since the epoch), read with
 // OpenSSL the way the builtin plugins check them: the certificate's dates and its
 // signature by the CA, the signatures of the permissions and the governance. A sentence
@@ -377,6 +387,14 @@ class Node {
   // one bogus number costs one timeout) and returns false.
   bool wait_announced(std::chrono::nanoseconds timeout);
   // Waits until every listed sample on a topic this node subscribes to has arrived.
+  // With security, before a participant's first output (spin() calls it; a bridge that
+  // runs its own loop, before its first step): waits for the links to the peers started
+  // with it (all discovered within a second) to authenticate. Of a link that does not
+  // within security_link_timeout_s and carries something between the two (their
+  // permissions), one side ends for a restart (secure_links.hpp): false when this one
+  // does (request_exit(kRelinkExitCode) is made) or shutdown was asked. True at once
+  // without security.
+  bool await_secure_links();
   bool wait_received(const SampleCounts& required, std::chrono::nanoseconds timeout);
   // Lockstep: may the current step read this sample? Only what a clock named.
   bool visible(const WriterKey& key, uint64_t sequence, uint64_t* named_at_step = nullptr) const;
@@ -457,6 +475,17 @@ class Node {
   std::deque<std::pair<msg::ParticipantState, std::string>> state_changes_;
   std::shared_ptr<Publisher<msg::Heartbeat>> heartbeat_publisher_;  // none for an identity that may not write health
   std::thread heartbeat_thread_;
+
+  // DDS-Security links (secure_links.hpp): the participant's listener when secured.
+  std::unique_ptr<PeerLinks> peer_links_;
+  std::set<std::string> links_reported_;  // heartbeat thread only
+  std::chrono::steady_clock::time_point created_at_ = std::chrono::steady_clock::now();
+  // A secured participant's heartbeat says "starting" until await_secure_links is done.
+  std::atomic<bool> links_settled_{true};
+  bool settle_done_ = false;
+  bool settle_links();
+  bool link_matters(const PeerLinks::Peer& peer) const;
+  void check_links();
 };
 
 // ---- template implementations ----

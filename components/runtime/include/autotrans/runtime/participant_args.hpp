@@ -17,8 +17,9 @@ namespace autotrans::runtime {
 Params load_participant_params(const ParamSchema& schema, const std::string& default_file,
                                std::vector<std::string>& args);
 
-// main() of a participant: runs run(arguments after argv[0]); a ConfigError is
-// printed as "<program>: <what>" and exits 2, any other exception exits 1.
+// main() of a participant: runs run(arguments after argv[0]) and returns its code, or
+// the one request_exit() asked for; a ConfigError is printed as "<program>: <what>"
+// and exits 2, any other exception exits 1.
 int participant_main(const char* program, int argc, char** argv,
                      const std::function<int(std::vector<std::string>)>& run);
 

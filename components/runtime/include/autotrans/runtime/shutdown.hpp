@@ -20,6 +20,11 @@ void install_shutdown_handlers();
 void set_second_signal(SecondSignal action);
 bool shutdown_requested();
 void request_shutdown();
+// Asks every loop to stop, as request_shutdown(), and the process to end with `code`
+// (participant_main returns it): kRelinkExitCode for a participant to be started again.
+void request_exit(int code);
+// The code asked for by request_exit, 0 if none.
+int requested_exit_code();
 // SIGINT and SIGTERM received so far.
 int shutdown_signals();
 // Sleeps up to `timeout`, returning early (true) when shutdown is requested.
