@@ -21,7 +21,7 @@ for relink in true false; do
       > "$out.out" 2>&1 || status=$?
     if [ $status -eq 0 ]; then flown=$((flown + 1)); fi
     r=$(grep -c 'ended to renew a DDS-Security link' "$out/launch.log" 2>/dev/null || true)
-    b=$(grep -c 'has not authenticated' "$out/launch.log" "$out.out" 2>/dev/null | awk -F: '{s += $2} END {print s + 0}')
+    b=$(grep -c 'has not authenticated' "$out/launch.log" "$out.out" 2>/dev/null | awk -F: '{s += $2} END {print s + 0}' || true)
     restarts=$((restarts + r)) broken=$((broken + b))
     echo "relink $relink run $i: exit $status, restarts ${r:-0}, reports of unauthenticated links $b: $(grep -E '^(success|failure)' "$out.out" | cut -c1-120)"
   done
