@@ -13,3 +13,12 @@ discretize: false             # true: one ray per endpoint voxel (OctoMap's disc
 rate_hz: 10.0                 # map updates per second on <vehicle>/map
 full_period_s: 2.0            # a full map at least this often once increments went out, s
 max_incremental_voxels: 1048576  # an update changing more finest voxels goes out as a full map
+# The checkpoint (components/mapper/include/autotrans/mapper/checkpoint.hpp): the whole
+# tree written to checkpoint_file (a temporary file, flushed, renamed over it) every
+# checkpoint_period_s of the clock while frames arrive, and read at start when the file
+# exists, so a mapper that died and was started again goes on from its map; a file that
+# cannot be read, is truncated, damaged or of another resolution is refused (exit 1,
+# the file named). `autotrans mission` sets checkpoint_file to mapper.checkpoint in the
+# report folder.
+checkpoint_file: ""           # "": no checkpoint
+checkpoint_period_s: 1.0      # s; at most this much of the map's history is lost with the process

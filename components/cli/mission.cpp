@@ -2,8 +2,8 @@
 // every participant its own process over DDS, and writes its report folder.
 //
 // The runner writes the launch description of the flight into the report folder
-// (launch.yaml: simulator bridge, mapper when the map is unknown, planner, estimator,
-// NMPC, INDI) and starts `autotrans launch` on it, with the folder's config/ (a copy of
+// (launch.yaml: simulator bridge, mapper when the map is unknown (checkpointing its map
+// to mapper.checkpoint in the folder), planner, estimator, NMPC, INDI) and starts `autotrans launch` on it, with the folder's config/ (a copy of
 // the configuration, with the mission's vehicle file) as AUTOTRANS_CONFIG_DIR. It then
 // joins the flight itself as the lockstep participant `<vehicle>/mission` (50 Hz): it
 // sends the goals in order on `<vehicle>/goal`, detects arrival on `ground_truth`,
@@ -113,7 +113,11 @@ std::string launch_yaml(const Mission& mission, const runtime::NodeOptions& opti
       planner.insert(planner.end(), {"--set", std::string("participant.bounds.min.") + axes[i] + "=" + number(b.min[i])});
       planner.insert(planner.end(), {"--set", std::string("participant.bounds.max.") + axes[i] + "=" + number(b.max[i])});
     }
-    entries.push_back({"mapper", "autotrans-mapper", with_clock({})});
+    // The mapper checkpoints its map in the folder and goes on from it when the launcher
+    // starts it again (config/mapper.yaml, checkpoint_file): a respawned mapper whose
+    // first full map were empty would make the planner forget every obstacle seen.
+    entries.push_back(
+        {"mapper", "autotrans-mapper", with_clock({"--set", "checkpoint_file=" + dir + "/mapper.checkpoint"})});
   }
   entries.push_back({"planner", "autotrans-planner", with_clock(planner)});
   entries.push_back({"state_estimator", "autotrans-state-estimator", with_clock({})});
@@ -371,6 +375,10 @@ int mission_command(std::vector<std::string> args) {
   fs::create_directories(out_dir);
   const std::string dir = fs::absolute(out_dir).lexically_normal().string();
   write_config(mission, config_dir, dir + "/config");
+  // A map checkpointed by an earlier flight into this folder is not this flight's: an
+  // unknown-map mission starts knowing nothing.
+  fs::remove(dir + "/mapper.checkpoint");
+  fs::remove(dir + "/mapper.checkpoint.tmp");
   {
     // With absolute paths, so that it reads from the report folder (autotrans report).
     Mission copy = mission;

@@ -2,7 +2,7 @@
 # handed out as full and incremental MapUpdate blobs. No DDS inside.
 find_package(octomap REQUIRED)
 
-add_library(autotrans_mapper STATIC src/mapper.cpp)
+add_library(autotrans_mapper STATIC src/mapper.cpp src/checkpoint.cpp)
 target_include_directories(autotrans_mapper PUBLIC include)
 target_include_directories(autotrans_mapper SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(autotrans_mapper PUBLIC autotrans_params Eigen3::Eigen ${OCTOMAP_LIBRARIES})
@@ -10,7 +10,7 @@ target_compile_options(autotrans_mapper PRIVATE ${AUTOTRANS_WARNINGS})
 
 # The planner's OctomapMap is the reader the blobs are tested against.
 autotrans_unit_test(mapper_unit_tests
-  SOURCES tests/mapper_test.cpp tests/graph2tree_test.cpp
+  SOURCES tests/mapper_test.cpp tests/graph2tree_test.cpp tests/checkpoint_test.cpp
   LIBS autotrans_mapper autotrans_planner_participant)
 
 # Cost per fused cloud, bytes per second of the map topic, the planner's cost per update

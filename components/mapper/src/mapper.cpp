@@ -52,6 +52,7 @@ void MapperParams::validate() const {
   require(std::isfinite(rate_hz) && rate_hz > 0.0, "rate_hz", "finite and > 0");
   require(std::isfinite(full_period_s) && full_period_s > 0.0, "full_period_s", "finite and > 0");
   require(max_incremental_voxels >= 1, "max_incremental_voxels", ">= 1");
+  require(std::isfinite(checkpoint_period_s) && checkpoint_period_s > 0.0, "checkpoint_period_s", "finite and > 0");
 }
 
 runtime::ParamSchema MapperParams::schema() {
@@ -70,7 +71,11 @@ runtime::ParamSchema MapperParams::schema() {
       .number("full_period_s", d.full_period_s, 0.01, 3600.0,
               "a full map at least this often once increments went out, s")
       .integer("max_incremental_voxels", d.max_incremental_voxels, 1, std::int64_t{1} << 40,
-               "an update changing more finest voxels goes out as a full map");
+               "an update changing more finest voxels goes out as a full map")
+      .text("checkpoint_file", d.checkpoint_file, {},
+            "the map is checkpointed to this file and restored from it at start; empty: no checkpoint")
+      .number("checkpoint_period_s", d.checkpoint_period_s, 0.05, 3600.0,
+              "a checkpoint at least this often while frames arrive, s");
   return s;
 }
 
@@ -87,6 +92,8 @@ MapperParams MapperParams::from(const runtime::Params& values) {
   p.rate_hz = values.number("rate_hz");
   p.full_period_s = values.number("full_period_s");
   p.max_incremental_voxels = values.integer("max_incremental_voxels");
+  p.checkpoint_file = values.text("checkpoint_file");
+  p.checkpoint_period_s = values.number("checkpoint_period_s");
   if (!(p.clamping_min < p.occupancy_threshold))
     refuse(values, "clamping_min", "must be below occupancy_threshold (" + std::to_string(p.occupancy_threshold) +
                                        "): a clamped free leaf must read free");
@@ -147,6 +154,26 @@ void Mapper::fuse(const octomap::Pointcloud& sensor_points, const octomath::Pose
   counters_.points_fused += sensor_points.size();
 }
 
+void Mapper::restore(std::unique_ptr<octomap::OcTree> tree, std::uint64_t next_version) {
+  if (!tree) throw std::invalid_argument("Mapper::restore: no tree");
+  if (next_version == 0) throw std::invalid_argument("Mapper::restore: next_version must be >= 1");
+  if (counters_.updates > 0 || counters_.clouds_fused > 0)
+    throw std::logic_error("Mapper::restore: the mapper has already fused or published");
+  if (!(std::abs(tree->getResolution() - params_.resolution) <= 1e-9 * params_.resolution))
+    throw std::invalid_argument("Mapper::restore: the tree's resolution is not the mapper's");
+  tree->setProbHit(params_.prob_hit);
+  tree->setProbMiss(params_.prob_miss);
+  tree->setClampingThresMin(params_.clamping_min);
+  tree->setClampingThresMax(params_.clamping_max);
+  tree->setOccupancyThres(params_.occupancy_threshold);
+  tree->enableChangeDetection(true);
+  tree->resetChangeDetection();
+  tree_ = std::move(tree);
+  version_ = next_version - 1;
+  last_full_s_.reset();
+  increments_since_full_ = 0;
+}
+
 std::vector<std::uint8_t> Mapper::full_blob() const { return blob_of(*tree_); }
 
 std::size_t Mapper::full_inner_nodes() const { return inner_nodes(*tree_); }
@@ -169,7 +196,8 @@ std::vector<std::uint8_t> Mapper::incremental_blob(std::size_t& changed_voxels, 
 
 std::optional<MapBlob> Mapper::next_update(double now_s, bool force_full) {
   const bool changed = tree_->numChangesDetected() > 0;
-  const bool full_due = force_full || version_ == 0 ||
+  // No full map yet from this mapper (a fresh one, or one restored from a checkpoint).
+  const bool full_due = force_full || !last_full_s_ ||
                         (increments_since_full_ > 0 && now_s - *last_full_s_ >= params_.full_period_s);
   if (!changed && !full_due) return std::nullopt;
   MapBlob blob;

@@ -244,6 +244,8 @@ TEST(MapperParams, TheShippedFileLoadsAndHoldsTheDefaults) {
   EXPECT_EQ(p.rate_hz, d.rate_hz);
   EXPECT_EQ(p.full_period_s, d.full_period_s);
   EXPECT_EQ(p.max_incremental_voxels, d.max_incremental_voxels);
+  EXPECT_EQ(p.checkpoint_file, d.checkpoint_file);
+  EXPECT_EQ(p.checkpoint_period_s, d.checkpoint_period_s);
 }
 
 // The file `text` is refused at `line`, `key` (by the schema or by MapperParams::from).

@@ -3,7 +3,9 @@
 // increments ignored until a full map when one does not apply) and says what arrived.
 // Prints "matched" once it has matched a writer of the map (a lockstep test starts the
 // clock only then, so the first full map is not missed), then one line per sample ("version V full|incremental on B, N bytes: applied |
-// ignored ... (at T s)", T the reader's wall time since its start), then a summary:
+// ignored ... (at T s) occupied L stamp S wall W[ in box N]", T the reader's wall time since its start,
+// L the occupied leaves of its map after the sample, S the sample's header stamp in s, W the wall
+// clock in s since the epoch, N the occupied voxels in --box after the sample), then a summary:
 //   first: full|incremental
 //   applied: F full, I incremental; ignored: K
 //   occupied voxels in box: N        (with --box; the planner's 0.1 m rasterisation)
@@ -59,6 +61,20 @@ int main(int argc, char** argv) {
     const auto start = std::chrono::steady_clock::now();
     const auto end = start + std::chrono::duration<double>(duration);
     bool matched = false;
+    // Occupied voxels of the planner's rasterisation whose centres lie in the box.
+    const auto occupied_in = [&](const Box& b) {
+      planner::OccupancyGrid grid;
+      map.rasterize(b.first, b.second, 0.1, grid);
+      long count = 0;
+      for (int k = 0; k < grid.size.z(); ++k)
+        for (int j = 0; j < grid.size.y(); ++j)
+          for (int i = 0; i < grid.size.x(); ++i) {
+            const Eigen::Vector3d c = grid.voxel_center(i, j, k);
+            const bool inside = (c.array() >= b.first.array()).all() && (c.array() <= b.second.array()).all();
+            count += inside && grid.occupied[grid.index(i, j, k)];
+          }
+      return count;
+    };
     while (std::chrono::steady_clock::now() < end && !node.stopping()) {
       if (!matched && updates.subscription().matched() > 0) {
         matched = true;
@@ -80,30 +96,21 @@ int main(int argc, char** argv) {
           waiting_for_full = false;
           (u.full() ? fulls : increments)++;
         }
-        std::printf("version %llu %s on %llu, %zu bytes: %s (at %.3f s)\n", static_cast<unsigned long long>(u.version()),
-                    u.full() ? "full" : "incremental", static_cast<unsigned long long>(u.base_version()),
-                    u.octomap_binary().size(), what.c_str(),
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        const double wall_s =
+            std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+        const std::string in_box = box ? " in box " + std::to_string(occupied_in(*box)) : "";
+        std::printf("version %llu %s on %llu, %zu bytes: %s (at %.3f s) occupied %zu stamp %.3f wall %.3f%s\n",
+                    static_cast<unsigned long long>(u.version()), u.full() ? "full" : "incremental",
+                    static_cast<unsigned long long>(u.base_version()), u.octomap_binary().size(), what.c_str(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                    map.occupied_leaves(), 1e-9 * static_cast<double>(u.header().stamp_ns()), wall_s,
+                    in_box.c_str());
         std::fflush(stdout);
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     std::printf("first: %s\n", !first_full ? "none" : *first_full ? "full" : "incremental");
     std::printf("applied: %d full, %d incremental; ignored: %d\n", fulls, increments, ignored);
-    // Occupied voxels of the planner's rasterisation whose centres lie in the box.
-    const auto occupied_in = [&](const Box& b) {
-      planner::OccupancyGrid grid;
-      map.rasterize(b.first, b.second, 0.1, grid);
-      long count = 0;
-      for (int k = 0; k < grid.size.z(); ++k)
-        for (int j = 0; j < grid.size.y(); ++j)
-          for (int i = 0; i < grid.size.x(); ++i) {
-            const Eigen::Vector3d c = grid.voxel_center(i, j, k);
-            const bool inside = (c.array() >= b.first.array()).all() && (c.array() <= b.second.array()).all();
-            count += inside && grid.occupied[grid.index(i, j, k)];
-          }
-      return count;
-    };
     const long in_box = box ? occupied_in(*box) : 1, in_free_box = free_box ? occupied_in(*free_box) : 0;
     if (box) std::printf("occupied voxels in box: %ld\n", in_box);
     if (free_box) std::printf("occupied voxels in free box: %ld\n", in_free_box);

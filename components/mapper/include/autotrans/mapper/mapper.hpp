@@ -59,6 +59,11 @@ struct MapperParams {
   // Above this many changed finest voxels an update goes out as a full map (the planner
   // refuses increments over 2^21 voxels in its bounds: MapUpdateLimits).
   std::int64_t max_incremental_voxels = 1 << 20;
+  // The checkpoint (checkpoint.hpp; the participant): "" none; otherwise the file the
+  // whole tree is written to every checkpoint_period_s of the clock while frames arrive,
+  // and read at start when it exists (an unreadable or damaged one is refused).
+  std::string checkpoint_file;
+  double checkpoint_period_s = 1.0;
 
   // Throws std::invalid_argument naming the field ("MapperParams.prob_miss").
   void validate() const;
@@ -112,8 +117,14 @@ class Mapper {
   // reader that missed one recovers), or when `force_full`; an increment whose blob
   // would be larger than the full map's, or that changes more than
   // max_incremental_voxels, goes out as a full map instead. Each update is the next
-  // version (1, 2, ...).
+  // version (1, 2, ...; after restore(), next_version and on).
   std::optional<MapBlob> next_update(double now_s, bool force_full = false);
+
+  // Goes on from a checkpoint's tree (checkpoint.hpp) instead of the current one: the
+  // tree gets this mapper's parameters and change detection, and the next update is a
+  // full map of it with version `next_version` (>= 1), then one more each update as
+  // always. Called before anything was fused or published.
+  void restore(std::unique_ptr<octomap::OcTree> tree, std::uint64_t next_version);
 
   // The full map of the current tree (no new version; tests, tools).
   std::vector<std::uint8_t> full_blob() const;
