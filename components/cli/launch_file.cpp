@@ -80,7 +80,7 @@ LaunchDescription read_launch_file(const std::string& path, const std::string& s
     participant.name = name;
     participant.line = node.Mark().line + 1;
     for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
+      const std::string key = reader.key(item.first);
       if (!keys.count(key))
         reader.fail(item.first, key,
                     "unknown field (fields: name, exec, args, params, env, respawn, respawn_delay_s, max_respawns, "
@@ -114,8 +114,10 @@ LaunchDescription read_launch_file(const std::string& path, const std::string& s
     }
     if (node["env"]) {
       if (!node["env"].IsMap()) reader.fail(node["env"], "env", "expected a mapping NAME: value");
-      for (const auto& item : node["env"])
-        participant.env[item.first.as<std::string>()] = reader.text(item.second, "env." + item.first.as<std::string>());
+      for (const auto& item : node["env"]) {
+        const std::string variable = reader.key(item.first);
+        participant.env[variable] = reader.text(item.second, "env." + variable);
+      }
     }
     if (node["respawn"]) {
       const std::string respawn = reader.text(node["respawn"], "respawn");

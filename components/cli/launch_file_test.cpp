@@ -80,6 +80,22 @@ TEST(LaunchFile, ErrorsNameParticipantFieldAndLine) {
   EXPECT_EQ(e.key(), "participant 'x'.params");
 }
 
+// Found by tests/fuzz (fuzz_launch): a key that is a list or a mapping made yaml-cpp throw
+// BadConversion, which escaped as another exception than ConfigError.
+TEST(LaunchFile, AKeyThatIsAListOrAMappingIsAConfigError) {
+  const std::string head = "format: autotrans-launch/1\n";
+  const std::string tail = "participants:\n  - name: a\n    exec: /bin/true\n";
+  EXPECT_EQ(error_of(head + "[a, b]: 1\n" + tail).line(), 2);
+  EXPECT_EQ(error_of(head + tail + "    {k: 1}: 2\n").line(), 5);
+  EXPECT_EQ(error_of(head + tail + "    env: {[X]: '1'}\n").line(), 5);
+}
+
+// Found by tests/fuzz (fuzz_mission): a directory opens, then reading it threw
+// std::ios_base::failure, which escaped as another exception than ConfigError.
+TEST(LaunchFile, ADirectoryIsAConfigError) {
+  EXPECT_THROW(read_launch_file(::testing::TempDir(), "/nonexistent"), ConfigError);
+}
+
 // security: true|false for every participant; security_dir relative to the file.
 TEST(LaunchFile, SecuritySwitch) {
   const std::string path = write_launch(

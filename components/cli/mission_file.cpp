@@ -122,7 +122,7 @@ Mission read_mission_file(const std::string& path, const std::string& config_dir
     runtime::Params sim(sim::sim_schema());
     sim.load_file(config_dir + "/sim.yaml");
     for (const auto& item : disturbances) {
-      const std::string key = item.first.as<std::string>();
+      const std::string key = top.key(item.first);
       const std::string value = top.text(item.second, "disturbances." + key);
       if (key == "seed") top.fail(item.first, "disturbances.seed", "set the mission's seed instead");
       sim.set_value(key, value, path, path, item.first.Mark().line + 1);  // names this file and line

@@ -122,6 +122,26 @@ TEST_F(MissionFileTest, RefusesBadInputNamingLineAndKey) {
   EXPECT_NE(error_of("format: autotrans-mission/1\nname: [unclosed\n").find("YAML syntax error"), std::string::npos);
 }
 
+// Found by tests/fuzz (fuzz_mission): a key that is a list or a mapping made yaml-cpp throw
+// BadConversion, which escaped as another exception than ConfigError.
+TEST_F(MissionFileTest, AKeyThatIsAListOrAMappingIsAConfigError) {
+  EXPECT_NE(error_of(kGood + "[a, b]: 1\n").find("mission.yaml:17:"), std::string::npos);
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string text = kGood;
+    return text.replace(text.find(from), from.size(), to);
+  };
+  EXPECT_NE(error_of(with("  added_mass: 0.05\n", "  {added_mass: 1}: 0.05\n")).find("mission.yaml:8:"),
+            std::string::npos);
+}
+
+// Found by tests/fuzz (fuzz_mission): "scenario: ." (a directory) threw std::ios_base::failure
+// out of the scenario reader instead of a ConfigError naming the line.
+TEST_F(MissionFileTest, AScenarioThatIsADirectoryIsAConfigError) {
+  std::string text = kGood;
+  text.replace(text.find("scenario.yaml"), 13, ".");
+  EXPECT_NE(error_of(text).find("mission.yaml:3: 'scenario': cannot use"), std::string::npos) << error_of(text);
+}
+
 // respawn: on-failure is an extension (docs/missions.md): real time only, since in
 // lockstep a lost member ends the run; it survives a write and read back.
 TEST_F(MissionFileTest, RespawnOnlyInRealTime) {

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <set>
 #include <sstream>
 #include <string>
@@ -47,10 +48,17 @@ class YamlReader {
     if (value != "true" && value != "false") fail(node, field, "expected true or false, got '" + value + "'");
     return value == "true";
   }
+  // A mapping's key as text; a key that is itself a list or a mapping fails (as<std::string>
+  // would throw YAML::BadConversion, no ConfigError).
+  std::string key(const YAML::Node& key_node) const {
+    if (key_node.IsMap() || key_node.IsSequence())
+      fail(key_node, "", "a field name must be plain text, not a list or a mapping");
+    return key_node.as<std::string>();
+  }
   // Fails on the first key of `map` not in `allowed`, listing the allowed ones.
   void only_keys(const YAML::Node& map, const std::set<std::string>& allowed) const {
     for (const auto& item : map) {
-      const std::string key = item.first.as<std::string>();
+      const std::string key = this->key(item.first);
       if (allowed.count(key)) continue;
       std::string names;
       for (const auto& name : allowed) names += (names.empty() ? "" : ", ") + name;
@@ -74,12 +82,17 @@ inline std::string relative_to(const std::string& base_dir, const std::string& p
 
 // Loads a YAML file; ConfigError for an unreadable file or a syntax error (with its line).
 inline YAML::Node load_yaml_file(const std::string& path, const std::string& what) {
+  std::error_code not_a_directory;  // yaml-cpp opens one, then leaks as its read fails
+  if (std::filesystem::is_directory(path, not_a_directory))
+    throw runtime::ConfigError(path, 0, "", "cannot read the " + what + ": a directory");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw runtime::ConfigError(path, 0, "", "cannot open the " + what);
   } catch (const YAML::Exception& error) {
     throw runtime::ConfigError(path, error.mark.line + 1, "", "YAML syntax error: " + error.msg);
+  } catch (const std::exception& error) {  // opened, but not readable (a directory: std::ios_base::failure)
+    throw runtime::ConfigError(path, 0, "", "cannot read the " + what + ": " + error.what());
   }
 }
 

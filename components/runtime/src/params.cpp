@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace autotrans::runtime {
@@ -204,12 +205,17 @@ void Params::set_from_string(const std::string& assignment, const std::string& o
 
 void Params::load_file(const std::string& path) {
   YAML::Node root;
+  std::error_code not_a_directory;  // yaml-cpp opens one, then leaks as its read fails
+  if (std::filesystem::is_directory(path, not_a_directory))
+    throw ConfigError(path, 0, "", "cannot read the parameter file: a directory");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ConfigError(path, 0, "", "cannot open the parameter file");
   } catch (const YAML::Exception& error) {
     throw ConfigError(path, error.mark.line + 1, "", "YAML syntax error: " + error.msg);
+  } catch (const std::exception& error) {  // opened, but not readable (a directory: std::ios_base::failure)
+    throw ConfigError(path, 0, "", std::string("cannot read the parameter file: ") + error.what());
   }
   if (root.IsNull()) return;  // an empty file changes nothing
   if (!root.IsMap()) throw ConfigError(path, root.Mark().line + 1, "", "expected a mapping of parameters");
@@ -220,6 +226,9 @@ void Params::load_file(const std::string& path) {
     auto [prefix, node] = pending.back();
     pending.pop_back();
     for (const auto& item : node) {
+      if (item.first.IsMap() || item.first.IsSequence())
+        throw ConfigError(path, item.first.Mark().line + 1, prefix,
+                          "a parameter name must be plain text, not a list or a mapping");
       const std::string key = prefix.empty() ? item.first.as<std::string>()
                                              : prefix + "." + item.first.as<std::string>();
       const int line = item.first.Mark().line + 1;

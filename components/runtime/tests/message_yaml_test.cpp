@@ -62,6 +62,33 @@ TEST(MessageYaml, ErrorsNameFieldAndLine) {
   EXPECT_EQ(heartbeat.state(), msg::PARTICIPANT_DEGRADED);
 }
 
+// Found by tests/fuzz (fuzz_message_yaml): a string with control characters was written
+// raw inside the quotes; a line break read back as a space, others were lost.
+TEST(MessageYaml, ControlCharactersInStringsRoundTrip) {
+  msg::Heartbeat heartbeat;
+  heartbeat.detail(std::string("line one\nline two\ttab\r\x01 \"q\" \\ end\x7f", 34) + std::string(1, '\0') + "after");
+  heartbeat.participant("uav0/\x1b[31mred");
+  msg::Heartbeat back;
+  from_yaml(to_yaml(heartbeat), "test", back);
+  EXPECT_EQ(back.detail(), heartbeat.detail());
+  EXPECT_EQ(back.participant(), heartbeat.participant());
+}
+
+// Found by tests/fuzz (fuzz_message_yaml): a field name that is a list or a mapping made
+// yaml-cpp throw BadConversion, which escaped as another exception than ConfigError.
+TEST(MessageYaml, AFieldNameThatIsAListOrAMappingIsAConfigError) {
+  msg::Goal goal;
+  EXPECT_THROW(from_yaml("[x]: 1\n", "cmdline", goal), ConfigError);
+  msg::Trajectory trajectory;
+  try {
+    from_yaml("header:\n  stamp_ns: 0\n  {frame: 1}: [0, 0.5]\n", "cmdline", trajectory);
+    FAIL() << "a mapping as a field name accepted";
+  } catch (const ConfigError& error) {
+    EXPECT_EQ(error.key(), "header");
+    EXPECT_EQ(error.line(), 3);
+  }
+}
+
 // header.frame_id is a bounded string<63>: 63 bytes are kept, 64 are refused with the
 // field path and the length, never cut short.
 TEST(MessageYaml, BoundedFrameIdIsRefusedWhenTooLong) {

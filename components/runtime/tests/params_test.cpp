@@ -87,6 +87,22 @@ TEST(Params, WrongTypeAndRange) {
   EXPECT_EQ(load_error("rate_hz: .nan\n").key(), "rate_hz");
 }
 
+// Found by tests/fuzz: a key that is a list or a mapping made yaml-cpp throw BadConversion,
+// which escaped as another exception than ConfigError (a tool's exit 1, not 2).
+TEST(Params, AKeyThatIsAListOrAMappingIsAConfigError) {
+  EXPECT_EQ(load_error("rate_hz: 10\n[a, b]: 1\n").line(), 2);
+  const ConfigError nested = load_error("lockstep:\n  {x: 1}: 2\n");
+  EXPECT_EQ(nested.line(), 2);
+  EXPECT_EQ(nested.key(), "lockstep");
+}
+
+// Found by tests/fuzz (fuzz_mission): a directory opens, then reading it threw
+// std::ios_base::failure, which escaped as another exception than ConfigError.
+TEST(Params, ADirectoryIsAConfigError) {
+  Params params(schema());
+  EXPECT_THROW(params.load_file(::testing::TempDir()), ConfigError);
+}
+
 TEST(Params, SyntaxErrorHasLine) {
   const ConfigError error = load_error("rate_hz: 10\nhorizon: [1, 2\n");
   EXPECT_GE(error.line(), 2);

@@ -405,12 +405,17 @@ const char* kind_name(const Obstacle& obstacle) {
 
 Scenario load_scenario(const std::string& path) {
   YAML::Node root;
+  std::error_code not_a_directory;  // yaml-cpp opens one, then leaks as its read fails
+  if (fs::is_directory(path, not_a_directory))
+    throw ScenarioError(path, 0, "", "cannot read the scenario file: a directory");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw ScenarioError(path, 0, "", "cannot open the scenario file");
   } catch (const YAML::Exception& error) {
     throw ScenarioError(path, error.mark.line + 1, "", "YAML syntax error: " + error.msg);
+  } catch (const std::exception& error) {  // opened, but not readable (a directory: std::ios_base::failure)
+    throw ScenarioError(path, 0, "", std::string("cannot read the scenario file: ") + error.what());
   }
   Reader reader(path);
   if (!root.IsMap()) reader.fail(root.IsDefined() && !root.IsNull() ? Reader::line_of(root) : 1, "",

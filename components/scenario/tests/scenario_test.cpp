@@ -417,6 +417,18 @@ TEST(ScenarioErrors, UnreadableFile) {
   }
 }
 
+// Found by tests/fuzz (fuzz_mission, "scenario: ."): a directory opens, then reading it
+// threw std::ios_base::failure, which escaped as another exception than ScenarioError.
+TEST(ScenarioErrors, ADirectoryIsAScenarioError) {
+  const fs::path dir = temp_dir("a_directory");
+  try {
+    load_scenario(dir.string());
+    FAIL() << "expected ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(dir.string() + ": cannot read the scenario file", 0), 0u) << e.what();
+  }
+}
+
 TEST(ScenarioErrors, YamlSyntaxErrorHasLine) {
   const fs::path dir = temp_dir("syntax");
   const fs::path file = dir / "syntax.yaml";

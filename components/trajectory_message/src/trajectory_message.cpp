@@ -44,7 +44,9 @@ msg::Trajectory to_message(const TrajectoryFile& file, int64_t start_time_ns) {
   out.time_total_ms(stat(file, "time_ms.total"));
   out.time_frontend_ms(stat(file, "time_ms.frontend"));
   out.time_backend_ms(stat(file, "time_ms.backend"));
-  out.iterations(static_cast<uint32_t>(stat(file, "iterations")));
+  // A file's "iterations" is any number: saturated, since a cast of one beyond uint32 is undefined.
+  const double iterations = stat(file, "iterations");
+  out.iterations(iterations >= 4294967295.0 ? UINT32_MAX : iterations > 0 ? static_cast<uint32_t>(iterations) : 0u);
   out.cost(stat(file, "cost"));
   return out;
 }

@@ -3,6 +3,7 @@
 
 #include "autotrans/trajectory_message/trajectory_message.hpp"
 
+#include <cstdint>
 #include <stdexcept>
 
 namespace autotrans::trajectory_message {
@@ -41,6 +42,19 @@ TEST(TrajectoryMessage, RoundTripIsExact) {
     EXPECT_EQ(back.pieces()[i].duration, pieces[i].duration);
     EXPECT_EQ(back.pieces()[i].coefficients, pieces[i].coefficients);
   }
+}
+
+// Found by tests/fuzz (fuzz_trajectory_json): a file's stats.iterations beyond the range of
+// uint32 was cast to it (undefined behaviour; garbage on x86). It saturates.
+TEST(TrajectoryMessage, IterationsOutsideTheRangeOfTheFieldSaturate) {
+  TrajectoryFile file;
+  file.status = "failed";
+  file.stats = {{"iterations", 1e20}};
+  EXPECT_EQ(to_message(file, 0).iterations(), UINT32_MAX);
+  file.stats = {{"iterations", -5.0}};
+  EXPECT_EQ(to_message(file, 0).iterations(), 0u);
+  file.stats = {{"iterations", 143.0}};
+  EXPECT_EQ(to_message(file, 0).iterations(), 143u);
 }
 
 TEST(TrajectoryMessage, WrongCoefficientCountIsRefused) {

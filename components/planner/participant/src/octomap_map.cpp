@@ -17,8 +17,56 @@ void covered_range(double lo, double hi, double origin, double h, int& first, in
   if (first > last) first = last = static_cast<int>(std::floor((0.5 * (lo + hi) - origin) / h));
 }
 
+// OctoMap's own reader of the header lines after the first (protected in AbstractOcTree),
+// so that the node data is checked where readBinary reads it.
+struct OctomapHeader : octomap::AbstractOcTree {
+  using octomap::AbstractOcTree::readHeader;
+};
+
+// Whether the node data from `begin` holds the tree it announces, depth first: 2 bytes per
+// inner node, 2 bits per child (0 none, 1 free leaf, 2 occupied leaf, 3 inner node).
+// OcTree::readBinary trusts it: past the end of the data it goes on with uninitialised
+// bytes (an unbounded tree: a 265-byte update kept the planner busy without end) and it
+// recurses once per level without a limit. So every inner node announced must be in the
+// data, none deeper than OctoMap's 16 levels, and the nodes must be the header's count
+// (readBinary refuses another count, but only after reading). Without recursion.
+bool node_data_holds_the_tree(const std::vector<std::uint8_t>& blob, std::size_t begin, unsigned size) {
+  constexpr std::size_t kTreeDepth = 16;
+  std::vector<int> unread{1};  // per level from the root: inner nodes announced, not yet read
+  std::size_t at = begin;
+  unsigned long long nodes = 1;
+  while (!unread.empty()) {
+    if (unread.back() == 0) {
+      unread.pop_back();
+      continue;
+    }
+    --unread.back();
+    if (unread.size() > kTreeDepth || at > blob.size() || blob.size() - at < 2) return false;
+    int inner = 0;
+    for (std::size_t byte = at; byte < at + 2; ++byte)
+      for (int child = 0; child < 4; ++child) {
+        const int code = (blob[byte] >> (2 * child)) & 3;
+        if (code != 0) ++nodes;
+        if (code == 3) ++inner;
+      }
+    at += 2;
+    unread.push_back(inner);
+  }
+  return nodes == size;
+}
+
 std::unique_ptr<octomap::OcTree> read_tree(const std::vector<std::uint8_t>& blob) {
   std::istringstream in(std::string(blob.begin(), blob.end()), std::ios::binary);
+  // What readBinary reads before the data: its first line, then the header.
+  std::string first_line, id;
+  unsigned size = 0;
+  double resolution = 0;
+  std::getline(in, first_line);
+  if (!OctomapHeader::readHeader(in, id, size, resolution)) return nullptr;
+  const std::streamoff data = in.tellg();
+  if (size > 0 && (data < 0 || !node_data_holds_the_tree(blob, static_cast<std::size_t>(data), size))) return nullptr;
+  in.clear();
+  in.seekg(0);
   auto tree = std::make_unique<octomap::OcTree>(0.1);
   if (!tree->readBinary(in)) return nullptr;
   return tree;

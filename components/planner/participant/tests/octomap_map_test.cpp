@@ -144,6 +144,41 @@ TEST(OctomapMap, UnreadableBlobIsRefusedAndLeavesTheMap) {
   EXPECT_EQ(map.version(), 1u);
 }
 
+// Found by tests/fuzz (fuzz_map_update): OcTree::readBinary trusts the node data and reads
+// on past its end into uninitialised bytes (a 265-byte update kept the planner busy beyond
+// the fuzzer's 10 s timeout, building an ever larger tree), recursing once per level. A
+// blob whose data does not hold the tree its header announces is refused before.
+TEST(OctomapMap, NodeDataThatDoesNotHoldTheTreeIsRefused) {
+  const std::string header = "# Octomap OcTree binary file\nid OcTree\nsize ";
+  auto blob = [&](unsigned size, const std::vector<std::uint8_t>& data) {
+    const std::string text = header + std::to_string(size) + "\nres 0.1\ndata\n";
+    std::vector<std::uint8_t> bytes(text.begin(), text.end());
+    bytes.insert(bytes.end(), data.begin(), data.end());
+    return bytes;
+  };
+  OctomapMap map;
+  // The root with 8 inner children, none of them in the data.
+  const auto started = std::chrono::steady_clock::now();
+  EXPECT_TRUE(map.apply(blob(9, {0xff, 0xff}), true, 1, 0, 0.1));
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(1));
+  // Inner nodes down to depth 16, where OctoMap's leaves are.
+  std::vector<std::uint8_t> chain;
+  for (int level = 0; level < 16; ++level) chain.insert(chain.end(), {0x03, 0x00});
+  chain.insert(chain.end(), {0x00, 0x00});
+  EXPECT_TRUE(map.apply(blob(17, chain), true, 1, 0, 0.1));
+  EXPECT_TRUE(map.apply(blob(2, {0x00, 0x00}), true, 1, 0, 0.1));  // the data holds 1 node
+  EXPECT_TRUE(map.empty());
+  // The deepest tree: inner nodes down to depth 15, an occupied leaf at 16.
+  std::vector<std::uint8_t> deepest;
+  for (int level = 0; level < 15; ++level) deepest.insert(deepest.end(), {0x03, 0x00});
+  deepest.insert(deepest.end(), {0x02, 0x00});
+  EXPECT_FALSE(map.apply(blob(17, deepest), true, 1, 0, 0.1));
+  EXPECT_EQ(map.occupied_leaves(), 1u);
+  // The 61-byte update whose root is one leaf (tests/conformance/planner_hostile_map.sh)
+  // still reads.
+  EXPECT_FALSE(map.apply(blob(1, {0x00, 0x00}), true, 2, 0, 0.1));
+}
+
 }  // namespace
 }  // namespace autotrans::planner
 

@@ -63,7 +63,7 @@ TrajectoryFile parse_trajectory(const std::string& text, const std::string& orig
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& error) {
+  } catch (const json::exception& error) {  // a syntax error, or a number beyond double (out_of_range)
     throw TrajectoryError(origin, "", std::string("not JSON: ") + error.what());
   }
   const Reader r{origin};

@@ -155,6 +155,14 @@ TEST(TrajectoryFile, BadInputNamesTheField) {
                      R"(], "vehicle": {"cable_length": "long"}})"), "vehicle.cable_length");
 }
 
+// Found by tests/fuzz (fuzz_trajectory_json): a number beyond the range of a double made
+// the JSON library throw out_of_range, which escaped as another exception than TrajectoryError.
+TEST(TrajectoryFile, ANumberBeyondTheRangeOfADoubleIsATrajectoryError) {
+  EXPECT_THROW(parse_trajectory(R"({"format": "autotrans-trajectory/1", "status": "ok", "pieces": [{"duration": 1e999,
+      "coeffs": [[0,0,0,0,0,0],[0,0,0,0,0,0],[0,0,0,0,0,0]]}]})", "huge.json"), TrajectoryError);
+  EXPECT_THROW(parse_trajectory(R"({"b": 8888888888888888888E88888888})", "huge.json"), TrajectoryError);
+}
+
 TEST(TrajectoryFile, AFailedWriteLeavesTheOldFileIntact) {
   const std::string path = ::testing::TempDir() + "/trajectory_intact.json";
   TrajectoryFile good;

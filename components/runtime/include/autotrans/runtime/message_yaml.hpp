@@ -37,10 +37,22 @@ std::string scalar_text(const T& value) {
   } else if constexpr (IsBoundedString<T>::value) {
     return scalar_text(value.to_string());
   } else if constexpr (std::is_same_v<T, std::string>) {
+    // Control characters as YAML escapes: written raw, a line break inside the quotes reads
+    // back as a space and others are lost or refused.
     std::string quoted = "\"";
     for (char c : value) {
-      if (c == '"' || c == '\\') quoted += '\\';
-      quoted += c;
+      const auto byte = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        quoted += '\\';
+        quoted += c;
+      } else if (byte < 0x20 || byte == 0x7f) {
+        static constexpr char kHex[] = "0123456789abcdef";
+        quoted += "\\x";
+        quoted += kHex[byte >> 4];
+        quoted += kHex[byte & 0xf];
+      } else {
+        quoted += c;
+      }
     }
     return quoted + "\"";
   } else if constexpr (reflect::IsEnum<T>::value) {
@@ -201,6 +213,8 @@ struct YamlReader {
     YamlReader reader{node, path, origin, {}};
     reflect::visit_fields(out, reader);
     for (const auto& item : node) {
+      if (item.first.IsMap() || item.first.IsSequence())
+        reader.fail(item.first, path, "a field name must be plain text, not a list or a mapping");
       const std::string key = item.first.as<std::string>();
       if (!reader.seen.count(key)) {
         std::string known;
