@@ -18,10 +18,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(AUTOTRANS_BUILD_TESTS "Build unit and conformance tests" ON)
-# AddressSanitizer (with its leak checker) on everything built here: scripts/test builds
-# a second tree with it and runs the conformance suite there (tests/CMakeLists.txt).
-# AUTOTRANS_UBSAN adds UndefinedBehaviorSanitizer without recovery (not yet in CI: the
-# unit tests under both, `unit_test_binaries`, have not had a clean run).
+# AddressSanitizer (with its leak checker) and UndefinedBehaviorSanitizer (without
+# recovery) on everything built here: scripts/test-asan builds a second tree with both
+# and runs the unit and conformance suites there (tests/CMakeLists.txt).
 option(AUTOTRANS_ASAN "Build with AddressSanitizer" OFF)
 option(AUTOTRANS_UBSAN "Build with UndefinedBehaviorSanitizer" OFF)
 if(AUTOTRANS_ASAN)
@@ -31,6 +30,30 @@ endif()
 if(AUTOTRANS_UBSAN)
   add_compile_options(-fsanitize=undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=undefined)
+endif()
+# libFuzzer targets of every parser a user or a peer can feed (tests/fuzz, scripts/test-fuzz):
+# clang only; the libraries they link are instrumented for coverage, ASan and UBSan here,
+# the targets add libFuzzer itself. Build the umbrella target `fuzz_targets` only.
+option(AUTOTRANS_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(AUTOTRANS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AUTOTRANS_FUZZ needs clang (CC=clang-14 CXX=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# ThreadSanitizer on everything built here (scripts/test-tsan: build-tsan, the unit tests
+# of the threaded parts and three lockstep conformance tests, `tsan_test_binaries`;
+# tests/tsan/README.md). TSan and ASan cannot share a process.
+option(AUTOTRANS_TSAN "Build with ThreadSanitizer" OFF)
+if(AUTOTRANS_TSAN)
+  if(AUTOTRANS_ASAN OR AUTOTRANS_FUZZ)
+    message(FATAL_ERROR "AUTOTRANS_TSAN cannot be combined with AUTOTRANS_ASAN or AUTOTRANS_FUZZ (ThreadSanitizer "
+                        "and AddressSanitizer cannot share a process): configure a separate build tree for each")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(fastcdr REQUIRED)
@@ -73,4 +96,10 @@ add_subdirectory(sim)
 add_subdirectory(bridge)
 if(AUTOTRANS_BUILD_TESTS)
   add_subdirectory(tests)
+  if(AUTOTRANS_TSAN)
+    add_subdirectory(tests/tsan)
+  endif()
+endif()
+if(AUTOTRANS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

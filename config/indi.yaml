@@ -15,6 +15,8 @@ motor:                     # robustness to the true motor time constant (compone
   estimator:
     command_delay_samples: 2     # from a command to the measured speed it moves (2 ms telemetry + hold)
     forgetting_time: 2.0   # s
+imu_max_age_s: 0.02        # an older gyro sample is not flown on: no motor_command (the flight controller's failsafe), s
+rotor_speeds_max_age_s: 0.02  # with older rotor speeds INDI falls back to the rate PID (input_selection.hpp), s
 failsafe:                  # NMPC gone / state gone (level_hold.hpp, docs/reliability.md)
   command_max_age_s: 0.05  # a rate_thrust_command older than this is not flown (5 NMPC periods), s
   state_max_age_s: 0.05    # the failsafe holds the height on a state no older than this, else descends, s
@@ -26,6 +28,9 @@ failsafe:                  # NMPC gone / state gone (level_hold.hpp, docs/reliab
   integral_limit: 3.0      # bound on the integral's acceleration, m/s^2
   descent_speed: 0.5       # descent without state, m/s
   descent_delay: 1.0       # without state, v_z is held at 0 this long first (a short dropout costs no height), s
+  brake_gain: 1.5          # without state, k_brake on the horizontal velocity integrated from the accelerometer, 1/s
+  max_brake_acceleration: 2.0  # its bound, m/s^2 (a tilt of 11.5 degrees)
+  brake_duration: 3.0      # without state, braking stops after this long (the integration drifts), s
 pid:                       # mode plain: the baseline rate PID (rate_pid.hpp, ArduPilot's form);
   roll_pitch:              # gains and the grid that chose them: docs/control.md
     p: 30                  # K_p, 1/s

@@ -46,13 +46,22 @@ mocap:                        # the `mocap` topic: quadrotor pose and payload po
   position_noise: 0.0005      # m
   attitude_noise_deg: 0.2
   latency_s: 0.004
-faults:                       # injected into the mocap stream, for tests; all off by default
+faults:                       # injected into the sensor streams, for tests; all off by default
   mocap_dropout_start_s: 0.0      # no frame is output (published) from this time, s ...
   mocap_dropout_duration_s: 0.0   # ... for this long, s (0: no dropout)
   mocap_outlier_time_s: 0.0       # the first frame output at or after this time, s, ...
   mocap_outlier_jump_x: 0.0       # ... has this added to its quadrotor position, world frame, m
   mocap_outlier_jump_y: 0.0       #     (all three 0: no outlier)
   mocap_outlier_jump_z: 0.0
+  imu_dropout_start_s: 0.0        # no quadrotor IMU sample from this time, s ...
+  imu_dropout_duration_s: 0.0     # ... for this long, s (0: none)
+  rotor_speeds_dropout_start_s: 0.0     # no rotor speed telemetry from this time, s ...
+  rotor_speeds_dropout_duration_s: 0.0  # ... for this long, s (0: none)
+  push_start_s: 0.0               # a force pushes the payload from this time, s ...
+  push_duration_s: 0.0            # ... for this long, s (0: none) ...
+  push_force_x: 0.0               # ... this force, world frame, N
+  push_force_y: 0.0
+  push_force_z: 0.0
 bridge_failsafe:               # autotrans-sim-bridge's own failsafe, as a flight controller's (docs/reliability.md)
   motor_command_max_age_s: 0.1  # an older motor_command is not applied (INDI gone), s
   descent_speed: 0.5            # the bridge then levels and descends at this speed, m/s

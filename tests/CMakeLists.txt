@@ -29,8 +29,8 @@ target_compile_options(launch_peer PRIVATE ${AUTOTRANS_WARNINGS})
 # record_replay reads its recordings back with @mcap/core from npm, installed by
 # with_mcap_core.sh before the namespace is entered (the namespace has no network).
 set(conformance_wrapper_record_replay ${CMAKE_CURRENT_SOURCE_DIR}/with_mcap_core.sh)
-foreach(name record_replay lockstep topic_tools validation launch launcher_signals launcher_valgrind shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack long_cable watchdog planner_hostile_map lockstep_member_loss planner_goal_memory qos_mismatch lockstep_bogus_ack lockstep_late_join lockstep_visibility lockstep_rejoin mapper mission mission_unknown launch_together stale_forces control_failsafes planner_gone message_loss respawn cpu_starvation
-             state_estimator_streams security)
+foreach(name record_replay lockstep topic_tools validation launch launcher_signals launcher_valgrind shutdown doctor large sim_cli sim_bridge plan_cli planner_participant control_stack long_cable watchdog planner_hostile_map lockstep_member_loss planner_goal_memory qos_mismatch lockstep_bogus_ack lockstep_late_join lockstep_visibility lockstep_rejoin mapper mission mission_unknown launch_together stale_forces control_failsafes planner_gone message_loss respawn mapper_respawn cpu_starvation
+             state_estimator_streams security indi_streams tracking_handshake)
   add_test(NAME conformance_${name}
            COMMAND ${conformance_wrapper_${name}} ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh
                    ${CMAKE_CURRENT_SOURCE_DIR}/conformance/${name}.sh $<TARGET_FILE_DIR:autotrans>)

@@ -9,7 +9,8 @@ add_library(autotrans_indi STATIC
   src/rate_pid.cpp
   src/indi_controller.cpp
   src/motor_time_constant_estimator.cpp
-  src/level_hold.cpp)
+  src/level_hold.cpp
+  src/input_selection.cpp)
 target_include_directories(autotrans_indi PUBLIC include)
 target_link_libraries(autotrans_indi PUBLIC Eigen3::Eigen)
 target_compile_options(autotrans_indi PRIVATE ${AUTOTRANS_WARNINGS})
@@ -18,7 +19,7 @@ autotrans_unit_test(indi_unit_tests
   SOURCES tests/butterworth_test.cpp tests/propeller_model_test.cpp tests/rotor_allocation_test.cpp
           tests/params_test.cpp tests/closed_loop_test.cpp tests/rate_pid_test.cpp
           tests/motor_mismatch_test.cpp tests/motor_time_constant_estimator_test.cpp
-          tests/level_hold_test.cpp
+          tests/level_hold_test.cpp tests/input_selection_test.cpp
   LIBS autotrans_indi autotrans_sim autotrans_control_config)
 
 # Times one INDI update (not a test).

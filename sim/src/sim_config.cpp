@@ -52,6 +52,15 @@ runtime::ParamSchema sim_schema() {
       .number("faults.mocap_outlier_jump_x", 0.0, -big, big, "added to its quadrotor position, world x, m")
       .number("faults.mocap_outlier_jump_y", 0.0, -big, big, "world y, m (all three 0: no outlier)")
       .number("faults.mocap_outlier_jump_z", 0.0, -big, big, "world z, m")
+      .number("faults.imu_dropout_start_s", 0.0, -big, big, "no quadrotor IMU sample from this time, s")
+      .number("faults.imu_dropout_duration_s", 0.0, -big, big, "for this long, s (0: no dropout)")
+      .number("faults.rotor_speeds_dropout_start_s", 0.0, -big, big, "no rotor speed telemetry from this time, s")
+      .number("faults.rotor_speeds_dropout_duration_s", 0.0, -big, big, "for this long, s (0: no dropout)")
+      .number("faults.push_start_s", 0.0, -big, big, "a force pushes the payload from this time, s ...")
+      .number("faults.push_duration_s", 0.0, -big, big, "for this long, s (0: no push)")
+      .number("faults.push_force_x", 0.0, -big, big, "the force, world x, N")
+      .number("faults.push_force_y", 0.0, -big, big, "world y, N")
+      .number("faults.push_force_z", 0.0, -big, big, "world z, N")
       // Read by autotrans-sim-bridge only: its own failsafe (bridge/failsafe), as a flight
       // controller's, when motor_command stops (docs/reliability.md, "INDI gone").
       .number("bridge_failsafe.motor_command_max_age_s", 0.1, 1e-3, 10, "an older motor_command is not applied, s")
@@ -120,8 +129,19 @@ SimParams sim_from(const runtime::Params& p) {
   s.mocap.position_noise = non_negative("mocap.position_noise");
   s.mocap.attitude_noise = non_negative("mocap.attitude_noise_deg") * M_PI / 180.0;
   s.mocap.latency = non_negative("mocap.latency_s");
-  s.mocap_faults.dropout_start = non_negative("faults.mocap_dropout_start_s");
-  s.mocap_faults.dropout_duration = non_negative("faults.mocap_dropout_duration_s");
+  auto window = [&](const std::string& prefix) {
+    return TimeWindow{non_negative(prefix + "start_s"), non_negative(prefix + "duration_s")};
+  };
+  s.mocap_faults.dropout = window("faults.mocap_dropout_");
+  s.imu_dropout = window("faults.imu_dropout_");
+  s.rotor_speeds_dropout = window("faults.rotor_speeds_dropout_");
+  s.push_window = window("faults.push_");
+  auto push = [&](const std::string& key) {
+    const double value = p.number(key);
+    if (std::abs(value) > 1000) fail(key, "must be within 1000 N");
+    return value;
+  };
+  s.push_force = {push("faults.push_force_x"), push("faults.push_force_y"), push("faults.push_force_z")};
   s.mocap_faults.outlier_time = non_negative("faults.mocap_outlier_time_s");
   // A marker swap or a reflection moves a point by metres, not by kilometres; more is a typo.
   auto jump = [&](const std::string& key) {

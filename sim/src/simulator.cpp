@@ -92,8 +92,12 @@ StepOutput Simulator::step() {
   // Sensors sample the state at the start of the step (time()).
   const StateEstimate exact = truth();
   const Eigen::Matrix3d rotation = exact.quad_attitude.toRotationMatrix();
-  if (due(params_.imu.rate_hz))
+  // Half a step of tolerance: the times are given in seconds, the steps are counted.
+  const double t = time() + 0.5 * params_.step;
+  if (due(params_.imu.rate_hz)) {
     out.imu = imu_.sample(exact.body_rates, rotation.transpose() * (exact.quad_acceleration + true_vehicle_.gravity * kUp));
+    if (params_.imu_dropout.covers(t)) out.imu.reset();
+  }
   if (due(params_.cable_imu.rate_hz)) {
     const Eigen::Matrix3d frame = cable_frame(exact.cable_direction);
     // The cable turns at rho x rho_dot; it has no defined spin about itself.
@@ -105,7 +109,7 @@ StepOutput Simulator::step() {
   if (due(params_.rotor_telemetry.rate_hz)) {
     Eigen::Vector4d measured = delayed_speeds;
     for (int i = 0; i < 4; ++i) measured(i) = std::max(0.0, measured(i) + params_.rotor_telemetry.noise * normal_(random_));
-    out.rotor_speeds = measured;
+    if (!params_.rotor_speeds_dropout.covers(t)) out.rotor_speeds = measured;
   }
   {
     MocapReading frame;
@@ -118,11 +122,8 @@ StepOutput Simulator::step() {
     const Eigen::Vector3d tilt = noise(m.attitude_noise);
     if (tilt.norm() > 0) frame.quad_attitude = frame.quad_attitude * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(), tilt.normalized()));
     const MocapReading delayed = mocap_delay_.push(frame);
-    // Half a step of tolerance: the times are given in seconds, the steps are counted.
-    const double t = time() + 0.5 * params_.step;
     const MocapFaults& f = params_.mocap_faults;
-    const bool dropped = t >= f.dropout_start && t < f.dropout_start + f.dropout_duration;
-    if (due(m.rate_hz) && !dropped) {
+    if (due(m.rate_hz) && !f.dropout.covers(t)) {
       out.mocap = delayed;
       if (!outlier_done_ && !f.outlier_jump.isZero(0) && t >= f.outlier_time) {
         out.mocap->quad_position += f.outlier_jump;
@@ -131,6 +132,8 @@ StepOutput Simulator::step() {
     }
   }
   wind_velocity_ = wind_.step(params_.step);
+  physics_.set_external_forces(Eigen::Vector3d::Zero(),
+                               params_.push_window.covers(t) ? params_.push_force : Eigen::Vector3d::Zero());
   out.physics = physics_.step(params_.step, command_, wind_velocity_);
   ++steps_;
   return out;

@@ -132,3 +132,71 @@ TEST(MocapFaults, BadValuesNameTheKey) {
     EXPECT_EQ(error.key(), "faults.mocap_outlier_jump_x");
   }
 }
+
+// The quadrotor IMU's and the rotor telemetry's dropouts remove exactly their samples in
+// [start, start + duration) and nothing else: the other streams, and the samples before
+// and after, are those of the clean run of the same seed.
+TEST(SensorFaults, ImuAndRotorSpeedDropoutsRemoveExactlyTheirSamples) {
+  struct Counts {
+    std::map<uint64_t, Eigen::Vector3d> gyro;
+    std::map<uint64_t, Eigen::Vector4d> speeds;
+    size_t mocap = 0, cable = 0;
+  };
+  auto run = [](const std::vector<std::string>& assignments) {
+    Params params = sim_params();
+    for (const auto& a : assignments) params.set_from_string(a, "test");
+    Simulator sim(vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml"),
+                  sim_from(params));
+    sim.reset({0, 0, 1}, 0);
+    Counts c;
+    while (sim.time() < 1.0 - 1e-9) {
+      const uint64_t step = sim.steps();
+      const StepOutput o = sim.step();
+      if (o.imu) c.gyro.emplace(step, o.imu->angular_velocity);
+      if (o.rotor_speeds) c.speeds.emplace(step, *o.rotor_speeds);
+      c.mocap += o.mocap.has_value();
+      c.cable += o.cable_imu.has_value();
+    }
+    return c;
+  };
+  const Counts clean = run({});
+  // 500 Hz on a 1 ms step: a sample every 2nd step; [0.3, 0.5) holds 100 of each.
+  const Counts faulted = run({"faults.imu_dropout_start_s=0.3", "faults.imu_dropout_duration_s=0.2",
+                              "faults.rotor_speeds_dropout_start_s=0.3", "faults.rotor_speeds_dropout_duration_s=0.2"});
+  EXPECT_EQ(clean.gyro.size(), 500u);
+  EXPECT_EQ(clean.gyro.size() - faulted.gyro.size(), 100u);
+  EXPECT_EQ(clean.speeds.size() - faulted.speeds.size(), 100u);
+  EXPECT_EQ(faulted.gyro.count(298), 1u);
+  EXPECT_EQ(faulted.gyro.count(300), 0u);
+  EXPECT_EQ(faulted.gyro.count(498), 0u);
+  EXPECT_EQ(faulted.gyro.count(500), 1u);
+  for (const auto& [step, gyro] : faulted.gyro) EXPECT_EQ(gyro, clean.gyro.at(step)) << step;
+  for (const auto& [step, speeds] : faulted.speeds) EXPECT_EQ(speeds, clean.speeds.at(step)) << step;
+  EXPECT_EQ(faulted.mocap, clean.mocap);
+  EXPECT_EQ(faulted.cable, clean.cable);
+}
+
+// A push on the payload (faults.push_*) adds exactly its impulse to the whole vehicle's
+// momentum over its window, whatever the cable passes on inside (equal and opposite):
+// F T = 0.1 N s here; only the drag of the slightly different velocities differs.
+TEST(SensorFaults, APushAddsItsImpulseToTheVehiclesMomentum) {
+  auto momentum_at = [](const std::vector<std::string>& assignments, double until) {
+    Params params = sim_params();
+    for (const auto& a : assignments) params.set_from_string(a, "test");
+    Simulator sim(vehicle::load_vehicle_file(std::string(AUTOTRANS_SOURCE_DIR) + "/config/vehicle.yaml"),
+                  sim_from(params));
+    sim.reset({0, 0, 1}, 0);
+    const double hover = std::sqrt((sim.true_vehicle().quad_mass + sim.true_vehicle().payload_mass) *
+                                   sim.true_vehicle().gravity / (4 * sim.true_vehicle().rotor.thrust_coefficient));
+    sim.set_rotor_command(Eigen::Vector4d::Constant(hover));
+    while (sim.time() < until - 1e-9) sim.step();
+    const auto& s = sim.physics().state();
+    return Eigen::Vector3d(sim.true_vehicle().quad_mass * s.quad_velocity + sim.true_vehicle().payload_mass * s.payload_velocity);
+  };
+  const std::vector<std::string> push{"faults.push_start_s=0.2", "faults.push_duration_s=0.1", "faults.push_force_x=1.0"};
+  EXPECT_EQ(momentum_at(push, 0.2), momentum_at({}, 0.2));  // nothing before the window
+  const Eigen::Vector3d added = momentum_at(push, 0.3) - momentum_at({}, 0.3);
+  EXPECT_NEAR(added.x(), 0.1, 0.005) << added.transpose();
+  EXPECT_NEAR(added.y(), 0.0, 1e-3);
+  EXPECT_NEAR(added.z(), 0.0, 1e-3);
+}

@@ -133,7 +133,7 @@ read -r tilt band sink speed end <<< "$(figures "$WORK/state_gone.truth.csv" "${
 echo "state gone: failsafe at t = $t1 s; sinking at $sink m/s, tilt <= $tilt deg after 1 s; payload sinking at $speed m/s at t = $end s"
 check "the NMPC stopped commanding on the stale state" grep -q "state .* s old (limit 0.050 s): not commanding" \
   "$WORK/state_gone.nmpc.out"
-check "INDI levels on the gyro and descends" grep -q "no state younger than .*: levelling on the gyro, descending at 0.50 m/s after 1.0 s" \
+check "INDI levels on the gyro and descends" grep -q "no state younger than .*: levelling on the gyro, braking for 3.0 s, descending at 0.50 m/s after 1.0 s" \
   "$WORK/state_gone.indi.out"
 check "it sinks at 0.3 to 0.7 m/s ($sink m/s)" in_range "$sink" -0.7 -0.3
 check "the payload meets the floor sinking no faster than 0.7 m/s ($speed m/s at t = $end s, exit $(cat "$WORK/state_gone.status"))" \

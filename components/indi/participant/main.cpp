@@ -8,12 +8,14 @@
 // A non-finite rotor command is counted and not published (the INDI filters are reset
 // on the next measurements).
 //
-// NMPC gone (docs/reliability.md): a rate_thrust_command older than
-// failsafe.command_max_age_s by the clock in use is not flown; the loop flies
-// LevelHold (level_hold.hpp) instead: level, and hold the height of that moment on the
-// state, or, when the state is older than failsafe.state_max_age_s too, descend at
-// failsafe.descent_speed on the gyro and accelerometer. The heartbeat says which
-// (DEGRADED) until a fresh command arrives.
+// Stale inputs (docs/reliability.md; the rules in input_selection.hpp): rotor speeds
+// older than rotor_speeds_max_age_s make INDI fall back to the rate PID; a gyro older
+// than imu_max_age_s stops the commands, so that the flight controller's failsafe takes
+// over. NMPC gone: a rate_thrust_command older than failsafe.command_max_age_s by the
+// clock in use is not flown; the loop flies LevelHold (level_hold.hpp) instead: level,
+// and hold the height of that moment on the state, or, when the state is older than
+// failsafe.state_max_age_s too, brake and descend at failsafe.descent_speed on the gyro
+// and accelerometer. The heartbeat says which (DEGRADED) until the inputs are fresh.
 //
 //   autotrans-indi [--config FILE] [--set key=value ...] [runtime flags]
 #include <cmath>
@@ -23,6 +25,7 @@
 #include "autotrans/runtime/participant_args.hpp"
 #include "autotrans/vehicle/vehicle.hpp"
 #include "autotrans/indi/indi_controller.hpp"
+#include "autotrans/indi/input_selection.hpp"
 #include "autotrans/indi/level_hold.hpp"
 #include "autotrans/indi/rate_pid.hpp"
 #include "autotrans/runtime/node.hpp"
@@ -64,6 +67,8 @@ runtime::ParamSchema indi_schema() {
   s.number("pid.derivative_cutoff_hz", pid.derivative_cutoff_hz, 0.1, 1000,
            "first-order low-pass on the measured angular acceleration, Hz (plain)");
   const indi::LevelHoldParams f;
+  s.number("imu_max_age_s", 0.02, 1e-3, 10, "an older gyro sample is not flown on: nothing is commanded, s");
+  s.number("rotor_speeds_max_age_s", 0.02, 1e-3, 10, "with older rotor speeds INDI falls back to the rate PID, s");
   s.number("failsafe.command_max_age_s", 0.05, 1e-3, 10, "a rate_thrust_command older than this is not flown, s");
   s.number("failsafe.state_max_age_s", 0.05, 1e-3, 10, "the failsafe holds on a state no older than this, s");
   s.number("failsafe.level_gain", f.level_gain, 1e-3, 100, "k_level, 1/s");
@@ -74,11 +79,11 @@ runtime::ParamSchema indi_schema() {
   s.number("failsafe.integral_limit", f.integral_limit, 0, 100, "bound on the integral's acceleration, m/s^2");
   s.number("failsafe.descent_speed", f.descent_speed, 1e-3, 10, "descent without state, m/s");
   s.number("failsafe.descent_delay", f.descent_delay, 0, 60, "without state, v_z is held at 0 this long before the descent, s");
+  s.number("failsafe.brake_gain", f.brake_gain, 0, 100, "without state, k_brake on the integrated horizontal velocity, 1/s");
+  s.number("failsafe.max_brake_acceleration", f.max_brake_acceleration, 0, 20, "its bound, m/s^2");
+  s.number("failsafe.brake_duration", f.brake_duration, 0, 60, "without state, braking stops after this long, s");
   return s;
 }
-
-// Which command the rate loop flies (docs/reliability.md).
-enum class Source { kNmpc, kHold, kDescend };
 
 Eigen::Vector3d eigen(const msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -129,15 +134,18 @@ int run(std::vector<std::string> args) {
                             {"integral_gain", &failsafe_params.integral_gain},
                             {"integral_limit", &failsafe_params.integral_limit},
                             {"descent_speed", &failsafe_params.descent_speed},
-                            {"descent_delay", &failsafe_params.descent_delay}})
+                            {"descent_delay", &failsafe_params.descent_delay},
+                            {"brake_gain", &failsafe_params.brake_gain},
+                            {"max_brake_acceleration", &failsafe_params.max_brake_acceleration},
+                            {"brake_duration", &failsafe_params.brake_duration}})
     *field = params.number(std::string("failsafe.") + key);
   try {
     failsafe_params.validate();
   } catch (const std::invalid_argument& error) {
     throw ConfigError("", 0, "failsafe parameters", error.what());
   }
-  const double command_max_age_s = params.number("failsafe.command_max_age_s");
-  const double state_max_age_s = params.number("failsafe.state_max_age_s");
+  const indi::InputLimits limits{params.number("failsafe.command_max_age_s"), params.number("failsafe.state_max_age_s"),
+                                  params.number("imu_max_age_s"), params.number("rotor_speeds_max_age_s")};
   indi::LevelHold failsafe(failsafe_params);
   const bool use_indi = params.text("mode") == "indi";
   const auto period = std::chrono::nanoseconds(std::llround(1e9 / params.number("rate_hz")));
@@ -151,66 +159,88 @@ int run(std::vector<std::string> args) {
   auto state = node.subscribe<msg::VehicleState>(node.ns("state"), QosProfile::Sensor);
   auto motor_pub = node.publisher<msg::MotorCommand>(node.ns("motor_command"), QosProfile::Setpoint);
 
-  uint64_t skipped = 0, published = 0, failsafe_cycles = 0;
+  uint64_t skipped = 0, published = 0, failsafe_cycles = 0, pid_fallback_cycles = 0;
   bool reset_needed = true;
-  Source source = Source::kNmpc;
+  const indi::InputSelection configured{use_indi ? indi::RateLoopKind::kIndi : indi::RateLoopKind::kPid,
+                                        indi::CommandSource::kNmpc};
+  indi::InputSelection selection = configured;
   const double period_s = 1e-9 * static_cast<double>(period.count());
-  auto age_s = [&](const msg::MessageHeader& header) {
-    return 1e-9 * static_cast<double>(node.now_ns() - static_cast<int64_t>(header.stamp_ns()));
+  auto age_s = [&](const auto& sample) -> std::optional<double> {
+    if (!sample) return std::nullopt;
+    return 1e-9 * static_cast<double>(node.now_ns() - static_cast<int64_t>(sample->header().stamp_ns()));
   };
   node.every(period, [&] {
     const auto gyro_sample = imu->latest();
     const auto speeds_sample = rotors->latest();
     const auto command_sample = commands->latest();
-    if (!gyro_sample || !speeds_sample || !command_sample) return;
-    const Eigen::Vector3d gyro = eigen(gyro_sample->angular_velocity());
-    const auto& n = speeds_sample->rotor_speeds();
-    const Eigen::Vector4d speeds(n[0], n[1], n[2], n[3]);
-    const double command_age = age_s(command_sample->header());
+    if (!command_sample) return;  // nothing is flown before the NMPC's first command
     const auto state_sample = state->latest();
-    const bool state_fresh = state_sample && age_s(state_sample->header()) <= state_max_age_s;
-    const Source now_source =
-        command_age <= command_max_age_s ? Source::kNmpc : (state_fresh ? Source::kHold : Source::kDescend);
-    if (now_source != source) {
-      failsafe.reset();
-      source = now_source;
-      if (source == Source::kNmpc) {
-        spdlog::info("at t = {:.3f} s: rate_thrust_command fresh again: flying it", 1e-9 * static_cast<double>(node.now_ns()));
-        node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
-      } else if (source == Source::kHold) {
-        const double z = state_sample->quad_position().z();
-        spdlog::warn("at t = {:.3f} s: rate_thrust_command {:.3f} s old (limit {:.3f} s): levelling, holding the "
-                     "height {:.2f} m", 1e-9 * static_cast<double>(node.now_ns()), command_age, command_max_age_s, z);
-        node.set_state(msg::PARTICIPANT_DEGRADED, fmt::format("rate_thrust_command stale: levelling, holding {:.2f} m", z));
-      } else {
-        spdlog::warn("at t = {:.3f} s: rate_thrust_command {:.3f} s old and no state younger than {:.3f} s: levelling "
-                     "on the gyro, descending at {:.2f} m/s after {:.1f} s", 1e-9 * static_cast<double>(node.now_ns()),
-                     command_age, state_max_age_s, failsafe_params.descent_speed, failsafe_params.descent_delay);
-        node.set_state(msg::PARTICIPANT_DEGRADED,
-                       fmt::format("rate_thrust_command and state stale: levelling, descending at {:.2f} m/s after {:.1f} s",
-                                   failsafe_params.descent_speed, failsafe_params.descent_delay));
+    const indi::InputAges ages{age_s(command_sample), age_s(state_sample), age_s(gyro_sample), age_s(speeds_sample)};
+    const indi::InputSelection now = indi::select_inputs(use_indi, ages, limits);
+    if (now != selection) {
+      const double t = 1e-9 * static_cast<double>(node.now_ns());
+      auto age_text = [](const std::optional<double>& age) {
+        return age ? fmt::format("{:.3f} s old", *age) : std::string("never received");
+      };
+      if (now.loop != selection.loop) {
+        reset_needed = true;
+        if (now.loop == indi::RateLoopKind::kNone)
+          spdlog::warn("at t = {:.3f} s: imu {} (limit {:.3f} s): not commanding; the flight controller's failsafe "
+                       "takes over", t, age_text(ages.gyro), limits.gyro);
+        else if (use_indi && now.loop == indi::RateLoopKind::kPid)
+          spdlog::warn("at t = {:.3f} s: rotor_speeds {} (limit {:.3f} s): flying the rate PID instead of INDI", t,
+                       age_text(ages.rotor_speeds), limits.rotor_speeds);
+        else
+          spdlog::info("at t = {:.3f} s: imu and rotor_speeds fresh again: flying {}", t, use_indi ? "INDI" : "the rate PID");
       }
+      if (now.source != selection.source) {
+        failsafe.reset();
+        if (now.source == indi::CommandSource::kNmpc) {
+          spdlog::info("at t = {:.3f} s: rate_thrust_command fresh again: flying it", t);
+        } else if (now.source == indi::CommandSource::kHold) {
+          spdlog::warn("at t = {:.3f} s: rate_thrust_command {} (limit {:.3f} s): levelling, holding the height {:.2f} m", t,
+                       age_text(ages.command), limits.command, state_sample->quad_position().z());
+        } else {
+          spdlog::warn("at t = {:.3f} s: rate_thrust_command {} and no state younger than {:.3f} s: levelling on the "
+                       "gyro, braking for {:.1f} s, descending at {:.2f} m/s after {:.1f} s", t, age_text(ages.command),
+                       limits.state, failsafe_params.brake_duration, failsafe_params.descent_speed,
+                       failsafe_params.descent_delay);
+        }
+      }
+      selection = now;
+      const std::string why = indi::describe(selection, use_indi);
+      if (why.empty()) node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
+      else node.set_state(msg::PARTICIPANT_DEGRADED, why);
     }
+    if (selection.loop == indi::RateLoopKind::kNone) return;
+    const Eigen::Vector3d gyro = eigen(gyro_sample->angular_velocity());
     indi::RateCommand command;
-    if (source == Source::kNmpc) {
+    if (selection.source == indi::CommandSource::kNmpc) {
       command.collective_thrust = command_sample->collective_thrust();
       command.body_rates = eigen(command_sample->body_rates());
       command.angular_acceleration = eigen(command_sample->angular_acceleration());
-    } else if (source == Source::kHold) {
+    } else if (selection.source == indi::CommandSource::kHold) {
       const auto& q = state_sample->quad_attitude();
       command = failsafe.hold(Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()), state_sample->quad_position().z(),
-                              state_sample->quad_velocity().z(), period_s);
+                              eigen(state_sample->quad_velocity()), period_s);
       ++failsafe_cycles;
     } else {
       command = failsafe.descend(gyro, eigen(gyro_sample->linear_acceleration()), period_s);
       ++failsafe_cycles;
     }
+    const bool fly_indi = selection.loop == indi::RateLoopKind::kIndi;
+    if (!fly_indi && use_indi) ++pid_fallback_cycles;
+    Eigen::Vector4d speeds = Eigen::Vector4d::Zero();
+    if (fly_indi) {
+      const auto& n = speeds_sample->rotor_speeds();
+      speeds = Eigen::Vector4d(n[0], n[1], n[2], n[3]);
+    }
     if (reset_needed) {
-      if (use_indi) indi_loop.reset(gyro, speeds);
+      if (fly_indi) indi_loop.reset(gyro, speeds);
       else plain_loop.reset(gyro);
       reset_needed = false;
     }
-    const Eigen::Vector4d out = use_indi ? indi_loop.update(command, gyro, speeds).allocation.rotor_speeds
+    const Eigen::Vector4d out = fly_indi ? indi_loop.update(command, gyro, speeds).allocation.rotor_speeds
                                          : plain_loop.update(command, gyro).allocation.rotor_speeds;
     if (!out.allFinite()) {
       ++skipped;
@@ -227,10 +257,10 @@ int run(std::vector<std::string> args) {
   node.set_state(msg::PARTICIPANT_RUNNING, use_indi ? "indi" : "plain rate control");
   node.spin();
   std::printf("indi (%s): %llu motor commands published, %llu non-finite skipped, %llu samples rejected, %llu failsafe "
-              "cycles\n",
+              "cycles, %llu rate PID fallback cycles\n",
               use_indi ? "indi" : "plain", static_cast<unsigned long long>(published),
               static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(node.counters().rejected.load()),
-              static_cast<unsigned long long>(failsafe_cycles));
+              static_cast<unsigned long long>(failsafe_cycles), static_cast<unsigned long long>(pid_fallback_cycles));
   return 0;
 }
 

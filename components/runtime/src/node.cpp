@@ -301,11 +301,38 @@ std::optional<uint64_t> RateLimitedLog::allow() {
 
 // ---- node ----
 
-Node::Node(NodeOptions options) : options_(std::move(options)) {
-  auto logger = spdlog::stderr_color_mt(options_.vehicle + "/" + options_.name);
-  logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
-  logger->set_level(spdlog::level::from_str(options_.log_level));
-  spdlog::set_default_logger(logger);
+namespace {
+
+// The nodes alive in this process and the name of the default logger the first made.
+std::mutex g_logger_mutex;
+int g_nodes_alive = 0;
+std::string g_logger_name;
+
+}  // namespace
+
+Node::LoggerLease::LoggerLease(const std::string& name, const std::string& level) {
+  std::lock_guard<std::mutex> lock(g_logger_mutex);
+  if (g_nodes_alive == 0) {
+    auto logger = spdlog::stderr_color_mt(name);
+    logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+    logger->set_level(spdlog::level::from_str(level));
+    spdlog::set_default_logger(logger);
+    g_logger_name = name;
+  } else {
+    // Only its level changes, to the newest node's as before: an atomic store, safe
+    // under the other nodes' threads.
+    spdlog::default_logger_raw()->set_level(spdlog::level::from_str(level));
+  }
+  ++g_nodes_alive;
+}
+
+Node::LoggerLease::~LoggerLease() {
+  std::lock_guard<std::mutex> lock(g_logger_mutex);
+  if (--g_nodes_alive == 0) spdlog::drop(g_logger_name);
+}
+
+Node::Node(NodeOptions options)
+    : logger_lease_(options.vehicle + "/" + options.name, options.log_level), options_(std::move(options)) {
   install_shutdown_handlers();
 
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
@@ -437,7 +464,6 @@ Node::~Node() {
     participant_->delete_contained_entities();
     DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
-  spdlog::drop(options_.vehicle + "/" + options_.name);
 }
 
 Topic* Node::topic_for(const std::string& name, TypeSupport type) {

@@ -108,7 +108,7 @@ StateEstimator::StateEstimator(const StateEstimatorParams& params)
 void StateEstimator::reset() {
   quad_.clear();
   payload_.clear();
-  quad_started_ = payload_started_ = false;
+  quad_started_ = payload_started_ = payload_settled_ = false;
   last_quad_mocap_ = last_payload_mocap_ = 0;
   newest_mocap_.reset();
   counters_ = Counters{};
@@ -283,6 +283,7 @@ void StateEstimator::initialise_payload(std::size_t j, const MocapSample& sample
   node.covariance.block<3, 3>(kCableMount, kCableMount) = mount_covariance;
   node.valid = true;
   payload_started_ = true;
+  payload_settled_ = false;  // a (re)started filter settles again
 }
 
 void StateEstimator::refresh_payload_frame(std::size_t j) {
@@ -446,6 +447,12 @@ MocapResult StateEstimator::add_mocap(const MocapSample& sample) {
       for (std::size_t k = static_cast<std::size_t>(j) + 1; k < payload_.size(); ++k) propagate_payload_node(k);
     }
   }
+  // Settling is a start's: once the filter has learnt its bias and mount it stays
+  // settled until it starts again. The sigma also grows with the cable accelerometer's
+  // reading (through J), so a payload pushed hard in flight would otherwise have its
+  // state withheld exactly when the controllers need it.
+  if (payload_started_ && !payload_settled_ && payload_acceleration_sigma() <= params_.payload_settle_sigma)
+    payload_settled_ = true;
   return result;
 }
 
@@ -503,7 +510,7 @@ Health StateEstimator::health(double now) const {
   if (const std::optional<VehicleStateEstimate> e = latest()) {
     const Eigen::Vector3d d = e->payload_position - (e->quad_position + e->quad_attitude * params_.cable_mount);
     h.cable_geometry = d.norm() > 0.5 * params_.cable_length;
-    h.payload_settled = payload_acceleration_sigma() <= params_.payload_settle_sigma;
+    h.payload_settled = payload_settled_;
   }
   return h;
 }

@@ -58,6 +58,8 @@ struct FlightSpec {
   double rate = 1.5;            // rad/s
   std::optional<uint64_t> seed; // default: config/sim.yaml's
   std::optional<Eigen::Vector3d> mount_offset;  // true cable mount - nominal, body, m; default: config/sim.yaml's
+  double push_start = 0, push_duration = 0;     // s: a push on the payload (config/sim.yaml faults.push_*) ...
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();  // ... of this force, world, N
 };
 
 inline std::vector<FlightStep> fly(const FlightSpec& spec) {
@@ -65,6 +67,8 @@ inline std::vector<FlightStep> fly(const FlightSpec& spec) {
   sim::SimParams params = sim_params();
   if (spec.seed) params.seed = *spec.seed;
   if (spec.mount_offset) params.mount_offset = *spec.mount_offset;
+  params.push_window = {spec.push_start, spec.push_duration};
+  params.push_force = spec.push_force;
   sim::Simulator simulator(vehicle, params);
   simulator.reset(Eigen::Vector3d(0, 0, 1.5), 0.0);
 

@@ -414,3 +414,46 @@ TEST(StateEstimator, UpdatesAllocateNothing) {
   EXPECT_GT(calls, 900);
   EXPECT_EQ(allocations.load() - before, 0);
 }
+
+// Settling is a start's, not a flight condition: the payload's acceleration sigma grows
+// with the cable accelerometer's reading, so a hard push on the payload (3 N for 0.4 s,
+// 1.1 g on it, its first 90 ms unseen by motion capture) lifts it past
+// payload_settle_sigma; the state stays published throughout, as the controllers need it
+// most then. (Before the latch, state was withheld from the push's first sample in the
+// stack's flight: found by conformance_tracking_handshake.)
+TEST(StateEstimator, StaysSettledWhenThePayloadIsPushedHard) {
+  test_support::FlightSpec spec;
+  spec.duration = 5.0;
+  spec.push_start = 3.0;
+  spec.push_duration = 0.4;
+  spec.push_force = Eigen::Vector3d(0, 3.0, 0);
+  const auto steps = test_support::fly(spec);
+  // The push lifts the sigma from about 0.021 to 0.027 m/s^2 here (in the stack's flight
+  // with the NMPC it passed the default 0.1); a limit between the two shows the rule.
+  StateEstimatorParams params = default_params();
+  params.payload_settle_sigma = 0.024;
+  StateEstimator estimator(params);
+  double largest_sigma_in_push = 0, smallest_sigma_before = 1e9;
+  long unhealthy = 0, settled_steps = 0;
+  for (const auto& step : steps) {
+    // Motion capture misses the payload's first 90 ms of the push (its markers occluded
+    // by the hand; within timeout.mocap_s): the payload filter runs on its IMU alone.
+    test_support::FlightStep fed = step;
+    if (step.time >= spec.push_start && step.time < spec.push_start + 0.09) fed.mocap.reset();
+    test_support::feed(estimator, fed);
+    if (step.time < 2.5) continue;  // settled by then at this limit
+    const Health h = estimator.health(step.time);
+    if (!h.ok()) ++unhealthy;
+    settled_steps += h.payload_settled;
+    if (step.time >= spec.push_start && step.time < spec.push_start + spec.push_duration)
+      largest_sigma_in_push = std::max(largest_sigma_in_push, estimator.payload_acceleration_sigma());
+    if (step.time < spec.push_start) smallest_sigma_before = std::min(smallest_sigma_before, estimator.payload_acceleration_sigma());
+  }
+  std::printf("push 3 N for 0.4 s: payload acceleration sigma %.4f m/s^2 at least before it, up to %.4f in it (settle "
+              "limit %.3f); %ld steps after 2.5 s not healthy\n", smallest_sigma_before, largest_sigma_in_push,
+              estimator.params().payload_settle_sigma, unhealthy);
+  EXPECT_GT(largest_sigma_in_push, estimator.params().payload_settle_sigma);  // what the latch is for
+  EXPECT_EQ(unhealthy, 0);
+  EXPECT_EQ(settled_steps, static_cast<long>(std::count_if(steps.begin(), steps.end(),
+                                                           [](const auto& s) { return s.time >= 2.5; })));
+}

@@ -24,14 +24,23 @@ struct MocapNoise {
   double latency = 0;          // s
 };
 
+// When a fault acts (config/sim.yaml `faults.*`): over [start, start + duration); zero
+// duration: never. A sensor dropout outputs no sample in it; the samples are still drawn,
+// so a faulted run differs from a clean one of the same seed in exactly these samples.
+struct TimeWindow {
+  double start = 0;     // s
+  double duration = 0;  // s
+  // t: the output time with half a step of tolerance (times are given in seconds, steps counted).
+  bool covers(double t) const { return t >= start && t < start + duration; }
+};
+
 // Faults injected into the motion-capture stream (config/sim.yaml `faults.*`), to test
 // what reads it. Both act on the frames by the time a frame is output (becomes
 // available; it describes `latency` earlier), and neither changes the noise drawn for
 // any frame, so a faulted run differs from a clean one of the same seed in exactly these
 // frames. Off by default.
 struct MocapFaults {
-  double dropout_start = 0;     // s
-  double dropout_duration = 0;  // s; no frame is output in [start, start + duration); 0: none
+  TimeWindow dropout;
   double outlier_time = 0;      // s
   // m, world: added to the quadrotor position of the first frame output at or after
   // outlier_time (after a dropout that covers that time, the first frame after it); zero: none.
@@ -58,6 +67,12 @@ struct SimParams {
   RotorTelemetryNoise rotor_telemetry;
   MocapNoise mocap;
   MocapFaults mocap_faults;
+  TimeWindow imu_dropout;             // the quadrotor IMU (the cable IMU goes on)
+  TimeWindow rotor_speeds_dropout;    // the rotor speed telemetry
+  // A push on the payload (a hand, a collision, a gust on the load alone): this force,
+  // N, world frame, acts on the payload over [start, start + duration).
+  TimeWindow push_window;
+  Eigen::Vector3d push_force = Eigen::Vector3d::Zero();
   DepthCameraParams depth;
 };
 

@@ -429,6 +429,19 @@ class Node {
     int64_t next_sim_ns = 0;
   };
 
+  // The process's spdlog default logger, through which every node of the process logs
+  // (from its main loop, heartbeat thread and receive threads): made by the first node
+  // alive in the process and named after it, kept while any node lives (a later node
+  // sets only its level), dropped with the last. A node that replaced it, or dropped it
+  // while another node lived, pulled it from under that node's threads (a use after
+  // free, or a null default logger; tests/tsan/README.md). First: the last member to go.
+  struct LoggerLease {
+    LoggerLease(const std::string& name, const std::string& level);
+    ~LoggerLease();
+    LoggerLease(const LoggerLease&) = delete;
+    LoggerLease& operator=(const LoggerLease&) = delete;
+  };
+  LoggerLease logger_lease_;
   NodeOptions options_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;

@@ -156,8 +156,9 @@ struct Health {
   bool quad_mocap_fresh = false;     // now - newest accepted quadrotor pose stamp <= mocap_timeout
   bool payload_mocap_fresh = false;  // the same for the payload position
   bool cable_geometry = false;       // |d| > cable_length / 2 (a direction worth publishing)
-  bool payload_settled = false;      // payload_acceleration_sigma() <= payload_settle_sigma (the filter has
-                                     // learnt its cable accelerometer's bias and the mount after a start)
+  bool payload_settled = false;      // payload_acceleration_sigma() has been <= payload_settle_sigma since the
+                                     // payload filter's (re)start (it has learnt its cable accelerometer's bias
+                                     // and the mount); it then stays settled until the next restart
   bool ok() const {
     return initialised && imu_fresh && cable_imu_fresh && quad_mocap_fresh && payload_mocap_fresh && cable_geometry &&
            payload_settled;
@@ -240,6 +241,7 @@ class StateEstimator {
   RingBuffer<QuadNode> quad_;
   RingBuffer<PayloadNode> payload_;
   bool quad_started_ = false, payload_started_ = false;
+  bool payload_settled_ = false;  // payload_acceleration_sigma() reached payload_settle_sigma since the payload's start
   double last_quad_mocap_ = 0, last_payload_mocap_ = 0;  // stamps of the newest accepted samples
   std::optional<double> newest_mocap_;                   // stamp of the newest sample received
   Counters counters_;
