@@ -10,7 +10,7 @@ target_compile_options(autotrans_state_estimator PRIVATE ${AUTOTRANS_WARNINGS})
 
 autotrans_unit_test(state_estimator_unit_tests
   SOURCES tests/error_state_test.cpp tests/state_estimator_test.cpp tests/closed_loop_test.cpp
-  LIBS autotrans_state_estimator autotrans_sim autotrans_indi autotrans_control_config)
+  LIBS autotrans_state_estimator autotrans_sim autotrans_indi autotrans_control_config autotrans_heap_counter)
 
 # Times one IMU update and one (late) motion capture update (not a test).
 add_executable(state_estimator_bench bench/state_estimator_bench.cpp)

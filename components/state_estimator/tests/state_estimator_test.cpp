@@ -1,6 +1,7 @@
 // StateEstimator on the sensor streams of a simulated flight (tests/flight.hpp):
 // defaults, validation, initialisation, the latency rollback against in-order
-// feeding, the outlier gate, re-initialisation, staleness, and no allocation per update.
+// feeding, the outlier gate, re-initialisation, staleness, and no allocation per update
+// (heap_counter.hpp counts them).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,22 +14,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include "autotrans/testing/heap_counter.hpp"
 #include "flight.hpp"
 
 using namespace autotrans;
 using namespace autotrans::state_estimator;
 
-// Counts heap allocations (the whole test binary), to show updates make none.
-namespace {
-std::atomic<long> allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -404,7 +395,7 @@ TEST(StateEstimator, UpdatesAllocateNothing) {
   StateEstimator estimator(default_params());
   const auto& steps = flight();
   std::size_t k = run_until(estimator, 1.0);
-  const long before = allocations.load();
+  const long before = autotrans::testing::heap_allocations();
   long calls = 0;
   for (; steps[k].time < 2.0; ++k) {
     test_support::feed(estimator, steps[k]);
@@ -412,7 +403,7 @@ TEST(StateEstimator, UpdatesAllocateNothing) {
     calls += e && estimator.healthy(steps[k].time) ? 1 : 0;
   }
   EXPECT_GT(calls, 900);
-  EXPECT_EQ(allocations.load() - before, 0);
+  EXPECT_EQ(autotrans::testing::heap_allocations() - before, 0);
 }
 
 // Settling is a start's, not a flight condition: the payload's acceleration sigma grows
