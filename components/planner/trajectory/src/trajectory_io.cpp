@@ -44,6 +44,10 @@ struct Reader {
   }
   void stats(const json& object, const std::string& prefix, std::map<std::string, double>& out) const {
     for (const auto& [key, value] : object.items()) {
+      // Stats are named by their dotted path ("time_ms.total"): a key that is empty or has
+      // a dot of its own cannot be told from nesting and would not write back the same,
+      // so it is ignored like any other unknown stat (found by fuzz_trajectory_json).
+      if (key.empty() || key.find('.') != std::string::npos) continue;
       const std::string field = prefix.empty() ? key : prefix + "." + key;
       if (value.is_object()) {
         stats(value, field, out);

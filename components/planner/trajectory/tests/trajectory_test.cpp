@@ -177,3 +177,19 @@ TEST(TrajectoryFile, AFailedWriteLeavesTheOldFileIntact) {
 
 }  // namespace
 }  // namespace autotrans::planner
+
+// Found by fuzz_trajectory_json: a stats key with a dot of its own (".o!t") was read as
+// the dotted name ".o!t" and written back as {"": {"o!t": ...}}, not a round trip. Such
+// keys (and empty ones) are ignored as unknown stats; the nested ones still read.
+TEST(TrajectoryFile, AStatsKeyWithADotIsIgnoredSoTheFileWritesBackTheSame) {
+  using namespace autotrans::planner;
+  const TrajectoryFile file = parse_trajectory(
+      R"({"format": "autotrans-trajectory/1", "status": "failed", "reason": "r", "pieces": [],
+          "stats": {".o!t": 3.25, "": 1.0, "a.b": 2.0, "time_ms": {"total": 12.5}, "iterations": 143}})",
+      "stats.json");
+  EXPECT_EQ(file.stats.size(), 2u);
+  EXPECT_EQ(file.stats.at("time_ms.total"), 12.5);
+  EXPECT_EQ(file.stats.at("iterations"), 143.0);
+  const std::string formatted = format_trajectory(file);
+  EXPECT_EQ(format_trajectory(parse_trajectory(formatted, "again.json")), formatted);
+}
